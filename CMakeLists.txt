@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.25)
+project(granudiff VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+option(GRANUDIFF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+endif()
+if(GRANUDIFF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Catch2 2 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+# Provenance written into every output file.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GRANUDIFF_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GRANUDIFF_GIT_REVISION)
+  set(GRANUDIFF_GIT_REVISION "unknown")
+endif()
+
+add_library(granudiff_core STATIC
+  src/scene.cpp
+  src/placement.cpp
+  src/neighbour_list.cpp
+  src/simulation.cpp
+  src/observables/thermo.cpp
+  src/io/hdf5_file.cpp
+  src/io/run_writer.cpp
+  models/make_model.cpp
+  integrators/verlet_kick.cpp
+  integrators/stepper_registry.cpp
+)
+target_include_directories(granudiff_core PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
+target_compile_definitions(granudiff_core PUBLIC
+  GRANUDIFF_VERSION="${PROJECT_VERSION}" GRANUDIFF_GIT_REVISION="${GRANUDIFF_GIT_REVISION}"
+  SUNDIALS_VERSION_STRING="${SUNDIALS_VERSION}")
+target_link_libraries(granudiff_core PUBLIC
+  Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5)
+
+add_executable(granudiff src/cli/main.cpp)
+target_link_libraries(granudiff PRIVATE granudiff_core CLI11::CLI11)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,20 @@
+#pragma once
+// Normal damping along the line of centres: F_d = -gamma_n v_n on disk i (v_n < 0 on approach,
+// so the damping repels on approach and attracts on separation, giving restitution e < 1).
+// The seed prints -gamma_n |v_n|; that form is time-symmetric and gives e = 1 exactly, so it is
+// not offered (README "Slips in the seed").
+#include "models/contact_geometry.hpp"
+
+namespace granudiff {
+
+struct LinearDamping {
+  double gamma_n;
+  double force(const ContactGeometry& g) const { return -gamma_n * g.vn; }
+};
+
+// gamma_n = 0: the pair loop carries no damping term at all.
+struct NoDamping {
+  double force(const ContactGeometry&) const { return 0.0; }
+};
+
+} // namespace granudiff

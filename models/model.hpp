@@ -1,0 +1,58 @@
+#pragma once
+// The model as steppers see it: the deterministic right-hand side (contact forces and torques,
+// with the tangential history as state) plus the agitation parameters.
+//
+// Contract:
+//  - refresh_pairs(state) is called by a stepper after it moves positions and before it calls
+//    evaluate(); it rebuilds the pair list when a disk moved more than half the skin since the
+//    last build, carrying every history over. It changes nothing else.
+//  - evaluate(state, h, out) is pure (const, touches only `out`): forces and torques at the
+//    state's positions and velocities, with each pair's history advanced to
+//    s_trial = s + h v_t and projected on the Coulomb cap. out.history holds the projected
+//    trial histories; the stepper commits them to the state once per accepted step
+//    (commit_history). h = 0 evaluates with the stored history.
+#include "models/agitation.hpp"
+#include "src/box.hpp"
+#include "src/particles.hpp"
+#include "src/state.hpp"
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+namespace granudiff {
+
+struct Forces {
+  Eigen::Array2Xd force;       // on each disk
+  Eigen::ArrayXd torque;       // about +z
+  std::vector<double> history; // projected trial history per listed pair (empty: frictionless)
+  double virial = 0;           // sum over contacts of r_ij . F_ij (for the pressure)
+  int contacts = 0;            // touching pairs
+  double max_overlap = 0;      // largest delta / (R_i + R_j)
+};
+
+class Model {
+public:
+  virtual ~Model() = default;
+  virtual void refresh_pairs(State& state) = 0;
+  virtual void evaluate(const State& state, double h, Forces& out) const = 0;
+  virtual bool has_history() const = 0;
+  virtual long neighbour_builds() const = 0;
+
+  const Particles& particles() const { return particles_; }
+  const Box& box() const { return box_; }
+  const std::optional<Agitation>& agitation() const { return agitation_; }
+
+protected:
+  Model(Particles p, Box b, std::optional<Agitation> a)
+      : particles_(std::move(p)), box_(b), agitation_(a) {}
+  Particles particles_;
+  Box box_;
+  std::optional<Agitation> agitation_;
+};
+
+inline void commit_history(State& state, const Forces& f) {
+  for (std::size_t k = 0; k < f.history.size(); ++k) state.pairs[k].history = f.history[k];
+}
+
+} // namespace granudiff

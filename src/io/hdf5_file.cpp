@@ -1,0 +1,117 @@
+#include "src/io/hdf5_file.hpp"
+
+#include <stdexcept>
+
+namespace granudiff::h5 {
+
+void check(herr_t status, const char* what) {
+  if (status < 0) throw std::runtime_error(std::string("HDF5 error in ") + what);
+}
+
+Handle::Handle(hid_t id, herr_t (*close)(hid_t), const char* what) : id_(id), close_(close) {
+  if (id < 0) throw std::runtime_error(std::string("HDF5 error in ") + what);
+}
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+  if (this != &o) {
+    reset();
+    id_ = o.id_;
+    close_ = o.close_;
+    o.id_ = -1;
+  }
+  return *this;
+}
+
+void Handle::reset() {
+  if (id_ >= 0 && close_) close_(id_);
+  id_ = -1;
+}
+
+Handle create_file(const std::string& path) {
+  return Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                "H5Fcreate");
+}
+
+Handle open_file_readonly(const std::string& path) {
+  return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "H5Fopen");
+}
+
+Handle create_group(hid_t parent, const std::string& name) {
+  return Handle(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                "H5Gcreate2");
+}
+
+namespace {
+void attribute(hid_t object, const std::string& name, hid_t type, hid_t space, const void* data) {
+  Handle attr(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+              "H5Acreate2");
+  check(H5Awrite(attr.get(), type, data), "H5Awrite");
+}
+} // namespace
+
+void write_attribute(hid_t object, const std::string& name, double value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
+  attribute(object, name, H5T_NATIVE_DOUBLE, space.get(), &value);
+}
+
+void write_attribute(hid_t object, const std::string& name, long long value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
+  attribute(object, name, H5T_NATIVE_LLONG, space.get(), &value);
+}
+
+void write_attribute(hid_t object, const std::string& name, const std::string& value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
+  check(H5Tset_size(type.get(), value.empty() ? 1 : value.size()), "H5Tset_size");
+  attribute(object, name, type.get(), space.get(), value.empty() ? "" : value.c_str());
+}
+
+void write_attribute(hid_t object, const std::string& name, const std::vector<double>& values) {
+  const hsize_t n = values.size();
+  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "H5Screate_simple");
+  attribute(object, name, H5T_NATIVE_DOUBLE, space.get(), values.data());
+}
+
+void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                   const double* data) {
+  Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
+               "H5Screate_simple");
+  Handle set(H5Dcreate2(parent, name.c_str(), H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT,
+                        H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose, "H5Dcreate2");
+  check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
+}
+
+GrowingDataset::GrowingDataset(hid_t parent, const std::string& name, std::vector<hsize_t> record)
+    : record_(std::move(record)) {
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{1};
+  hsize_t record_size = 1;
+  for (hsize_t d : record_) dims.push_back(d), maxdims.push_back(d), chunk.push_back(d), record_size *= d;
+  // Chunks of about 64 KiB or more along time.
+  chunk[0] = std::max<hsize_t>(1, 8192 / std::max<hsize_t>(1, record_size));
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()),
+               H5Sclose, "H5Screate_simple");
+  Handle props(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate");
+  check(H5Pset_chunk(props.get(), static_cast<int>(chunk.size()), chunk.data()), "H5Pset_chunk");
+  dataset_ = Handle(H5Dcreate2(parent, name.c_str(), H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT,
+                               props.get(), H5P_DEFAULT),
+                    H5Dclose, "H5Dcreate2");
+}
+
+void GrowingDataset::append(const double* data) {
+  std::vector<hsize_t> dims{count_ + 1}, start{count_}, count{1};
+  for (hsize_t d : record_) dims.push_back(d), start.push_back(0), count.push_back(d);
+  check(H5Dset_extent(dataset_.get(), dims.data()), "H5Dset_extent");
+  Handle file_space(H5Dget_space(dataset_.get()), H5Sclose, "H5Dget_space");
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr),
+        "H5Sselect_hyperslab");
+  Handle memory_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
+                      H5Sclose, "H5Screate_simple");
+  check(H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(),
+                 H5P_DEFAULT, data),
+        "H5Dwrite");
+  ++count_;
+}
+
+} // namespace granudiff::h5

@@ -1,0 +1,56 @@
+#pragma once
+// Thin RAII over the HDF5 C API: handles close themselves, every call is checked.
+#include <hdf5.h>
+
+#include <string>
+#include <vector>
+
+namespace granudiff::h5 {
+
+class Handle {
+public:
+  Handle() = default;
+  Handle(hid_t id, herr_t (*close)(hid_t), const char* what);
+  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept;
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { reset(); }
+  void reset();
+  hid_t get() const { return id_; }
+
+private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+void check(herr_t status, const char* what);
+
+Handle create_file(const std::string& path);
+Handle open_file_readonly(const std::string& path);
+Handle create_group(hid_t parent, const std::string& name);
+
+// Attributes on any object.
+void write_attribute(hid_t object, const std::string& name, double value);
+void write_attribute(hid_t object, const std::string& name, long long value);
+void write_attribute(hid_t object, const std::string& name, const std::string& value);
+void write_attribute(hid_t object, const std::string& name, const std::vector<double>& values);
+
+// A fixed-size double dataset with the given shape.
+void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                   const double* data);
+
+// A double dataset that grows along its first axis, one record of shape `record` at a time.
+class GrowingDataset {
+public:
+  GrowingDataset(hid_t parent, const std::string& name, std::vector<hsize_t> record);
+  void append(const double* data);
+  hsize_t size() const { return count_; }
+
+private:
+  Handle dataset_;
+  std::vector<hsize_t> record_;
+  hsize_t count_ = 0;
+};
+
+} // namespace granudiff::h5

@@ -1,0 +1,109 @@
+#include "src/neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granudiff {
+
+NeighbourList::NeighbourList(const Box& box, Eigen::ArrayXd radius, double skin)
+    : box_(box), radius_(std::move(radius)), skin_(skin), max_radius_(radius_.maxCoeff()) {}
+
+bool NeighbourList::refresh(State& state) {
+  if (reference_.cols() == state.size()) {
+    const double moved2 = (state.position - reference_).matrix().colwise().squaredNorm().maxCoeff();
+    if (moved2 <= 0.25 * skin_ * skin_) return false;
+  }
+  rebuild(state);
+  return true;
+}
+
+void NeighbourList::rebuild(State& state) {
+  std::vector<Pair> fresh = find_pairs(state.position);
+  // Both lists are sorted by (i, j): carry each history over in one merge.
+  auto old = state.pairs.begin();
+  for (Pair& p : fresh) {
+    while (old != state.pairs.end() && (old->i < p.i || (old->i == p.i && old->j < p.j))) ++old;
+    if (old != state.pairs.end() && old->i == p.i && old->j == p.j) p.history = old->history;
+  }
+  state.pairs = std::move(fresh);
+  reference_ = state.position;
+  ++builds_;
+}
+
+std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) const {
+  const int n = static_cast<int>(position.cols());
+  const double range = 2 * max_radius_ + skin_;
+  // Cell coordinates: folded into the box when periodic, else relative to the bounding box.
+  double x0 = 0, y0 = 0, wx = box_.lx, wy = box_.ly;
+  if (!box_.periodic) {
+    x0 = position.row(0).minCoeff();
+    y0 = position.row(1).minCoeff();
+    wx = position.row(0).maxCoeff() - x0 + 1e-9;
+    wy = position.row(1).maxCoeff() - y0 + 1e-9;
+  }
+  int ncx = std::max(1, static_cast<int>(wx / range));
+  int ncy = std::max(1, static_cast<int>(wy / range));
+  // Open scenes can spread far: keep the grid O(N) by coarsening (cells only grow).
+  while (static_cast<long>(ncx) * ncy > 4L * n + 16) ncx = std::max(1, ncx / 2), ncy = std::max(1, ncy / 2);
+  auto cell_of = [&](int i, int& cx, int& cy) {
+    const double x = box_.periodic ? wrap(position(0, i), wx) : position(0, i) - x0;
+    const double y = box_.periodic ? wrap(position(1, i), wy) : position(1, i) - y0;
+    cx = std::min(ncx - 1, static_cast<int>(x / wx * ncx));
+    cy = std::min(ncy - 1, static_cast<int>(y / wy * ncy));
+  };
+
+  // Counting sort of disks into cells.
+  std::vector<int> cell(n), start(ncx * ncy + 1, 0), members(n);
+  for (int i = 0; i < n; ++i) {
+    int cx, cy;
+    cell_of(i, cx, cy);
+    cell[i] = cx + ncx * cy;
+    ++start[cell[i] + 1];
+  }
+  for (int c = 0; c < ncx * ncy; ++c) start[c + 1] += start[c];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int i = 0; i < n; ++i) members[fill[cell[i]]++] = i;
+  }
+
+  // Neighbouring cell indices along one axis, without repeats (a periodic axis with fewer
+  // than three cells would otherwise visit a cell twice).
+  auto axis_neighbours = [&](int c, int nc, bool periodic, int out[3]) {
+    int k = 0;
+    for (int d = -1; d <= 1; ++d) {
+      int m = c + d;
+      if (periodic) m = (m + nc) % nc;
+      else if (m < 0 || m >= nc) continue;
+      if (std::find(out, out + k, m) == out + k) out[k++] = m;
+    }
+    return k;
+  };
+
+  std::vector<Pair> pairs;
+  pairs.reserve(static_cast<std::size_t>(3) * n);
+  std::vector<int> partners;
+  for (int i = 0; i < n; ++i) {
+    const int cx = cell[i] % ncx, cy = cell[i] / ncx;
+    int xs[3], ys[3];
+    const int nxs = axis_neighbours(cx, ncx, box_.periodic, xs);
+    const int nys = axis_neighbours(cy, ncy, box_.periodic, ys);
+    partners.clear();
+    for (int a = 0; a < nxs; ++a)
+      for (int b = 0; b < nys; ++b) {
+        const int c = xs[a] + ncx * ys[b];
+        for (int k = start[c]; k < start[c + 1]; ++k) {
+          const int j = members[k];
+          if (j <= i) continue;
+          double dx = position(0, i) - position(0, j), dy = position(1, i) - position(1, j);
+          if (box_.periodic) minimum_image<true>(box_, dx, dy);
+          const double cut = radius_[i] + radius_[j] + skin_;
+          if (dx * dx + dy * dy < cut * cut) partners.push_back(j);
+        }
+      }
+    std::sort(partners.begin(), partners.end());
+    for (int j : partners) pairs.push_back({i, j, 0.0});
+  }
+  return pairs;
+}
+
+} // namespace granudiff

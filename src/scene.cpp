@@ -1,0 +1,340 @@
+#include "src/scene.hpp"
+
+#include "integrators/stepper.hpp"
+#include "src/input_error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace granudiff {
+
+namespace {
+
+const std::vector<std::string> kKeys = {
+    "system.n",           "system.radii",        "system.mass",        "system.box",
+    "system.periodic",    "contact.kn",          "contact.kt",         "contact.mu",
+    "contact.gamma_n",    "agitation.gamma",     "agitation.Gamma",    "initial.position",
+    "initial.placement",  "initial.velocity",    "initial.omega",      "integrator.stepper",
+    "integrator.dt",      "neighbours.skin",     "run.steps",          "run.seed",
+    "run.trajectory_every", "run.check_every",
+};
+
+std::string show(const toml::node& node) {
+  std::ostringstream out;
+  node.visit([&](auto&& v) { out << toml::toml_formatter{v, toml::format_flags::none}; });
+  std::string s = out.str();
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+std::string section_of(const std::string& key) { return key.substr(0, key.find('.')); }
+std::string name_of(const std::string& key) { return key.substr(key.find('.') + 1); }
+
+// Typed access to "section.key" with defaults written back, so that `table` ends up holding
+// every resolved key.
+class Reader {
+public:
+  explicit Reader(toml::table& table) : table_(table) {}
+
+  bool has(const std::string& key) const { return node(key) != nullptr; }
+  bool has_section(const std::string& section) const { return table_.contains(section); }
+
+  double number(const std::string& key, std::optional<double> fallback) {
+    const toml::node* n = node(key);
+    if (!n) return missing(key, fallback, "a number is required");
+    if (auto v = n->value_exact<double>()) return *v;
+    if (auto v = n->value_exact<std::int64_t>()) return static_cast<double>(*v);
+    throw InputError(key, show(*n), "must be a number");
+  }
+
+  std::int64_t integer(const std::string& key, std::optional<std::int64_t> fallback) {
+    const toml::node* n = node(key);
+    if (!n) return missing(key, fallback, "an integer is required");
+    if (auto v = n->value_exact<std::int64_t>()) return *v;
+    throw InputError(key, show(*n), "must be an integer");
+  }
+
+  bool boolean(const std::string& key, bool fallback) {
+    const toml::node* n = node(key);
+    if (!n) return missing<bool>(key, fallback, "");
+    if (auto v = n->value_exact<bool>()) return *v;
+    throw InputError(key, show(*n), "must be true or false");
+  }
+
+  std::string string(const std::string& key, std::optional<std::string> fallback) {
+    const toml::node* n = node(key);
+    if (!n) return missing(key, fallback, "a string is required");
+    if (auto v = n->value_exact<std::string>()) return *v;
+    throw InputError(key, show(*n), "must be a string");
+  }
+
+  // A flat array of `count` numbers.
+  std::vector<double> numbers(const std::string& key, std::size_t count,
+                              std::optional<std::vector<double>> fallback) {
+    const toml::node* n = node(key);
+    const std::string what = "must be an array of " + std::to_string(count) + " numbers";
+    if (!n) {
+      if (!fallback) throw InputError(key, "(missing)", what);
+      toml::array a;
+      for (double x : *fallback) a.push_back(x);
+      set(key, std::move(a));
+      return *fallback;
+    }
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != count) throw InputError(key, show(*n), what);
+    std::vector<double> out;
+    for (const toml::node& e : *a) {
+      if (auto v = e.value<double>()) out.push_back(*v);
+      else throw InputError(key, show(*n), what);
+    }
+    return out;
+  }
+
+  // An array of `count` pairs [x, y], or zeros when missing and `zero_default`.
+  Eigen::Array2Xd points(const std::string& key, int count, bool zero_default) {
+    const toml::node* n = node(key);
+    const std::string what = "must be an array of " + std::to_string(count) + " pairs [x, y]";
+    if (!n) {
+      if (!zero_default) throw InputError(key, "(missing)", what);
+      return Eigen::Array2Xd::Zero(2, count);
+    }
+    const toml::array* a = n->as_array();
+    if (!a || static_cast<int>(a->size()) != count) throw InputError(key, show(*n), what);
+    Eigen::Array2Xd out(2, count);
+    for (int i = 0; i < count; ++i) {
+      const toml::array* p = (*a)[i].as_array();
+      std::optional<double> x, y;
+      if (p && p->size() == 2) x = (*p)[0].value<double>(), y = (*p)[1].value<double>();
+      if (!x || !y) throw InputError(key + "[" + std::to_string(i) + "]", show((*a)[i]), what);
+      out(0, i) = *x;
+      out(1, i) = *y;
+    }
+    return out;
+  }
+
+  Eigen::ArrayXd scalars(const std::string& key, int count) {
+    const toml::node* n = node(key);
+    if (!n) return Eigen::ArrayXd::Zero(count);
+    const std::string what = "must be an array of " + std::to_string(count) + " numbers";
+    const toml::array* a = n->as_array();
+    if (!a || static_cast<int>(a->size()) != count) throw InputError(key, show(*n), what);
+    Eigen::ArrayXd out(count);
+    for (int i = 0; i < count; ++i) {
+      auto v = (*a)[i].value<double>();
+      if (!v) throw InputError(key, show(*n), what);
+      out[i] = *v;
+    }
+    return out;
+  }
+
+private:
+  const toml::node* node(const std::string& key) const {
+    const toml::table* s = table_[section_of(key)].as_table();
+    return s ? s->get(name_of(key)) : nullptr;
+  }
+  template <class T> void set(const std::string& key, T&& value) {
+    auto [it, inserted] = table_.insert(section_of(key), toml::table{});
+    it->second.as_table()->insert_or_assign(name_of(key), std::forward<T>(value));
+  }
+  template <class T>
+  T missing(const std::string& key, const std::optional<T>& fallback, const std::string& what) {
+    if (!fallback) throw InputError(key, "(missing)", what);
+    set(key, *fallback);
+    return *fallback;
+  }
+  toml::table& table_;
+};
+
+void reject_unknown_keys(const toml::table& table) {
+  for (auto&& [section, node] : table) {
+    const std::string s(section.str());
+    const toml::table* t = node.as_table();
+    if (!t) throw InputError(s, show(node), "unknown top-level key; a scene has only sections");
+    bool known_section = false;
+    for (const auto& k : kKeys) known_section |= section_of(k) == s;
+    if (!known_section)
+      throw InputError("[" + s + "]", "(section)",
+                       "unknown section; allowed: system, contact, agitation, initial, "
+                       "integrator, neighbours, run");
+    for (auto&& [name, value] : *t) {
+      const std::string key = s + "." + std::string(name.str());
+      if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end()) {
+        std::string allowed;
+        for (const auto& k : kKeys)
+          if (section_of(k) == s) allowed += (allowed.empty() ? "" : ", ") + name_of(k);
+        throw InputError(key, show(value), "unknown key; allowed in [" + s + "]: " + allowed);
+      }
+    }
+  }
+}
+
+void apply_override(toml::table& table, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string key = assignment.substr(0, eq);
+  const auto dot = key.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 == key.size() ||
+      key.find('.', dot + 1) != std::string::npos)
+    throw InputError("--set", assignment, "must be section.key=VALUE");
+  const std::string text = assignment.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", text}}; // a bare word: take it as a string
+  }
+  auto [it, inserted] = table.insert(section_of(key), toml::table{});
+  toml::table* section = it->second.as_table();
+  if (!section) throw InputError(section_of(key), "(not a section)", "must be a [section]");
+  section->insert_or_assign(name_of(key), std::move(*parsed.get("v")));
+}
+
+void require(bool ok, const std::string& key, double value, const std::string& allowed) {
+  if (ok) return;
+  std::ostringstream v;
+  v.precision(10);
+  v << value;
+  throw InputError(key, v.str(), allowed);
+}
+
+Scene read_scene(toml::table table) {
+  reject_unknown_keys(table);
+  Reader in(table);
+  Scene s;
+
+  const std::int64_t n = in.integer("system.n", std::nullopt);
+  require(n >= 2 && n <= 100'000'000, "system.n", double(n), "must be an integer >= 2");
+  s.n = static_cast<int>(n);
+  const auto radii = in.numbers("system.radii", 2, std::vector<double>{0.5, 0.7});
+  s.r_small = radii[0];
+  s.r_large = radii[1];
+  require(s.r_small > 0 && std::isfinite(s.r_small), "system.radii[0]", s.r_small, "must be > 0");
+  require(s.r_large > 0 && std::isfinite(s.r_large), "system.radii[1]", s.r_large, "must be > 0");
+  s.mass = in.number("system.mass", 1.0);
+  require(s.mass > 0 && std::isfinite(s.mass), "system.mass", s.mass, "must be > 0");
+  const auto box = in.numbers("system.box", 2, std::nullopt);
+  s.lx = box[0];
+  s.ly = box[1];
+  require(s.lx > 0 && std::isfinite(s.lx), "system.box[0]", s.lx, "must be > 0");
+  require(s.ly > 0 && std::isfinite(s.ly), "system.box[1]", s.ly, "must be > 0");
+  s.periodic = in.boolean("system.periodic", true);
+
+  s.kn = in.number("contact.kn", 2e5);
+  require(s.kn > 0 && std::isfinite(s.kn), "contact.kn", s.kn, "must be > 0");
+  s.kt = in.number("contact.kt", 2e5);
+  require(s.kt >= 0 && std::isfinite(s.kt), "contact.kt", s.kt, "must be >= 0");
+  s.mu = in.number("contact.mu", 0.1);
+  require(s.mu >= 0 && std::isfinite(s.mu), "contact.mu", s.mu, "must be >= 0");
+  s.gamma_n = in.number("contact.gamma_n", 5.0);
+  require(s.gamma_n >= 0 && std::isfinite(s.gamma_n), "contact.gamma_n", s.gamma_n,
+          "must be >= 0");
+
+  if (in.has_section("agitation")) {
+    AgitationParams a;
+    a.gamma = in.number("agitation.gamma", 1.0);
+    require(a.gamma > 0 && std::isfinite(a.gamma), "agitation.gamma", a.gamma, "must be > 0");
+    a.Gamma = in.number("agitation.Gamma", std::nullopt);
+    require(a.Gamma >= 0 && std::isfinite(a.Gamma), "agitation.Gamma", a.Gamma, "must be >= 0");
+    s.agitation = a;
+  }
+
+  if (!in.has("initial.position") && !in.has("initial.placement"))
+    throw InputError("initial.position", "(missing)",
+                     "give n pairs [x, y], or set initial.placement = \"random\"");
+  s.placement = in.has("initial.position") ? "" : in.string("initial.placement", std::nullopt);
+  if (!s.placement.empty() && s.placement != "random")
+    throw InputError("initial.placement", "\"" + s.placement + "\"", "must be \"random\"");
+  if (s.placement.empty()) {
+    s.position = in.points("initial.position", s.n, false);
+    for (int i = 0; i < s.n; ++i) {
+      const double x = s.position(0, i), y = s.position(1, i);
+      if (!(x >= 0 && x < s.lx && y >= 0 && y < s.ly))
+        throw InputError("initial.position[" + std::to_string(i) + "]",
+                         "[" + std::to_string(x) + ", " + std::to_string(y) + "]",
+                         "must lie in the box [0, " + std::to_string(s.lx) + ") x [0, " +
+                             std::to_string(s.ly) + ")");
+    }
+  }
+  s.velocity = in.points("initial.velocity", s.n, true);
+  s.omega = in.scalars("initial.omega", s.n);
+  if (!s.velocity.allFinite()) throw InputError("initial.velocity", "(non-finite)", "must be finite");
+  if (!s.omega.allFinite()) throw InputError("initial.omega", "(non-finite)", "must be finite");
+
+  s.stepper = in.string("integrator.stepper", std::string("verlet"));
+  const auto& names = stepper_names();
+  if (std::find(names.begin(), names.end(), s.stepper) == names.end()) {
+    std::string allowed;
+    for (const auto& k : names) allowed += (allowed.empty() ? "" : ", ") + k;
+    throw InputError("integrator.stepper", "\"" + s.stepper + "\"", "must be one of " + allowed);
+  }
+  s.dt = in.number("integrator.dt", 5e-4);
+  require(s.dt > 0 && std::isfinite(s.dt), "integrator.dt", s.dt, "must be > 0");
+  s.skin = in.number("neighbours.skin", 0.3);
+  require(s.skin > 0 && std::isfinite(s.skin), "neighbours.skin", s.skin, "must be > 0");
+
+  s.steps = in.integer("run.steps", std::nullopt);
+  require(s.steps >= 0, "run.steps", double(s.steps), "must be >= 0");
+  const bool needs_seed = s.agitation.has_value() || s.placement == "random";
+  if (in.has("run.seed") || needs_seed) {
+    const std::int64_t seed = in.integer(
+        "run.seed", needs_seed ? std::nullopt : std::optional<std::int64_t>(0));
+    require(seed >= 0, "run.seed", double(seed), "must be an integer >= 0");
+    s.seed = static_cast<std::uint64_t>(seed);
+    s.has_seed = true;
+  }
+  s.trajectory_every = in.integer("run.trajectory_every", 0);
+  require(s.trajectory_every >= 0, "run.trajectory_every", double(s.trajectory_every),
+          "must be >= 0 (0: no trajectory)");
+  s.check_every = in.integer("run.check_every", 100);
+  require(s.check_every >= 1, "run.check_every", double(s.check_every), "must be >= 1");
+
+  // Geometry that cannot hold the disks.
+  const double disk_area = M_PI * (s.n / 2 * s.r_small * s.r_small +
+                                   (s.n - s.n / 2) * s.r_large * s.r_large);
+  if (disk_area >= 0.9069 * s.lx * s.ly)
+    throw InputError("system.box", "[" + std::to_string(s.lx) + ", " + std::to_string(s.ly) + "]",
+                     "too small: the disks would cover more than the close-packing fraction "
+                     "0.9069 of it");
+  if (s.periodic) {
+    // Minimum image must be unique for every listed pair.
+    const double range = 2 * s.r_large + (s.n == 2 ? 0.0 : s.skin);
+    const double need = 2 * range;
+    if (std::min(s.lx, s.ly) <= need)
+      throw InputError("system.box", "[" + std::to_string(s.lx) + ", " + std::to_string(s.ly) + "]",
+                       "too small: a periodic side must exceed 2 (2 R_large + skin) = " +
+                           std::to_string(need));
+  }
+  s.resolved = std::move(table);
+  return s;
+}
+
+} // namespace
+
+const std::vector<std::string>& scene_keys() { return kKeys; }
+
+Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& overrides,
+                  const std::string& origin) {
+  toml::table table;
+  try {
+    table = toml::parse(toml_text, origin);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream where;
+    where << e.source().begin;
+    throw InputError(origin + ": TOML syntax error at " + where.str() + ": " +
+                     std::string(e.description()));
+  }
+  for (const auto& o : overrides) apply_override(table, o);
+  return read_scene(std::move(table));
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream file(path);
+  if (!file) throw InputError("scene", path, "cannot be read (no such file or no permission)");
+  std::stringstream text;
+  text << file.rdbuf();
+  return parse_scene(text.str(), overrides, path);
+}
+
+} // namespace granudiff

@@ -1,0 +1,30 @@
+#pragma once
+// The live state of a run: plain data, advanced by a Stepper.
+// Positions are unwrapped (never folded into the box), so displacements are differences of
+// positions. Positions, velocities and spins refer to the same instant at every step boundary.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace granudiff {
+
+// One listed pair (i < j) with its contact history stored next to it.
+// history: the signed tangential displacement s along t = z x n (n from j to i) accumulated
+// since first contact; zero whenever the disks do not touch.
+struct Pair {
+  std::int32_t i, j;
+  double history;
+};
+
+struct State {
+  double time = 0;
+  std::int64_t step = 0;
+  Eigen::Array2Xd position; // unwrapped, one column per disk
+  Eigen::Array2Xd velocity;
+  Eigen::ArrayXd omega; // spin about +z, counter-clockwise positive
+  std::vector<Pair> pairs; // sorted by (i, j); owned by the neighbour finder's rebuilds
+
+  int size() const { return static_cast<int>(position.cols()); }
+};
+
+} // namespace granudiff
