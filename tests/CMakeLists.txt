@@ -1,6 +1,21 @@
-add_executable(granudiff_tests
-  test_main.cpp
-)
-target_link_libraries(granudiff_tests PRIVATE granudiff_core Catch2::Catch2 GSL::gsl)
+# One executable per tests/test_*.cpp (so that each can be built and run alone), sharing one
+# Catch2 main. CTest sees every TEST_CASE through catch_discover_tests.
 include(Catch)
-catch_discover_tests(granudiff_tests)
+add_library(catch_main OBJECT test_main.cpp)
+target_link_libraries(catch_main PUBLIC Catch2::Catch2)
+
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM test_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
+foreach(source ${test_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source} $<TARGET_OBJECTS:catch_main>)
+  target_link_libraries(${name} PRIVATE granudiff_core Catch2::Catch2 GSL::gsl)
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 600)
+endforeach()
+
+# Command-line behaviour (exit status, messages, no partial files), driven by a shell script.
+file(GLOB cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
+foreach(script ${cli_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:granudiff> ${CMAKE_SOURCE_DIR})
+endforeach()
