@@ -20,8 +20,12 @@ public:
       : Model(std::move(p), b, a), law_(law), list_(std::move(list)) {}
 
   void refresh_pairs(State& state) override {
-    if (list_) list_->refresh(state);
-    else if (state.pairs.empty()) state.pairs = {{0, 1, 0.0}}; // two-disk scene
+    if (list_) {
+      list_->refresh(state, Law::has_history);
+    } else if (state.pairs.empty()) { // two-disk scene: one fixed pair
+      state.pairs = {{0, 1}};
+      if constexpr (Law::has_history) state.history.assign(1, 0.0);
+    }
   }
 
   bool has_history() const override { return Law::has_history; }
@@ -31,7 +35,10 @@ public:
     const int n = state.size();
     out.force.setZero(2, n);
     out.torque.setZero(n);
-    if constexpr (Law::has_history) out.history.assign(state.pairs.size(), 0.0);
+    if constexpr (Law::has_history) {
+      out.history.assign(state.pairs.size(), 0.0);
+      out.slip_rate.assign(state.pairs.size(), 0.0);
+    }
     out.virial = 0;
     out.contacts = 0;
     out.max_overlap = 0;
@@ -62,7 +69,7 @@ public:
         g.li = radius[i] - 0.5 * g.delta;
         g.lj = radius[j] - 0.5 * g.delta;
         g.vt = (-dvx * g.ny + dvy * g.nx) - (g.li * w[i] + g.lj * w[j]);
-        s_trial = p.history + h * g.vt;
+        s_trial = state.history[k] + h * g.vt;
       }
       const PairForce f = law_.evaluate(g, s_trial);
       // F on i = fn n + ft t with t = (-n_y, n_x); the opposite on j.
@@ -74,6 +81,7 @@ public:
       out.force(1, j) -= fy;
       if constexpr (Law::has_history) {
         out.history[k] = f.history;
+        out.slip_rate[k] = g.vt;
         // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both give
         // tau = -l F_t (same sign on the two disks).
         out.torque[i] -= g.li * f.ft;

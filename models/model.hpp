@@ -9,8 +9,9 @@
 //  - evaluate(state, h, out) is pure (const, touches only `out`): forces and torques at the
 //    state's positions and velocities, with each pair's history advanced to
 //    s_trial = s + h v_t and projected on the Coulomb cap. out.history holds the projected
-//    trial histories; the stepper commits them to the state once per accepted step
-//    (commit_history). h = 0 evaluates with the stored history.
+//    trial histories (0 for pairs not touching) and out.slip_rate the slip velocities v_t = ds/dt
+//    (0 for pairs not touching); the stepper commits the history to the state once per accepted
+//    step (commit_history). h = 0 evaluates with the stored history, which is then projected.
 #include "models/agitation.hpp"
 #include "src/box.hpp"
 #include "src/particles.hpp"
@@ -25,7 +26,8 @@ namespace granudiff {
 struct Forces {
   Eigen::Array2Xd force;       // on each disk
   Eigen::ArrayXd torque;       // about +z
-  std::vector<double> history; // projected trial history per listed pair (empty: frictionless)
+  std::vector<double> history;   // projected trial history per listed pair (empty: frictionless)
+  std::vector<double> slip_rate; // v_t per listed pair (empty: frictionless)
   double virial = 0;           // sum over contacts of r_ij . F_ij (for the pressure)
   int contacts = 0;            // touching pairs
   double max_overlap = 0;      // largest delta / (R_i + R_j)
@@ -51,8 +53,7 @@ protected:
   std::optional<Agitation> agitation_;
 };
 
-inline void commit_history(State& state, const Forces& f) {
-  for (std::size_t k = 0; k < f.history.size(); ++k) state.pairs[k].history = f.history[k];
-}
+// Makes the evaluated trial histories the state's (a swap: f.history is left stale).
+inline void commit_history(State& state, Forces& f) { state.history.swap(f.history); }
 
 } // namespace granudiff

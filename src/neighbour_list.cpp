@@ -8,22 +8,31 @@ namespace granudiff {
 NeighbourList::NeighbourList(const Box& box, Eigen::ArrayXd radius, double skin)
     : box_(box), radius_(std::move(radius)), skin_(skin), max_radius_(radius_.maxCoeff()) {}
 
-bool NeighbourList::refresh(State& state) {
+bool NeighbourList::refresh(State& state, bool keep_history) {
   if (reference_.cols() == state.size()) {
     const double moved2 = (state.position - reference_).matrix().colwise().squaredNorm().maxCoeff();
     if (moved2 <= 0.25 * skin_ * skin_) return false;
   }
-  rebuild(state);
+  rebuild(state, keep_history);
   return true;
 }
 
-void NeighbourList::rebuild(State& state) {
+void NeighbourList::rebuild(State& state, bool keep_history) {
   std::vector<Pair> fresh = find_pairs(state.position);
-  // Both lists are sorted by (i, j): carry each history over in one merge.
-  auto old = state.pairs.begin();
-  for (Pair& p : fresh) {
-    while (old != state.pairs.end() && (old->i < p.i || (old->i == p.i && old->j < p.j))) ++old;
-    if (old != state.pairs.end() && old->i == p.i && old->j == p.j) p.history = old->history;
+  if (keep_history) {
+    // Both lists are sorted by (i, j): carry each history over in one merge.
+    std::vector<double> history(fresh.size(), 0.0);
+    const bool had = state.history.size() == state.pairs.size();
+    std::size_t old = 0;
+    for (std::size_t k = 0; had && k < fresh.size(); ++k) {
+      const Pair& p = fresh[k];
+      while (old < state.pairs.size() &&
+             (state.pairs[old].i < p.i || (state.pairs[old].i == p.i && state.pairs[old].j < p.j)))
+        ++old;
+      if (old < state.pairs.size() && state.pairs[old].i == p.i && state.pairs[old].j == p.j)
+        history[k] = state.history[old];
+    }
+    state.history = std::move(history);
   }
   state.pairs = std::move(fresh);
   reference_ = state.position;
@@ -101,7 +110,7 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) con
         }
       }
     std::sort(partners.begin(), partners.end());
-    for (int j : partners) pairs.push_back({i, j, 0.0});
+    for (int j : partners) pairs.push_back({i, j});
   }
   return pairs;
 }

@@ -16,10 +16,10 @@ class NeighbourList {
 public:
   NeighbourList(const Box& box, Eigen::ArrayXd radius, double skin);
 
-  // Rebuilds state.pairs if needed; returns true when it did.
-  bool refresh(State& state);
-  // Unconditional rebuild, keeping histories of pairs that stay listed.
-  void rebuild(State& state);
+  // Rebuilds state.pairs if needed; returns true when it did. With keep_history, state.history
+  // is rebuilt alongside, each pair keeping its value.
+  bool refresh(State& state, bool keep_history);
+  void rebuild(State& state, bool keep_history);
   long builds() const { return builds_; }
 
 private:

@@ -8,12 +8,9 @@
 
 namespace granudiff {
 
-// One listed pair (i < j) with its contact history stored next to it.
-// history: the signed tangential displacement s along t = z x n (n from j to i) accumulated
-// since first contact; zero whenever the disks do not touch.
+// One listed pair, i < j.
 struct Pair {
   std::int32_t i, j;
-  double history;
 };
 
 struct State {
@@ -22,7 +19,12 @@ struct State {
   Eigen::Array2Xd position; // unwrapped, one column per disk
   Eigen::Array2Xd velocity;
   Eigen::ArrayXd omega; // spin about +z, counter-clockwise positive
-  std::vector<Pair> pairs; // sorted by (i, j); owned by the neighbour finder's rebuilds
+  std::vector<Pair> pairs; // sorted by (i, j); rebuilt by the model's neighbour finder
+  // Contact history of pairs[k] at history[k] (same index, one contiguous array, so that an
+  // integrator can treat it as part of the state vector): the signed tangential displacement s
+  // along t = z x n (n from j to i) accumulated since first contact; zero whenever the disks
+  // do not touch. Empty in a frictionless scene, which keeps no history.
+  std::vector<double> history;
 
   int size() const { return static_cast<int>(position.cols()); }
 };
