@@ -9,6 +9,9 @@
 #include "models/model.hpp"
 #include "src/state.hpp"
 
+#include "src/scene.hpp"
+
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,12 +25,19 @@ public:
   virtual std::string name() const = 0;
   // Force evaluations done so far (for work-precision accounting).
   virtual long force_evaluations() const = 0;
+  // Extra counters for the output file, named "group/name" (e.g. "integrator/rhs_evaluations",
+  // "collision/t_start"); each is written as attribute `name` of HDF5 group `/group`.
+  virtual std::map<std::string, double> counters() const { return {}; }
 };
 
 // Names accepted by integrator.stepper.
 const std::vector<std::string>& stepper_names();
 
-// A stepper by name; throws InputError naming integrator.stepper for an unknown name.
-std::unique_ptr<Stepper> make_stepper(const std::string& name, double dt);
+// Throws InputError for an unknown stepper name, or an option value the stepper rejects
+// (e.g. an unknown ARKODE table), listing the valid ones.
+void validate_stepper_options(const StepperOptions& options);
+
+// A stepper from validated options.
+std::unique_ptr<Stepper> make_stepper(const StepperOptions& options);
 
 } // namespace granudiff

@@ -2,20 +2,27 @@
 #include "integrators/verlet_kick.hpp"
 #include "src/input_error.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <utility>
 
 namespace granudiff {
 
 namespace {
-using Factory = std::function<std::unique_ptr<Stepper>(double)>;
+using Factory = std::function<std::unique_ptr<Stepper>(const StepperOptions&)>;
 
 // One row per stepper.
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> rows = {
-      {"verlet", [](double dt) { return std::make_unique<VerletKick>(dt); }},
+      {"verlet", [](const StepperOptions& o) { return std::make_unique<VerletKick>(o.dt); }},
   };
   return rows;
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& k : names) out += (out.empty() ? "" : ", ") + k;
+  return out;
 }
 } // namespace
 
@@ -28,12 +35,19 @@ const std::vector<std::string>& stepper_names() {
   return names;
 }
 
-std::unique_ptr<Stepper> make_stepper(const std::string& name, double dt) {
+void validate_stepper_options(const StepperOptions& o) {
+  const auto& names = stepper_names();
+  if (std::find(names.begin(), names.end(), o.name) == names.end())
+    throw InputError("integrator.stepper", "\"" + o.name + "\"", "must be one of " + join(names));
+  if (o.splitting != "lie" && o.splitting != "strang")
+    throw InputError("integrator.splitting", "\"" + o.splitting + "\"", "must be \"lie\" or \"strang\"");
+}
+
+std::unique_ptr<Stepper> make_stepper(const StepperOptions& o) {
+  validate_stepper_options(o);
   for (const auto& [key, factory] : registry())
-    if (key == name) return factory(dt);
-  std::string allowed;
-  for (const auto& k : stepper_names()) allowed += (allowed.empty() ? "" : ", ") + k;
-  throw InputError("integrator.stepper", "\"" + name + "\"", "must be one of " + allowed);
+    if (key == o.name) return factory(o);
+  throw InputError("integrator.stepper", "\"" + o.name + "\"", "must be one of " + join(stepper_names()));
 }
 
 } // namespace granudiff

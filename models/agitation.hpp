@@ -2,8 +2,9 @@
 // Background damping and random kicks on the translational velocities (never on spins).
 //
 // Noise convention (README "Agitation"): over a step dt every disk receives the impulse
-// sqrt(Gamma dt) R, with R = (R_x, R_y) bounded, zero mean and <R . R> = 1: each component
-// uniform on [-sqrt(3/2), sqrt(3/2)] (variance 1/2). This is the seed's discretisation
+// sqrt(Gamma dt) R, with R = (R_x, R_y) of zero mean and <R . R> = 1. agitation.noise selects
+// the distribution of each component: "uniform" (the seed's bounded noise, the default) on
+// [-sqrt(3/2), sqrt(3/2)], or "gaussian" N(0, 1/2). This is the seed's discretisation
 // f = sqrt(Gamma/dt) R, taken as the definition; it corresponds to the continuum
 // <f_i(t) . f_j(t')> = Gamma delta(t - t') delta_ij (the seed's printed 2 Gamma is a slip).
 // The damping -m gamma v is integrated exactly over the step (factor exp(-gamma dt)), so a free
@@ -13,15 +14,46 @@
 #include "src/rng.hpp"
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
 namespace granudiff {
 
+enum class Noise { uniform, gaussian };
+
 struct Agitation {
   double gamma;
   double Gamma;
   std::uint64_t seed;
+  Noise noise = Noise::uniform;
+  // Brownian-path refinement for strong-convergence studies (Gaussian noise only): with
+  // path_levels = K the unit kick of step n is (1/sqrt(M)) sum_{m<M} G(n M + m), M = 2^K, of
+  // the level-0 Gaussian kicks G. A run at dt with K = k and one at dt/2 with K = k - 1 then
+  // follow the same Brownian path. 0 (the default) is the plain noise.
+  int path_levels = 0;
+
+  // The unit kick R of disk `disk` at step `step`: zero mean, <R . R> = 1, keyed by
+  // (seed, kicks stream, step, disk) and nothing else.
+  std::array<double, 2> unit_kick(std::int64_t step, int disk) const {
+    const CounterRng rng(seed, Stream::kicks);
+    if (noise == Noise::uniform && path_levels == 0) {
+      const auto u = rng.uniform2(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(disk));
+      constexpr double half_width = 1.2247448713915890491; // sqrt(3/2): variance 1/2
+      return {half_width * (2 * u[0] - 1), half_width * (2 * u[1] - 1)};
+    }
+    const std::int64_t m = std::int64_t{1} << path_levels;
+    double gx = 0, gy = 0;
+    for (std::int64_t k = step * m; k < (step + 1) * m; ++k) {
+      // Box-Muller: two N(0, 1/2) components from two uniforms.
+      const auto u = rng.uniform2(static_cast<std::uint64_t>(k), static_cast<std::uint32_t>(disk));
+      const double radius = std::sqrt(-std::log(u[0]));
+      gx += radius * std::cos(2 * M_PI * u[1]);
+      gy += radius * std::sin(2 * M_PI * u[1]);
+    }
+    const double norm = 1.0 / std::sqrt(static_cast<double>(m));
+    return {gx * norm, gy * norm};
+  }
 
   // Stationary <v^2> of a free disk under this scheme (the reference of the free-disk test).
   double free_v2(double m, double dt) const {
@@ -32,14 +64,13 @@ struct Agitation {
 // v <- exp(-gamma dt) v + sqrt(Gamma dt) R / m, with R keyed by (seed, kicks, step, disk).
 inline void apply_agitation(const Agitation& a, const Particles& p, std::int64_t step, double dt,
                             Eigen::Array2Xd& velocity) {
-  const CounterRng rng(a.seed, Stream::kicks);
   const double decay = std::exp(-a.gamma * dt);
-  const double amplitude = std::sqrt(a.Gamma * dt) * std::sqrt(1.5); // uniform(-1,1) * sqrt(3/2)
+  const double amplitude = std::sqrt(a.Gamma * dt);
   for (int i = 0; i < velocity.cols(); ++i) {
-    const auto u = rng.uniform2(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(i));
+    const auto r = a.unit_kick(step, i);
     const double scale = amplitude * p.inv_mass[i];
-    velocity(0, i) = decay * velocity(0, i) + scale * (2 * u[0] - 1);
-    velocity(1, i) = decay * velocity(1, i) + scale * (2 * u[1] - 1);
+    velocity(0, i) = decay * velocity(0, i) + scale * r[0];
+    velocity(1, i) = decay * velocity(1, i) + scale * r[1];
   }
 }
 

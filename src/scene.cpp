@@ -18,7 +18,8 @@ const std::vector<std::string> kKeys = {
     "contact.gamma_n",    "agitation.gamma",     "agitation.Gamma",    "initial.position",
     "initial.placement",  "initial.velocity",    "initial.omega",      "integrator.stepper",
     "integrator.dt",      "neighbours.skin",     "run.steps",          "run.seed",
-    "run.trajectory_every", "run.check_every",
+    "run.trajectory_every", "run.check_every", "agitation.noise", "integrator.splitting",
+    "integrator.table",   "integrator.adaptive", "integrator.rtol",   "integrator.atol",
 };
 
 std::string show(const toml::node& node) {
@@ -237,6 +238,9 @@ Scene read_scene(toml::table table) {
     require(a.gamma > 0 && std::isfinite(a.gamma), "agitation.gamma", a.gamma, "must be > 0");
     a.Gamma = in.number("agitation.Gamma", std::nullopt);
     require(a.Gamma >= 0 && std::isfinite(a.Gamma), "agitation.Gamma", a.Gamma, "must be >= 0");
+    a.noise = in.string("agitation.noise", std::string("uniform"));
+    if (a.noise != "uniform" && a.noise != "gaussian")
+      throw InputError("agitation.noise", "\"" + a.noise + "\"", "must be \"uniform\" or \"gaussian\"");
     s.agitation = a;
   }
 
@@ -262,15 +266,18 @@ Scene read_scene(toml::table table) {
   if (!s.velocity.allFinite()) throw InputError("initial.velocity", "(non-finite)", "must be finite");
   if (!s.omega.allFinite()) throw InputError("initial.omega", "(non-finite)", "must be finite");
 
-  s.stepper = in.string("integrator.stepper", std::string("verlet"));
-  const auto& names = stepper_names();
-  if (std::find(names.begin(), names.end(), s.stepper) == names.end()) {
-    std::string allowed;
-    for (const auto& k : names) allowed += (allowed.empty() ? "" : ", ") + k;
-    throw InputError("integrator.stepper", "\"" + s.stepper + "\"", "must be one of " + allowed);
-  }
-  s.dt = in.number("integrator.dt", 5e-4);
-  require(s.dt > 0 && std::isfinite(s.dt), "integrator.dt", s.dt, "must be > 0");
+  StepperOptions& o = s.integrator;
+  o.name = in.string("integrator.stepper", std::string("verlet"));
+  o.dt = in.number("integrator.dt", 5e-4);
+  require(o.dt > 0 && std::isfinite(o.dt), "integrator.dt", o.dt, "must be > 0");
+  o.splitting = in.string("integrator.splitting", std::string("strang"));
+  o.table = in.string("integrator.table", std::string("dormand-prince"));
+  o.adaptive = in.boolean("integrator.adaptive", false);
+  o.rtol = in.number("integrator.rtol", 1e-8);
+  require(o.rtol > 0 && std::isfinite(o.rtol), "integrator.rtol", o.rtol, "must be > 0");
+  o.atol = in.number("integrator.atol", 1e-10);
+  require(o.atol > 0 && std::isfinite(o.atol), "integrator.atol", o.atol, "must be > 0");
+  validate_stepper_options(o); // names of steppers, tables and splittings
   s.skin = in.number("neighbours.skin", 0.3);
   require(s.skin > 0 && std::isfinite(s.skin), "neighbours.skin", s.skin, "must be > 0");
 

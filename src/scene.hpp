@@ -14,8 +14,20 @@
 namespace granudiff {
 
 struct AgitationParams {
-  double gamma; // background damping rate: force -m gamma v
-  double Gamma; // kick strength: impulse sqrt(Gamma dt) R per step, <R . R> = 1
+  double gamma;                   // background damping rate: force -m gamma v
+  double Gamma;                   // kick strength: impulse sqrt(Gamma dt) R per step, <R . R> = 1
+  std::string noise = "uniform"; // distribution of R: "uniform" or "gaussian"
+};
+
+// What a stepper is built from (the [integrator] section).
+struct StepperOptions {
+  std::string name = "verlet";
+  double dt = 5e-4;
+  // arkode only
+  std::string splitting = "strang"; // "lie" or "strang": how kicks are split from ERK steps
+  std::string table = "dormand-prince";
+  bool adaptive = false; // false: one fixed ERK step of dt per macro step
+  double rtol = 1e-8, atol = 1e-10;
 };
 
 struct Scene {
@@ -34,8 +46,7 @@ struct Scene {
   Eigen::Array2Xd velocity;
   Eigen::ArrayXd omega;
   // [integrator], [neighbours]
-  std::string stepper = "verlet";
-  double dt = 5e-4;
+  StepperOptions integrator;
   double skin = 0.3;
   // [run]
   std::int64_t steps = 0;

@@ -57,7 +57,7 @@ Simulation build_simulation(const Scene& scene) {
   Simulation sim;
   sim.scene = scene;
   sim.model = make_model(scene);
-  sim.stepper = make_stepper(scene.stepper, scene.dt);
+  sim.stepper = make_stepper(scene.integrator);
   State& s = sim.state;
   s.position = scene.placement == "random"
                    ? place_randomly(sim.model->particles().radius, sim.model->box(), scene.seed)
@@ -87,11 +87,11 @@ RunSummary run_simulation(Simulation& sim, RunWriter* writer) {
     if (!s.position.allFinite() || !s.velocity.allFinite() || !s.omega.allFinite())
       throw UnstableRun("unstable run: non-finite positions or velocities at step " +
                         std::to_string(k) + "; reduce integrator.dt (now " +
-                        std::to_string(sc.dt) + ")");
+                        std::to_string(sc.integrator.dt) + ")");
     if (probe.max_overlap > kUnstableOverlap)
       throw UnstableRun("unstable run: overlap " + std::to_string(probe.max_overlap) +
                         " (R_i + R_j) at step " + std::to_string(k) +
-                        " exceeds 0.2; reduce integrator.dt (now " + std::to_string(sc.dt) +
+                        " exceeds 0.2; reduce integrator.dt (now " + std::to_string(sc.integrator.dt) +
                         ") or the agitation");
     if (2 * k > sc.steps) {
       const ThermoSample t = measure_thermo(s, *sim.model, probe);

@@ -17,8 +17,8 @@ namespace {
 
 void print_summary(const Simulation& sim, const RunSummary& r) {
   const Scene& s = sim.scene;
-  std::printf("granudiff: %d disks, %lld steps of dt = %g with %s\n", s.n, (long long)s.steps, s.dt,
-              s.stepper.c_str());
+  std::printf("granudiff: %d disks, %lld steps of dt = %g with %s\n", s.n, (long long)s.steps, s.integrator.dt,
+              s.integrator.name.c_str());
   std::printf("  temperature T = m<v^2>/2     %.5g +- %.2g (second half, block error)\n",
               r.temperature, r.temperature_error);
   std::printf("  pressure (kinetic + contact) %.5g (contact part %.5g)\n", r.pressure,
@@ -50,6 +50,7 @@ int run(const std::string& scene_path, const std::vector<std::string>& sets,
                            {"neighbour_builds", double(r.neighbour_builds)},
                            {"force_evaluations", double(r.force_evaluations)},
                            {"final_time", sim.state.time}});
+    writer->write_counters(sim.stepper->counters());
     writer->finish();
   }
   print_summary(sim, r);

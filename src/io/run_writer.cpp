@@ -95,6 +95,18 @@ void RunWriter::write_summary(const std::map<std::string, double>& values) {
   for (const auto& [k, v] : values) h5::write_attribute(group.get(), k, v);
 }
 
+void RunWriter::write_counters(const std::map<std::string, double>& values) {
+  for (const auto& [key, v] : values) {
+    const auto slash = key.find('/');
+    const std::string group_name = key.substr(0, slash), name = key.substr(slash + 1);
+    h5::Handle group =
+        H5Lexists(file_.get(), group_name.c_str(), H5P_DEFAULT) > 0
+            ? h5::Handle(H5Gopen2(file_.get(), group_name.c_str(), H5P_DEFAULT), H5Gclose, "H5Gopen2")
+            : h5::create_group(file_.get(), group_name);
+    h5::write_attribute(group.get(), name, v);
+  }
+}
+
 void RunWriter::finish() {
   time_.reset(), position_.reset(), velocity_.reset(), omega_.reset();
   h5::check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "H5Fflush");

@@ -5,6 +5,7 @@
 //                     (arrays of more than 64 numbers, such as initial.position, as datasets)
 //   /trajectory/time [F], position [F, N, 2] (unwrapped), velocity [F, N, 2], omega [F, N]
 //   /summary          attributes: measured T, pressure, contact number, timing
+//   /integrator, ...  a stepper's own counters (Stepper::counters), e.g. ARKODE's step counts
 // The file is written as PATH.partial and renamed to PATH by finish(); a run that fails leaves
 // nothing behind (the destructor removes the partial file).
 #include "src/io/hdf5_file.hpp"
@@ -27,6 +28,8 @@ public:
   void write_parameters(const toml::table& resolved);
   void append_frame(const State& state);
   void write_summary(const std::map<std::string, double>& values);
+  // Values named "group/name", each written as attribute `name` of group `/group`.
+  void write_counters(const std::map<std::string, double>& values);
   void finish();
 
 private:
