@@ -1,0 +1,130 @@
+// The HDF5 run file: layout, every resolved scene key, unwrapped trajectories, and no file that
+// looks whole after a failed run. Reference: the layout in src/io/run_writer.hpp and README
+// "Output"; the trajectory is checked against the state the run itself reached.
+#include "src/io/run_writer.hpp"
+#include "src/scene.hpp"
+#include "src/simulation.hpp"
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <hdf5.h>
+#include <string>
+#include <vector>
+
+using namespace granudiff;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch_dir(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / ("granudiff_test_output_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A disk moving in +x crosses the periodic boundary during the run.
+const char* kScene = R"(
+[system]
+n = 3
+box = [6.0, 6.0]
+[contact]
+mu = 0.2
+[initial]
+position = [[5.5, 1.0], [1.0, 4.0], [3.0, 4.0]]
+velocity = [[2.0, 0.0], [0.0, 0.0], [0.0, 0.0]]
+[integrator]
+dt = 1e-3
+[run]
+steps = 1000
+trajectory_every = 100
+)";
+
+std::vector<hsize_t> shape_of(hid_t file, const char* path) {
+  hid_t set = H5Dopen2(file, path, H5P_DEFAULT);
+  REQUIRE(set >= 0);
+  hid_t space = H5Dget_space(set);
+  std::vector<hsize_t> dims(H5Sget_simple_extent_ndims(space));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  H5Sclose(space);
+  H5Dclose(set);
+  return dims;
+}
+
+std::vector<double> read_all(hid_t file, const char* path, std::size_t count) {
+  std::vector<double> out(count);
+  hid_t set = H5Dopen2(file, path, H5P_DEFAULT);
+  REQUIRE(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) >= 0);
+  H5Dclose(set);
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("run file: every resolved key, unwrapped trajectory [F, N, 2], renamed when complete",
+          "[output]") {
+  const fs::path dir = scratch_dir("layout");
+  const std::string path = (dir / "run.h5").string();
+  const Scene scene = parse_scene(kScene, {}, "output test");
+  Simulation sim = build_simulation(scene);
+  {
+    RunWriter writer(path);
+    writer.write_parameters(scene.resolved);
+    run_simulation(sim, &writer);
+    CHECK(fs::exists(path + ".partial"));
+    CHECK_FALSE(fs::exists(path));
+    writer.finish();
+  }
+  REQUIRE(fs::exists(path));
+  CHECK_FALSE(fs::exists(path + ".partial"));
+
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(file >= 0);
+  hid_t params = H5Gopen2(file, "parameters", H5P_DEFAULT);
+  REQUIRE(params >= 0);
+  // Every key the scene resolved (defaults included) is there, as attribute or dataset.
+  int written = 0;
+  for (auto&& [section, node] : scene.resolved)
+    for (auto&& [name, value] : *node.as_table()) {
+      const std::string key = std::string(section.str()) + "." + std::string(name.str());
+      CAPTURE(key);
+      CHECK((H5Aexists(params, key.c_str()) > 0 || H5Lexists(params, key.c_str(), H5P_DEFAULT) > 0));
+      ++written;
+    }
+  CHECK(written >= 20); // defaults were filled in, not only the keys of the file
+  double kn = 0;
+  hid_t attr = H5Aopen(params, "contact.kn", H5P_DEFAULT);
+  H5Aread(attr, H5T_NATIVE_DOUBLE, &kn);
+  H5Aclose(attr);
+  CHECK(kn == 2e5);
+  H5Gclose(params);
+
+  // 11 frames (steps 0, 100, ..., 1000) of 3 disks.
+  CHECK(shape_of(file, "/trajectory/time") == std::vector<hsize_t>{11});
+  CHECK(shape_of(file, "/trajectory/position") == std::vector<hsize_t>{11, 3, 2});
+  CHECK(shape_of(file, "/trajectory/velocity") == std::vector<hsize_t>{11, 3, 2});
+  CHECK(shape_of(file, "/trajectory/omega") == std::vector<hsize_t>{11, 3});
+  const auto time = read_all(file, "/trajectory/time", 11);
+  const auto pos = read_all(file, "/trajectory/position", 11 * 3 * 2);
+  CHECK(time.back() == Approx(1.0).epsilon(1e-12));
+  // Last frame equals the final state; disk 0 crossed x = 6 and is stored unwrapped
+  // (5.5 + 2 * 1.0 = 7.5 exactly for a free disk).
+  CHECK(pos[10 * 6 + 0] == sim.state.position(0, 0));
+  CHECK(pos[10 * 6 + 0] == Approx(7.5).epsilon(1e-12));
+  CHECK(pos[10 * 6 + 5] == sim.state.position(1, 2)); // [frame 10][disk 2][y]
+  H5Fclose(file);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("run file: a writer destroyed before finish() leaves no file behind", "[output]") {
+  const fs::path dir = scratch_dir("failed");
+  const std::string path = (dir / "run.h5").string();
+  try {
+    RunWriter writer(path);
+    writer.write_parameters(parse_scene(kScene, {}, "output test").resolved);
+    throw std::runtime_error("simulated failure mid-run");
+  } catch (const std::runtime_error&) {
+  }
+  CHECK(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
