@@ -38,7 +38,8 @@ struct Agitation {
   std::array<double, 2> unit_kick(std::int64_t step, int disk) const {
     const CounterRng rng(seed, Stream::kicks);
     if (noise == Noise::uniform && path_levels == 0) {
-      const auto u = rng.uniform2(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(disk));
+      const auto u =
+          rng.uniform2(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(disk));
       constexpr double half_width = 1.2247448713915890491; // sqrt(3/2): variance 1/2
       return {half_width * (2 * u[0] - 1), half_width * (2 * u[1] - 1)};
     }

@@ -7,7 +7,8 @@
 // the contact point l_i = R_i - delta/2, l_j = R_j - delta/2 (so l_i + l_j = r and both arms end
 // at the same point, which makes total angular momentum exact);
 // v_n = (v_i - v_j) . n (negative on approach);
-// slip velocity of i relative to j at the contact point v_t = (v_i - v_j) . t - (l_i w_i + l_j w_j).
+// slip velocity of i relative to j at the contact point v_t = (v_i - v_j) . t - (l_i w_i + l_j
+// w_j).
 namespace granudiff {
 
 struct ContactGeometry {

@@ -91,6 +91,7 @@ public:
       ++out.contacts;
       out.max_overlap = std::max(out.max_overlap, g.delta / reach);
     }
+    note_overlap(out.max_overlap);
   }
 
 private:

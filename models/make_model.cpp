@@ -42,8 +42,9 @@ std::unique_ptr<Model> make_model(const Scene& s) {
   parts.particles = Particles::binary(s.n, s.r_small, s.r_large, s.mass);
   parts.box = Box{s.lx, s.ly, s.periodic};
   if (s.agitation)
-    parts.agitation = Agitation{s.agitation->gamma, s.agitation->Gamma, s.seed,
-                                s.agitation->noise == "gaussian" ? Noise::gaussian : Noise::uniform};
+    parts.agitation =
+        Agitation{s.agitation->gamma, s.agitation->Gamma, s.seed,
+                  s.agitation->noise == "gaussian" ? Noise::gaussian : Noise::uniform};
   if (s.n > 2) parts.list.emplace(parts.box, parts.particles.radius, s.skin);
   if (s.gamma_n > 0) return with_friction(s, std::move(parts), LinearDamping{s.gamma_n});
   return with_friction(s, std::move(parts), NoDamping{});

@@ -18,19 +18,20 @@
 #include "src/state.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <optional>
 #include <vector>
 
 namespace granudiff {
 
 struct Forces {
-  Eigen::Array2Xd force;       // on each disk
-  Eigen::ArrayXd torque;       // about +z
+  Eigen::Array2Xd force;         // on each disk
+  Eigen::ArrayXd torque;         // about +z
   std::vector<double> history;   // projected trial history per listed pair (empty: frictionless)
   std::vector<double> slip_rate; // v_t per listed pair (empty: frictionless)
-  double virial = 0;           // sum over contacts of r_ij . F_ij (for the pressure)
-  int contacts = 0;            // touching pairs
-  double max_overlap = 0;      // largest delta / (R_i + R_j)
+  double virial = 0;             // sum over contacts of r_ij . F_ij (for the pressure)
+  int contacts = 0;              // touching pairs
+  double max_overlap = 0;        // largest delta / (R_i + R_j)
 };
 
 class Model {
@@ -41,6 +42,14 @@ public:
   virtual bool has_history() const = 0;
   virtual long neighbour_builds() const = 0;
 
+  // Stability diagnostic, never read by the dynamics: the largest delta / (R_i + R_j) met by any
+  // evaluation since the last call, so a blow-up between two checks is not missed.
+  double take_peak_overlap() const {
+    const double p = peak_overlap_;
+    peak_overlap_ = 0;
+    return p;
+  }
+
   const Particles& particles() const { return particles_; }
   const Box& box() const { return box_; }
   const std::optional<Agitation>& agitation() const { return agitation_; }
@@ -48,12 +57,19 @@ public:
 protected:
   Model(Particles p, Box b, std::optional<Agitation> a)
       : particles_(std::move(p)), box_(b), agitation_(a) {}
+  void note_overlap(double overlap) const { peak_overlap_ = std::max(peak_overlap_, overlap); }
+
   Particles particles_;
   Box box_;
   std::optional<Agitation> agitation_;
+
+private:
+  mutable double peak_overlap_ = 0;
 };
 
 // Makes the evaluated trial histories the state's (a swap: f.history is left stale).
-inline void commit_history(State& state, Forces& f) { state.history.swap(f.history); }
+inline void commit_history(State& state, Forces& f) {
+  state.history.swap(f.history);
+}
 
 } // namespace granudiff

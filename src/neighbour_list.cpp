@@ -53,7 +53,8 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) con
   int ncx = std::max(1, static_cast<int>(wx / range));
   int ncy = std::max(1, static_cast<int>(wy / range));
   // Open scenes can spread far: keep the grid O(N) by coarsening (cells only grow).
-  while (static_cast<long>(ncx) * ncy > 4L * n + 16) ncx = std::max(1, ncx / 2), ncy = std::max(1, ncy / 2);
+  while (static_cast<long>(ncx) * ncy > 4L * n + 16)
+    ncx = std::max(1, ncx / 2), ncy = std::max(1, ncy / 2);
   auto cell_of = [&](int i, int& cx, int& cy) {
     const double x = box_.periodic ? wrap(position(0, i), wx) : position(0, i) - x0;
     const double y = box_.periodic ? wrap(position(1, i), wy) : position(1, i) - y0;
@@ -69,10 +70,12 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) con
     cell[i] = cx + ncx * cy;
     ++start[cell[i] + 1];
   }
-  for (int c = 0; c < ncx * ncy; ++c) start[c + 1] += start[c];
+  for (int c = 0; c < ncx * ncy; ++c)
+    start[c + 1] += start[c];
   {
     std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int i = 0; i < n; ++i) members[fill[cell[i]]++] = i;
+    for (int i = 0; i < n; ++i)
+      members[fill[cell[i]]++] = i;
   }
 
   // Neighbouring cell indices along one axis, without repeats (a periodic axis with fewer
@@ -81,8 +84,10 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) con
     int k = 0;
     for (int d = -1; d <= 1; ++d) {
       int m = c + d;
-      if (periodic) m = (m + nc) % nc;
-      else if (m < 0 || m >= nc) continue;
+      if (periodic)
+        m = (m + nc) % nc;
+      else if (m < 0 || m >= nc)
+        continue;
       if (std::find(out, out + k, m) == out + k) out[k++] = m;
     }
     return k;
@@ -110,7 +115,8 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) con
         }
       }
     std::sort(partners.begin(), partners.end());
-    for (int j : partners) pairs.push_back({i, j});
+    for (int j : partners)
+      pairs.push_back({i, j});
   }
   return pairs;
 }

@@ -17,7 +17,8 @@ struct Particles {
   static Particles binary(int n, double r_small, double r_large, double m) {
     Particles p;
     p.radius.resize(n);
-    for (int i = 0; i < n; ++i) p.radius[i] = i < n / 2 ? r_small : r_large;
+    for (int i = 0; i < n; ++i)
+      p.radius[i] = i < n / 2 ? r_small : r_large;
     p.mass = Eigen::ArrayXd::Constant(n, m);
     p.inv_mass = 1.0 / p.mass;
     p.inv_inertia = 2.0 / (p.mass * p.radius.square());

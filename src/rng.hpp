@@ -19,8 +19,8 @@ public:
   // Two independent uniform doubles in the open interval (0, 1), 53 random bits each
   // (the centre of their 2^-53 bin, so neither 0 nor 1 occurs).
   std::array<double, 2> uniform2(std::uint64_t step, std::uint32_t index) const {
-    r123::Philox4x32::ctr_type ctr{{static_cast<std::uint32_t>(step),
-                                     static_cast<std::uint32_t>(step >> 32), index, stream_}};
+    r123::Philox4x32::ctr_type ctr{
+        {static_cast<std::uint32_t>(step), static_cast<std::uint32_t>(step >> 32), index, stream_}};
     auto r = r123::Philox4x32()(ctr, key_);
     return {to_unit(r[0], r[1]), to_unit(r[2], r[3])};
   }

@@ -4,6 +4,7 @@
 #include "src/input_error.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -13,26 +14,68 @@ namespace granudiff {
 namespace {
 
 const std::vector<std::string> kKeys = {
-    "system.n",           "system.radii",        "system.mass",        "system.box",
-    "system.periodic",    "contact.kn",          "contact.kt",         "contact.mu",
-    "contact.gamma_n",    "agitation.gamma",     "agitation.Gamma",    "initial.position",
-    "initial.placement",  "initial.velocity",    "initial.omega",      "integrator.stepper",
-    "integrator.dt",      "neighbours.skin",     "run.steps",          "run.seed",
-    "run.trajectory_every", "run.check_every", "agitation.noise", "integrator.splitting",
-    "integrator.table",   "integrator.adaptive", "integrator.rtol",   "integrator.atol",
+    "system.n",
+    "system.radii",
+    "system.mass",
+    "system.box",
+    "system.periodic",
+    "contact.kn",
+    "contact.kt",
+    "contact.mu",
+    "contact.gamma_n",
+    "agitation.gamma",
+    "agitation.Gamma",
+    "initial.position",
+    "initial.placement",
+    "initial.velocity",
+    "initial.omega",
+    "integrator.stepper",
+    "integrator.dt",
+    "neighbours.skin",
+    "run.steps",
+    "run.seed",
+    "run.trajectory_every",
+    "run.check_every",
+    "agitation.noise",
+    "integrator.splitting",
+    "integrator.table",
+    "integrator.adaptive",
+    "integrator.rtol",
+    "integrator.atol",
 };
 
+// A value as the user wrote it, on one line: floats in their shortest round-trip form
+// (0.3, not 0.29999999999999999), arrays in TOML style, long values cut.
+std::string show_full(const toml::node& node) {
+  if (auto v = node.value_exact<double>()) {
+    char buffer[32];
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, *v).ptr;
+    return std::string(buffer, end);
+  }
+  if (auto v = node.value_exact<std::int64_t>()) return std::to_string(*v);
+  if (auto v = node.value_exact<bool>()) return *v ? "true" : "false";
+  if (auto v = node.value_exact<std::string>()) return "\"" + *v + "\"";
+  if (const toml::array* a = node.as_array()) {
+    std::string out = "[";
+    for (std::size_t k = 0; k < a->size(); ++k)
+      out += (k ? ", " : " ") + show_full((*a)[k]);
+    return out + " ]";
+  }
+  return "{...}";
+}
+
 std::string show(const toml::node& node) {
-  std::ostringstream out;
-  node.visit([&](auto&& v) { out << toml::toml_formatter{v, toml::format_flags::none}; });
-  std::string s = out.str();
-  std::replace(s.begin(), s.end(), '\n', ' ');
+  std::string s = show_full(node);
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }
 
-std::string section_of(const std::string& key) { return key.substr(0, key.find('.')); }
-std::string name_of(const std::string& key) { return key.substr(key.find('.') + 1); }
+std::string section_of(const std::string& key) {
+  return key.substr(0, key.find('.'));
+}
+std::string name_of(const std::string& key) {
+  return key.substr(key.find('.') + 1);
+}
 
 // Typed access to "section.key" with defaults written back, so that `table` ends up holding
 // every resolved key.
@@ -80,7 +123,8 @@ public:
     if (!n) {
       if (!fallback) throw InputError(key, "(missing)", what);
       toml::array a;
-      for (double x : *fallback) a.push_back(x);
+      for (double x : *fallback)
+        a.push_back(x);
       set(key, std::move(a));
       return *fallback;
     }
@@ -88,8 +132,10 @@ public:
     if (!a || a->size() != count) throw InputError(key, show(*n), what);
     std::vector<double> out;
     for (const toml::node& e : *a) {
-      if (auto v = e.value<double>()) out.push_back(*v);
-      else throw InputError(key, show(*n), what);
+      if (auto v = e.value<double>())
+        out.push_back(*v);
+      else
+        throw InputError(key, show(*n), what);
     }
     return out;
   }
@@ -100,6 +146,7 @@ public:
     const std::string what = "must be an array of " + std::to_string(count) + " pairs [x, y]";
     if (!n) {
       if (!zero_default) throw InputError(key, "(missing)", what);
+      set(key, std::string("zeros")); // recorded as such: n pairs of zeros would bloat the record
       return Eigen::Array2Xd::Zero(2, count);
     }
     const toml::array* a = n->as_array();
@@ -118,7 +165,10 @@ public:
 
   Eigen::ArrayXd scalars(const std::string& key, int count) {
     const toml::node* n = node(key);
-    if (!n) return Eigen::ArrayXd::Zero(count);
+    if (!n) {
+      set(key, std::string("zeros"));
+      return Eigen::ArrayXd::Zero(count);
+    }
     const std::string what = "must be an array of " + std::to_string(count) + " numbers";
     const toml::array* a = n->as_array();
     if (!a || static_cast<int>(a->size()) != count) throw InputError(key, show(*n), what);
@@ -155,7 +205,8 @@ void reject_unknown_keys(const toml::table& table) {
     const toml::table* t = node.as_table();
     if (!t) throw InputError(s, show(node), "unknown top-level key; a scene has only sections");
     bool known_section = false;
-    for (const auto& k : kKeys) known_section |= section_of(k) == s;
+    for (const auto& k : kKeys)
+      known_section |= section_of(k) == s;
     if (!known_section)
       throw InputError("[" + s + "]", "(section)",
                        "unknown section; allowed: system, contact, agitation, initial, "
@@ -229,8 +280,7 @@ Scene read_scene(toml::table table) {
   s.mu = in.number("contact.mu", 0.1);
   require(s.mu >= 0 && std::isfinite(s.mu), "contact.mu", s.mu, "must be >= 0");
   s.gamma_n = in.number("contact.gamma_n", 5.0);
-  require(s.gamma_n >= 0 && std::isfinite(s.gamma_n), "contact.gamma_n", s.gamma_n,
-          "must be >= 0");
+  require(s.gamma_n >= 0 && std::isfinite(s.gamma_n), "contact.gamma_n", s.gamma_n, "must be >= 0");
 
   if (in.has_section("agitation")) {
     AgitationParams a;
@@ -240,7 +290,8 @@ Scene read_scene(toml::table table) {
     require(a.Gamma >= 0 && std::isfinite(a.Gamma), "agitation.Gamma", a.Gamma, "must be >= 0");
     a.noise = in.string("agitation.noise", std::string("uniform"));
     if (a.noise != "uniform" && a.noise != "gaussian")
-      throw InputError("agitation.noise", "\"" + a.noise + "\"", "must be \"uniform\" or \"gaussian\"");
+      throw InputError("agitation.noise", "\"" + a.noise + "\"",
+                       "must be \"uniform\" or \"gaussian\"");
     s.agitation = a;
   }
 
@@ -263,7 +314,8 @@ Scene read_scene(toml::table table) {
   }
   s.velocity = in.points("initial.velocity", s.n, true);
   s.omega = in.scalars("initial.omega", s.n);
-  if (!s.velocity.allFinite()) throw InputError("initial.velocity", "(non-finite)", "must be finite");
+  if (!s.velocity.allFinite())
+    throw InputError("initial.velocity", "(non-finite)", "must be finite");
   if (!s.omega.allFinite()) throw InputError("initial.omega", "(non-finite)", "must be finite");
 
   StepperOptions& o = s.integrator;
@@ -283,14 +335,17 @@ Scene read_scene(toml::table table) {
 
   s.steps = in.integer("run.steps", std::nullopt);
   require(s.steps >= 0, "run.steps", double(s.steps), "must be >= 0");
+  // A seed is never chosen silently: required whenever the run draws random numbers; a run that
+  // draws none records seed 0 (unused).
   const bool needs_seed = s.agitation.has_value() || s.placement == "random";
-  if (in.has("run.seed") || needs_seed) {
-    const std::int64_t seed = in.integer(
-        "run.seed", needs_seed ? std::nullopt : std::optional<std::int64_t>(0));
-    require(seed >= 0, "run.seed", double(seed), "must be an integer >= 0");
-    s.seed = static_cast<std::uint64_t>(seed);
-    s.has_seed = true;
-  }
+  if (needs_seed && !in.has("run.seed"))
+    throw InputError(
+        "run.seed", "(missing)",
+        "an integer >= 0 is required with [agitation] or initial.placement = \"random\"");
+  const std::int64_t seed = in.integer("run.seed", std::int64_t{0});
+  require(seed >= 0, "run.seed", double(seed), "must be an integer >= 0");
+  s.seed = static_cast<std::uint64_t>(seed);
+  s.has_seed = needs_seed || seed != 0;
   s.trajectory_every = in.integer("run.trajectory_every", 0);
   require(s.trajectory_every >= 0, "run.trajectory_every", double(s.trajectory_every),
           "must be >= 0 (0: no trajectory)");
@@ -298,19 +353,22 @@ Scene read_scene(toml::table table) {
   require(s.check_every >= 1, "run.check_every", double(s.check_every), "must be >= 1");
 
   // Geometry that cannot hold the disks.
-  const double disk_area = M_PI * (s.n / 2 * s.r_small * s.r_small +
-                                   (s.n - s.n / 2) * s.r_large * s.r_large);
+  const double disk_area =
+      M_PI * (s.n / 2 * s.r_small * s.r_small + (s.n - s.n / 2) * s.r_large * s.r_large);
   if (disk_area >= 0.9069 * s.lx * s.ly)
     throw InputError("system.box", "[" + std::to_string(s.lx) + ", " + std::to_string(s.ly) + "]",
                      "too small: the disks would cover more than the close-packing fraction "
                      "0.9069 of it");
   if (s.periodic) {
-    // Minimum image must be unique for every listed pair.
-    const double range = 2 * s.r_large + (s.n == 2 ? 0.0 : s.skin);
-    const double need = 2 * range;
+    // The minimum image must be unique for every listed pair: a side must exceed twice the
+    // largest listing range (two-disk scenes list their pair without a skin).
+    const double r_max = std::max(s.r_small, s.r_large);
+    const bool two = s.n == 2;
+    const double need = 2 * (2 * r_max + (two ? 0.0 : s.skin));
     if (std::min(s.lx, s.ly) <= need)
       throw InputError("system.box", "[" + std::to_string(s.lx) + ", " + std::to_string(s.ly) + "]",
-                       "too small: a periodic side must exceed 2 (2 R_large + skin) = " +
+                       std::string("too small: a periodic side must exceed ") +
+                           (two ? "2 (2 R_max)" : "2 (2 R_max + neighbours.skin)") + " = " +
                            std::to_string(need));
   }
   s.resolved = std::move(table);
@@ -319,7 +377,9 @@ Scene read_scene(toml::table table) {
 
 } // namespace
 
-const std::vector<std::string>& scene_keys() { return kKeys; }
+const std::vector<std::string>& scene_keys() {
+  return kKeys;
+}
 
 Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& overrides,
                   const std::string& origin) {
@@ -332,7 +392,8 @@ Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& ov
     throw InputError(origin + ": TOML syntax error at " + where.str() + ": " +
                      std::string(e.description()));
   }
-  for (const auto& o : overrides) apply_override(table, o);
+  for (const auto& o : overrides)
+    apply_override(table, o);
   return read_scene(std::move(table));
 }
 

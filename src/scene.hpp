@@ -14,8 +14,8 @@
 namespace granudiff {
 
 struct AgitationParams {
-  double gamma;                   // background damping rate: force -m gamma v
-  double Gamma;                   // kick strength: impulse sqrt(Gamma dt) R per step, <R . R> = 1
+  double gamma;                  // background damping rate: force -m gamma v
+  double Gamma;                  // kick strength: impulse sqrt(Gamma dt) R per step, <R . R> = 1
   std::string noise = "uniform"; // distribution of R: "uniform" or "gaussian"
 };
 
@@ -41,7 +41,7 @@ struct Scene {
   // [agitation]: absent means no damping and no kicks
   std::optional<AgitationParams> agitation;
   // [initial]
-  std::string placement;   // "" (explicit initial.position) or "random"
+  std::string placement;    // "" (explicit initial.position) or "random"
   Eigen::Array2Xd position; // explicit positions (empty with placement = "random")
   Eigen::Array2Xd velocity;
   Eigen::ArrayXd omega;

@@ -38,14 +38,16 @@ void reject_overlaps(const Simulation& sim) {
 std::pair<double, double> block_mean(const std::vector<double>& x) {
   if (x.empty()) return {NAN, NAN};
   double mean = 0;
-  for (double v : x) mean += v;
+  for (double v : x)
+    mean += v;
   mean /= x.size();
   const std::size_t blocks = 10, size = x.size() / blocks;
   if (size == 0) return {mean, NAN};
   double var = 0;
   for (std::size_t b = 0; b < blocks; ++b) {
     double m = 0;
-    for (std::size_t k = 0; k < size; ++k) m += x[b * size + k];
+    for (std::size_t k = 0; k < size; ++k)
+      m += x[b * size + k];
     m /= size;
     var += (m - mean) * (m - mean);
   }
@@ -88,11 +90,11 @@ RunSummary run_simulation(Simulation& sim, RunWriter* writer) {
       throw UnstableRun("unstable run: non-finite positions or velocities at step " +
                         std::to_string(k) + "; reduce integrator.dt (now " +
                         std::to_string(sc.integrator.dt) + ")");
-    if (probe.max_overlap > kUnstableOverlap)
-      throw UnstableRun("unstable run: overlap " + std::to_string(probe.max_overlap) +
-                        " (R_i + R_j) at step " + std::to_string(k) +
-                        " exceeds 0.2; reduce integrator.dt (now " + std::to_string(sc.integrator.dt) +
-                        ") or the agitation");
+    const double peak = sim.model->take_peak_overlap();
+    if (peak > kUnstableOverlap)
+      throw UnstableRun("unstable run: overlap " + std::to_string(peak) + " (R_i + R_j) by step " +
+                        std::to_string(k) + " exceeds 0.2; reduce integrator.dt (now " +
+                        std::to_string(sc.integrator.dt) + ") or the agitation");
     if (2 * k > sc.steps) {
       const ThermoSample t = measure_thermo(s, *sim.model, probe);
       temperature.push_back(t.temperature);

@@ -35,7 +35,8 @@ struct RunSummary {
 };
 
 // Advances scene.steps steps. Every run.check_every steps it checks for non-finite values and
-// for overlaps above 20% of R_i + R_j, throwing UnstableRun with the step and the cause.
+// for overlaps above 20% of R_i + R_j met by any force evaluation since the last check, throwing
+// UnstableRun with the step and the cause.
 // Thermo is sampled at those checks over the second half of the run. `writer` may be null.
 RunSummary run_simulation(Simulation& sim, RunWriter* writer);
 

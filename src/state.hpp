@@ -18,7 +18,7 @@ struct State {
   std::int64_t step = 0;
   Eigen::Array2Xd position; // unwrapped, one column per disk
   Eigen::Array2Xd velocity;
-  Eigen::ArrayXd omega; // spin about +z, counter-clockwise positive
+  Eigen::ArrayXd omega;    // spin about +z, counter-clockwise positive
   std::vector<Pair> pairs; // sorted by (i, j); rebuilt by the model's neighbour finder
   // Contact history of pairs[k] at history[k] (same index, one contiguous array, so that an
   // integrator can treat it as part of the state vector): the signed tangential displacement s

@@ -88,7 +88,8 @@ TEST_CASE("run file: every resolved key, unwrapped trajectory [F, N, 2], renamed
     for (auto&& [name, value] : *node.as_table()) {
       const std::string key = std::string(section.str()) + "." + std::string(name.str());
       CAPTURE(key);
-      CHECK((H5Aexists(params, key.c_str()) > 0 || H5Lexists(params, key.c_str(), H5P_DEFAULT) > 0));
+      CHECK(
+          (H5Aexists(params, key.c_str()) > 0 || H5Lexists(params, key.c_str(), H5P_DEFAULT) > 0));
       ++written;
     }
   CHECK(written >= 20); // defaults were filled in, not only the keys of the file

@@ -7,6 +7,7 @@
 #include "src/simulation.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -17,10 +18,15 @@ namespace {
 
 void print_summary(const Simulation& sim, const RunSummary& r) {
   const Scene& s = sim.scene;
-  std::printf("granudiff: %d disks, %lld steps of dt = %g with %s\n", s.n, (long long)s.steps, s.integrator.dt,
-              s.integrator.name.c_str());
-  std::printf("  temperature T = m<v^2>/2     %.5g +- %.2g (second half, block error)\n",
-              r.temperature, r.temperature_error);
+  std::printf("granudiff: %d disks, %lld steps of dt = %g with %s\n", s.n, (long long)s.steps,
+              s.integrator.dt, s.integrator.name.c_str());
+  if (std::isfinite(r.temperature_error))
+    std::printf("  temperature T = m<v^2>/2     %.5g +- %.2g (second half, block error)\n",
+                r.temperature, r.temperature_error);
+  else
+    std::printf(
+        "  temperature T = m<v^2>/2     %.5g (too few samples for an error: see run.check_every)\n",
+        r.temperature);
   std::printf("  pressure (kinetic + contact) %.5g (contact part %.5g)\n", r.pressure,
               r.pressure_contact);
   std::printf("  mean contact number z        %.4g\n", r.contact_number);

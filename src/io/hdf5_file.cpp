@@ -86,7 +86,8 @@ GrowingDataset::GrowingDataset(hid_t parent, const std::string& name, std::vecto
     : record_(std::move(record)) {
   std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{1};
   hsize_t record_size = 1;
-  for (hsize_t d : record_) dims.push_back(d), maxdims.push_back(d), chunk.push_back(d), record_size *= d;
+  for (hsize_t d : record_)
+    dims.push_back(d), maxdims.push_back(d), chunk.push_back(d), record_size *= d;
   // Chunks of about 64 KiB or more along time.
   chunk[0] = std::max<hsize_t>(1, 8192 / std::max<hsize_t>(1, record_size));
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()),
@@ -100,7 +101,8 @@ GrowingDataset::GrowingDataset(hid_t parent, const std::string& name, std::vecto
 
 void GrowingDataset::append(const double* data) {
   std::vector<hsize_t> dims{count_ + 1}, start{count_}, count{1};
-  for (hsize_t d : record_) dims.push_back(d), start.push_back(0), count.push_back(d);
+  for (hsize_t d : record_)
+    dims.push_back(d), start.push_back(0), count.push_back(d);
   check(H5Dset_extent(dataset_.get(), dims.data()), "H5Dset_extent");
   Handle file_space(H5Dget_space(dataset_.get()), H5Sclose, "H5Dget_space");
   check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),

@@ -2,8 +2,8 @@
 
 #include "src/input_error.hpp"
 
-#include <H5public.h>
 #include <Eigen/Core>
+#include <H5public.h>
 #include <cstdio>
 #include <filesystem>
 
@@ -25,7 +25,8 @@ std::string library_versions() {
 // One scene value as an attribute (or a dataset when it is a long array).
 void write_value(hid_t group, const std::string& key, const toml::node& node) {
   if (auto v = node.value_exact<double>()) return h5::write_attribute(group, key, *v);
-  if (auto v = node.value_exact<std::int64_t>()) return h5::write_attribute(group, key, (long long)*v);
+  if (auto v = node.value_exact<std::int64_t>())
+    return h5::write_attribute(group, key, (long long)*v);
   if (auto v = node.value_exact<bool>()) return h5::write_attribute(group, key, (long long)*v);
   if (auto v = node.value_exact<std::string>()) return h5::write_attribute(group, key, *v);
   const toml::array* a = node.as_array();
@@ -35,7 +36,8 @@ void write_value(hid_t group, const std::string& key, const toml::node& node) {
   for (const toml::node& e : *a) {
     if (const toml::array* row = e.as_array()) {
       width = row->size();
-      for (const toml::node& x : *row) flat.push_back(x.value<double>().value_or(0.0));
+      for (const toml::node& x : *row)
+        flat.push_back(x.value<double>().value_or(0.0));
     } else {
       flat.push_back(e.value<double>().value_or(0.0));
     }
@@ -92,17 +94,18 @@ void RunWriter::append_frame(const State& state) {
 
 void RunWriter::write_summary(const std::map<std::string, double>& values) {
   h5::Handle group = h5::create_group(file_.get(), "summary");
-  for (const auto& [k, v] : values) h5::write_attribute(group.get(), k, v);
+  for (const auto& [k, v] : values)
+    h5::write_attribute(group.get(), k, v);
 }
 
 void RunWriter::write_counters(const std::map<std::string, double>& values) {
   for (const auto& [key, v] : values) {
     const auto slash = key.find('/');
     const std::string group_name = key.substr(0, slash), name = key.substr(slash + 1);
-    h5::Handle group =
-        H5Lexists(file_.get(), group_name.c_str(), H5P_DEFAULT) > 0
-            ? h5::Handle(H5Gopen2(file_.get(), group_name.c_str(), H5P_DEFAULT), H5Gclose, "H5Gopen2")
-            : h5::create_group(file_.get(), group_name);
+    h5::Handle group = H5Lexists(file_.get(), group_name.c_str(), H5P_DEFAULT) > 0
+                           ? h5::Handle(H5Gopen2(file_.get(), group_name.c_str(), H5P_DEFAULT),
+                                        H5Gclose, "H5Gopen2")
+                           : h5::create_group(file_.get(), group_name);
     h5::write_attribute(group.get(), name, v);
   }
 }

@@ -8,6 +8,8 @@
 
 namespace granudiff::test {
 
-inline const std::vector<std::string>& steppers_under_test() { return stepper_names(); }
+inline const std::vector<std::string>& steppers_under_test() {
+  return stepper_names();
+}
 
 } // namespace granudiff::test
