@@ -44,6 +44,10 @@ add_library(granudiff_core STATIC
   src/observables/thermo.cpp
   src/io/hdf5_file.cpp
   src/io/run_writer.cpp
+  src/io/packing_file.cpp
+  src/prepare/fire.cpp
+  src/prepare/compress.cpp
+  src/prepare/jam.cpp
   models/make_model.cpp
   integrators/verlet_kick.cpp
   integrators/stepper_registry.cpp

@@ -42,6 +42,22 @@ const std::vector<std::string> kKeys = {
     "integrator.adaptive",
     "integrator.rtol",
     "integrator.atol",
+    "system.phi",
+    "agitation.temperature",
+    "agitation.calibration_tolerance",
+    "agitation.calibration_block",
+    "agitation.calibration_max_steps",
+    "agitation.Gamma_max",
+    "initial.from",
+    "prepare.phi_initial",
+    "prepare.dphi",
+    "prepare.force_tolerance",
+    "prepare.fire_dt",
+    "prepare.max_relax_steps",
+    "jam.seeds",
+    "jam.pressure_threshold",
+    "jam.pressure_stop",
+    "jam.phi_max",
 };
 
 // A value as the user wrote it, on one line: floats in their shortest round-trip form
@@ -181,6 +197,17 @@ public:
     return out;
   }
 
+  // The value of a present key as the user wrote it.
+  std::string shown(const std::string& key) const { return show(*node(key)); }
+
+  // Records a derived default (e.g. the default box) so that it appears in Scene::resolved.
+  void record(const std::string& key, const std::vector<double>& values) {
+    toml::array a;
+    for (double x : values)
+      a.push_back(x);
+    set(key, std::move(a));
+  }
+
 private:
   const toml::node* node(const std::string& key) const {
     const toml::table* s = table_[section_of(key)].as_table();
@@ -210,7 +237,7 @@ void reject_unknown_keys(const toml::table& table) {
     if (!known_section)
       throw InputError("[" + s + "]", "(section)",
                        "unknown section; allowed: system, contact, agitation, initial, "
-                       "integrator, neighbours, run");
+                       "integrator, neighbours, run, prepare, jam");
     for (auto&& [name, value] : *t) {
       const std::string key = s + "." + std::string(name.str());
       if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end()) {
@@ -251,10 +278,96 @@ void require(bool ok, const std::string& key, double value, const std::string& a
   throw InputError(key, v.str(), allowed);
 }
 
-Scene read_scene(toml::table table) {
+std::string show_number(double value) {
+  std::ostringstream v;
+  v.precision(10);
+  v << value;
+  return v.str();
+}
+
+void read_prepare(Reader& in, PrepareParams& p) {
+  p.phi_initial = in.number("prepare.phi_initial", 0.4);
+  require(p.phi_initial > 0 && p.phi_initial <= 0.55, "prepare.phi_initial", p.phi_initial,
+          "must be > 0 and at most 0.55 (random sequential placement of disks stalls near 0.55)");
+  p.dphi = in.number("prepare.dphi", 1e-3);
+  require(p.dphi > 0 && p.dphi <= 0.05, "prepare.dphi", p.dphi, "must be > 0 and at most 0.05");
+  p.force_tolerance = in.number("prepare.force_tolerance", 1e-4);
+  require(p.force_tolerance > 0 && std::isfinite(p.force_tolerance), "prepare.force_tolerance",
+          p.force_tolerance, "must be > 0");
+  p.fire_dt = in.number("prepare.fire_dt", 1e-4);
+  require(p.fire_dt > 0 && std::isfinite(p.fire_dt), "prepare.fire_dt", p.fire_dt, "must be > 0");
+  p.max_relax_steps = in.integer("prepare.max_relax_steps", std::int64_t{200'000});
+  require(p.max_relax_steps >= 1, "prepare.max_relax_steps", double(p.max_relax_steps),
+          "must be >= 1");
+}
+
+void read_jam(Reader& in, JamParams& j) {
+  j.seeds = in.integer("jam.seeds", std::int64_t{5});
+  require(j.seeds >= 1 && j.seeds <= 10000, "jam.seeds", double(j.seeds),
+          "must be an integer from 1 to 10000");
+  j.pressure_threshold = in.number("jam.pressure_threshold", 1e-6);
+  require(j.pressure_threshold > 0 && std::isfinite(j.pressure_threshold), "jam.pressure_threshold",
+          j.pressure_threshold, "must be > 0 (pressure in units of Kn)");
+  j.pressure_stop = in.number("jam.pressure_stop", 1e-4);
+  require(j.pressure_stop > j.pressure_threshold && std::isfinite(j.pressure_stop),
+          "jam.pressure_stop", j.pressure_stop,
+          "must exceed jam.pressure_threshold = " + show_number(j.pressure_threshold));
+  j.phi_max = in.number("jam.phi_max", 0.9);
+  require(j.phi_max > 0 && j.phi_max < kClosePacking, "jam.phi_max", j.phi_max,
+          "must be > 0 and below the close-packing fraction 0.9069 of disks");
+}
+
+void read_agitation(Reader& in, Scene& s) {
+  AgitationParams a;
+  a.gamma = in.number("agitation.gamma", 1.0);
+  require(a.gamma > 0 && std::isfinite(a.gamma), "agitation.gamma", a.gamma, "must be > 0");
+  const bool by_temperature = in.has("agitation.temperature");
+  if (by_temperature && in.has("agitation.Gamma"))
+    throw InputError("agitation.temperature", in.shown("agitation.temperature"),
+                     "give exactly one of agitation.Gamma and agitation.temperature, not both");
+  if (!by_temperature) {
+    for (const char* key : {"agitation.calibration_tolerance", "agitation.calibration_block",
+                            "agitation.calibration_max_steps", "agitation.Gamma_max"})
+      if (in.has(key))
+        throw InputError(key, in.shown(key),
+                         "only with agitation.temperature (a calibrated Gamma)");
+    if (!in.has("agitation.Gamma"))
+      throw InputError("agitation.Gamma", "(missing)",
+                       "a number is required (or agitation.temperature, to calibrate Gamma)");
+    a.Gamma = in.number("agitation.Gamma", std::nullopt);
+    require(a.Gamma >= 0 && std::isfinite(a.Gamma), "agitation.Gamma", a.Gamma, "must be >= 0");
+  } else {
+    CalibrationParams c;
+    c.temperature = in.number("agitation.temperature", std::nullopt);
+    require(c.temperature > 0 && std::isfinite(c.temperature), "agitation.temperature",
+            c.temperature, "must be > 0");
+    // The free-disk value T = Gamma / (4 m gamma) is the first guess (models/agitation.hpp).
+    a.Gamma = 4 * s.mass * a.gamma * c.temperature;
+    c.tolerance = in.number("agitation.calibration_tolerance", 0.01);
+    require(c.tolerance > 0 && c.tolerance < 0.5, "agitation.calibration_tolerance", c.tolerance,
+            "must be > 0 and below 0.5 (relative)");
+    c.block = in.integer("agitation.calibration_block", std::int64_t{2000});
+    require(c.block >= 1, "agitation.calibration_block", double(c.block), "must be >= 1 steps");
+    c.max_steps = in.integer("agitation.calibration_max_steps", std::int64_t{1'000'000});
+    require(c.max_steps >= c.block, "agitation.calibration_max_steps", double(c.max_steps),
+            "must be at least agitation.calibration_block = " + std::to_string(c.block));
+    c.Gamma_max = in.number("agitation.Gamma_max", 100 * a.Gamma);
+    require(c.Gamma_max > 0 && std::isfinite(c.Gamma_max), "agitation.Gamma_max", c.Gamma_max,
+            "must be > 0");
+    a.calibration = c;
+  }
+  a.noise = in.string("agitation.noise", std::string("uniform"));
+  if (a.noise != "uniform" && a.noise != "gaussian")
+    throw InputError("agitation.noise", "\"" + a.noise + "\"",
+                     "must be \"uniform\" or \"gaussian\"");
+  s.agitation = a;
+}
+
+Scene read_scene(toml::table table, ScenePurpose purpose) {
   reject_unknown_keys(table);
   Reader in(table);
   Scene s;
+  const bool run = purpose == ScenePurpose::run;
 
   const std::int64_t n = in.integer("system.n", std::nullopt);
   require(n >= 2 && n <= 100'000'000, "system.n", double(n), "must be an integer >= 2");
@@ -266,12 +379,22 @@ Scene read_scene(toml::table table) {
   require(s.r_large > 0 && std::isfinite(s.r_large), "system.radii[1]", s.r_large, "must be > 0");
   s.mass = in.number("system.mass", 1.0);
   require(s.mass > 0 && std::isfinite(s.mass), "system.mass", s.mass, "must be > 0");
-  const auto box = in.numbers("system.box", 2, std::nullopt);
-  s.lx = box[0];
-  s.ly = box[1];
-  require(s.lx > 0 && std::isfinite(s.lx), "system.box[0]", s.lx, "must be > 0");
-  require(s.ly > 0 && std::isfinite(s.ly), "system.box[1]", s.ly, "must be > 0");
   s.periodic = in.boolean("system.periodic", true);
+  if (in.has("system.phi")) {
+    s.phi = in.number("system.phi", std::nullopt);
+    require(*s.phi > 0 && *s.phi < kClosePacking, "system.phi", *s.phi,
+            "must be > 0 and below the close-packing fraction 0.9069 of disks");
+  }
+  if (purpose == ScenePurpose::prepare && !s.phi)
+    throw InputError("system.phi", "(missing)",
+                     "a number is required: the area fraction that prepare compresses to");
+  if (!run && !s.periodic)
+    throw InputError("system.periodic", "false",
+                     "prepare and jam compress a periodic box: must be true");
+
+  // [prepare] and [jam] are read for the commands that use them, and validated wherever given.
+  if (!run || in.has_section("prepare")) read_prepare(in, s.prepare);
+  if (purpose == ScenePurpose::jam || in.has_section("jam")) read_jam(in, s.jam);
 
   s.kn = in.number("contact.kn", 2e5);
   require(s.kn > 0 && std::isfinite(s.kn), "contact.kn", s.kn, "must be > 0");
@@ -282,34 +405,61 @@ Scene read_scene(toml::table table) {
   s.gamma_n = in.number("contact.gamma_n", 5.0);
   require(s.gamma_n >= 0 && std::isfinite(s.gamma_n), "contact.gamma_n", s.gamma_n, "must be >= 0");
 
-  if (in.has_section("agitation")) {
-    AgitationParams a;
-    a.gamma = in.number("agitation.gamma", 1.0);
-    require(a.gamma > 0 && std::isfinite(a.gamma), "agitation.gamma", a.gamma, "must be > 0");
-    a.Gamma = in.number("agitation.Gamma", std::nullopt);
-    require(a.Gamma >= 0 && std::isfinite(a.Gamma), "agitation.Gamma", a.Gamma, "must be >= 0");
-    a.noise = in.string("agitation.noise", std::string("uniform"));
-    if (a.noise != "uniform" && a.noise != "gaussian")
-      throw InputError("agitation.noise", "\"" + a.noise + "\"",
-                       "must be \"uniform\" or \"gaussian\"");
-    s.agitation = a;
-  }
+  if (in.has_section("agitation")) read_agitation(in, s);
 
-  if (!in.has("initial.position") && !in.has("initial.placement"))
-    throw InputError("initial.position", "(missing)",
-                     "give n pairs [x, y], or set initial.placement = \"random\"");
-  s.placement = in.has("initial.position") ? "" : in.string("initial.placement", std::nullopt);
-  if (!s.placement.empty() && s.placement != "random")
-    throw InputError("initial.placement", "\"" + s.placement + "\"", "must be \"random\"");
-  if (s.placement.empty()) {
-    s.position = in.points("initial.position", s.n, false);
-    for (int i = 0; i < s.n; ++i) {
-      const double x = s.position(0, i), y = s.position(1, i);
-      if (!(x >= 0 && x < s.lx && y >= 0 && y < s.ly))
-        throw InputError("initial.position[" + std::to_string(i) + "]",
-                         "[" + std::to_string(x) + ", " + std::to_string(y) + "]",
-                         "must lie in the box [0, " + std::to_string(s.lx) + ") x [0, " +
-                             std::to_string(s.ly) + ")");
+  // Where the disks start: a packing file (box and positions from it), explicit positions, or
+  // random placement; the box is system.box or, for prepare and jam, the seed-shaped box.
+  if (in.has("initial.from")) {
+    s.from = in.string("initial.from", std::nullopt);
+    if (!run)
+      throw InputError("initial.from", "\"" + s.from + "\"",
+                       "is for run: prepare and jam place the disks themselves");
+    if (in.has("initial.position") || in.has("initial.placement"))
+      throw InputError("initial.from", "\"" + s.from + "\"",
+                       "excludes initial.position and initial.placement (the positions come "
+                       "from the packing)");
+    if (in.has("system.box"))
+      throw InputError("system.box", in.shown("system.box"),
+                       "must not be given with initial.from: the box comes from the packing");
+  } else {
+    if (in.has("system.box") || run) {
+      if (!in.has("system.box"))
+        throw InputError("system.box", "(missing)",
+                         "must be an array of 2 numbers [Lx, Ly] (or set initial.from to a "
+                         "packing made by granudiff prepare)");
+      const auto box = in.numbers("system.box", 2, std::nullopt);
+      s.lx = box[0];
+      s.ly = box[1];
+      require(s.lx > 0 && std::isfinite(s.lx), "system.box[0]", s.lx, "must be > 0");
+      require(s.ly > 0 && std::isfinite(s.ly), "system.box[1]", s.ly, "must be > 0");
+    } else {
+      std::tie(s.lx, s.ly) = seed_box(s.disk_area(), s.prepare.phi_initial);
+      in.record("system.box", {s.lx, s.ly});
+    }
+    if (run && s.phi)
+      throw InputError("initial.from", "(missing)",
+                       "a run at system.phi = " + show_number(*s.phi) +
+                           " starts from a packing: set initial.from to the file that "
+                           "granudiff prepare writes");
+    if (!run && !in.has("initial.position") && !in.has("initial.placement"))
+      in.string("initial.placement", std::string("random")); // the seed's protocol
+    if (!in.has("initial.position") && !in.has("initial.placement"))
+      throw InputError("initial.position", "(missing)",
+                       "give n pairs [x, y], set initial.placement = \"random\", or set "
+                       "initial.from to a packing");
+    s.placement = in.has("initial.position") ? "" : in.string("initial.placement", std::nullopt);
+    if (!s.placement.empty() && s.placement != "random")
+      throw InputError("initial.placement", "\"" + s.placement + "\"", "must be \"random\"");
+    if (s.placement.empty()) {
+      s.position = in.points("initial.position", s.n, false);
+      for (int i = 0; i < s.n; ++i) {
+        const double x = s.position(0, i), y = s.position(1, i);
+        if (!(x >= 0 && x < s.lx && y >= 0 && y < s.ly))
+          throw InputError("initial.position[" + std::to_string(i) + "]",
+                           "[" + std::to_string(x) + ", " + std::to_string(y) + "]",
+                           "must lie in the box [0, " + std::to_string(s.lx) + ") x [0, " +
+                               std::to_string(s.ly) + ")");
+      }
     }
   }
   s.velocity = in.points("initial.velocity", s.n, true);
@@ -333,7 +483,7 @@ Scene read_scene(toml::table table) {
   s.skin = in.number("neighbours.skin", 0.3);
   require(s.skin > 0 && std::isfinite(s.skin), "neighbours.skin", s.skin, "must be > 0");
 
-  s.steps = in.integer("run.steps", std::nullopt);
+  s.steps = run ? in.integer("run.steps", std::nullopt) : in.integer("run.steps", 0);
   require(s.steps >= 0, "run.steps", double(s.steps), "must be >= 0");
   // A seed is never chosen silently: required whenever the run draws random numbers; a run that
   // draws none records seed 0 (unused).
@@ -351,11 +501,51 @@ Scene read_scene(toml::table table) {
           "must be >= 0 (0: no trajectory)");
   s.check_every = in.integer("run.check_every", 100);
   require(s.check_every >= 1, "run.check_every", double(s.check_every), "must be >= 1");
+  if (s.agitation && s.agitation->calibration && s.agitation->calibration->block < s.check_every)
+    throw InputError("agitation.calibration_block", std::to_string(s.agitation->calibration->block),
+                     "must be at least run.check_every = " + std::to_string(s.check_every) +
+                         " (temperature is sampled at the checks)");
 
-  // Geometry that cannot hold the disks.
-  const double disk_area =
-      M_PI * (s.n / 2 * s.r_small * s.r_small + (s.n - s.n / 2) * s.r_large * s.r_large);
-  if (disk_area >= 0.9069 * s.lx * s.ly)
+  if (s.from.empty()) {
+    validate_box(s);
+    if (purpose == ScenePurpose::prepare) {
+      const double phi_box = s.disk_area() / (s.lx * s.ly);
+      if (*s.phi < phi_box * (1 - 1e-12))
+        throw InputError("system.phi", show_number(*s.phi),
+                         "must be at least the area fraction " + show_number(phi_box) +
+                             " of the initial box (prepare.phi_initial or system.box): prepare "
+                             "only compresses");
+    }
+    if (purpose == ScenePurpose::jam) {
+      const double phi_box = s.disk_area() / (s.lx * s.ly);
+      if (s.jam.phi_max <= phi_box)
+        throw InputError("jam.phi_max", show_number(s.jam.phi_max),
+                         "must exceed the area fraction " + show_number(phi_box) +
+                             " of the initial box (prepare.phi_initial or system.box)");
+    }
+  }
+  s.resolved = std::move(table);
+  return s;
+}
+
+} // namespace
+
+const std::vector<std::string>& scene_keys() {
+  return kKeys;
+}
+
+double Scene::disk_area() const {
+  return M_PI * (n / 2 * r_small * r_small + (n - n / 2) * r_large * r_large);
+}
+
+std::pair<double, double> seed_box(double disk_area, double phi) {
+  const double area = disk_area / phi;
+  const double lx = std::sqrt(area * 57.0 / 102.0);
+  return {lx, area / lx};
+}
+
+void validate_box(const Scene& s) {
+  if (s.disk_area() >= kClosePacking * s.lx * s.ly)
     throw InputError("system.box", "[" + std::to_string(s.lx) + ", " + std::to_string(s.ly) + "]",
                      "too small: the disks would cover more than the close-packing fraction "
                      "0.9069 of it");
@@ -371,18 +561,10 @@ Scene read_scene(toml::table table) {
                            (two ? "2 (2 R_max)" : "2 (2 R_max + neighbours.skin)") + " = " +
                            std::to_string(need));
   }
-  s.resolved = std::move(table);
-  return s;
-}
-
-} // namespace
-
-const std::vector<std::string>& scene_keys() {
-  return kKeys;
 }
 
 Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& overrides,
-                  const std::string& origin) {
+                  const std::string& origin, ScenePurpose purpose) {
   toml::table table;
   try {
     table = toml::parse(toml_text, origin);
@@ -394,15 +576,16 @@ Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& ov
   }
   for (const auto& o : overrides)
     apply_override(table, o);
-  return read_scene(std::move(table));
+  return read_scene(std::move(table), purpose);
 }
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides,
+                 ScenePurpose purpose) {
   std::ifstream file(path);
   if (!file) throw InputError("scene", path, "cannot be read (no such file or no permission)");
   std::stringstream text;
   text << file.rdbuf();
-  return parse_scene(text.str(), overrides, path);
+  return parse_scene(text.str(), overrides, path, purpose);
 }
 
 } // namespace granudiff

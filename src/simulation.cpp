@@ -2,6 +2,7 @@
 
 #include "models/make_model.hpp"
 #include "src/input_error.hpp"
+#include "src/io/packing_file.hpp"
 #include "src/io/run_writer.hpp"
 #include "src/observables/thermo.hpp"
 #include "src/placement.hpp"
@@ -55,20 +56,78 @@ std::pair<double, double> block_mean(const std::vector<double>& x) {
 }
 } // namespace
 
+// Positions, box and contact histories from a packing file (initial.from); its N and radii must
+// be the scene's, and so must its phi when the scene gives system.phi.
+void start_from_packing(Simulation& sim) {
+  Scene& sc = sim.scene;
+  const PackingRecord p = read_packing(sc.from);
+  const std::string file = "\"" + sc.from + "\"";
+  if (p.position.cols() != sc.n)
+    throw InputError("system.n", std::to_string(sc.n),
+                     "must equal the N = " + std::to_string(p.position.cols()) +
+                         " of the packing " + file);
+  const Particles expected = Particles::binary(sc.n, sc.r_small, sc.r_large, sc.mass);
+  if (((p.radius - expected.radius).abs() > 1e-12 * expected.radius).any())
+    throw InputError("system.radii",
+                     "[" + std::to_string(sc.r_small) + ", " + std::to_string(sc.r_large) + "]",
+                     "must equal the radii of the packing " + file);
+  if (!sc.periodic)
+    throw InputError("system.periodic", "false",
+                     "must be true with initial.from: packings are periodic");
+  if (sc.phi && std::abs(*sc.phi - p.phi) > 1e-9 * p.phi) {
+    std::ostringstream what;
+    what.precision(10);
+    what << "must equal the phi = " << p.phi << " of the packing " << file
+         << " (prepare it again at this system.phi)";
+    std::ostringstream v;
+    v.precision(10);
+    v << *sc.phi;
+    throw InputError("system.phi", v.str(), what.str());
+  }
+  sc.lx = p.lx;
+  sc.ly = p.ly;
+  validate_box(sc); // e.g. a skin too large for the packing's box
+  toml::array box;
+  box.push_back(p.lx);
+  box.push_back(p.ly);
+  sc.resolved["system"].as_table()->insert_or_assign("box", std::move(box));
+  sim.state.position = p.position;
+  if (sc.frictional()) {
+    sim.state.pairs = p.pairs;
+    sim.state.history = p.history;
+  }
+}
+
 Simulation build_simulation(const Scene& scene) {
   Simulation sim;
   sim.scene = scene;
-  sim.model = make_model(scene);
-  sim.stepper = make_stepper(scene.integrator);
   State& s = sim.state;
-  s.position = scene.placement == "random"
-                   ? place_randomly(sim.model->particles().radius, sim.model->box(), scene.seed)
-                   : scene.position;
+  if (!scene.from.empty()) start_from_packing(sim);
+  sim.model = make_model(sim.scene);
+  sim.stepper = make_stepper(scene.integrator);
+  if (scene.from.empty())
+    s.position = scene.placement == "random"
+                     ? place_randomly(sim.model->particles().radius, sim.model->box(), scene.seed)
+                     : scene.position;
   s.velocity = scene.velocity;
   s.omega = scene.omega;
   sim.model->refresh_pairs(s);
-  reject_overlaps(sim);
+  if (scene.from.empty()) reject_overlaps(sim); // a packing's disks touch, by design
   return sim;
+}
+
+void check_stable(const Simulation& sim, std::int64_t step) {
+  const Scene& sc = sim.scene;
+  const State& s = sim.state;
+  if (!s.position.allFinite() || !s.velocity.allFinite() || !s.omega.allFinite())
+    throw UnstableRun("unstable run: non-finite positions or velocities at step " +
+                      std::to_string(step) + "; reduce integrator.dt (now " +
+                      std::to_string(sc.integrator.dt) + ")");
+  const double peak = sim.model->take_peak_overlap();
+  if (peak > kUnstableOverlap)
+    throw UnstableRun("unstable run: overlap " + std::to_string(peak) + " (R_i + R_j) by step " +
+                      std::to_string(step) + " exceeds 0.2; reduce integrator.dt (now " +
+                      std::to_string(sc.integrator.dt) + ") or the agitation");
 }
 
 RunSummary run_simulation(Simulation& sim, RunWriter* writer) {
@@ -86,15 +145,7 @@ RunSummary run_simulation(Simulation& sim, RunWriter* writer) {
     if (k % sc.check_every != 0 && k != sc.steps) continue;
     // Observer: a pure evaluation with the stored history, never changing the trajectory.
     sim.model->evaluate(s, 0.0, probe);
-    if (!s.position.allFinite() || !s.velocity.allFinite() || !s.omega.allFinite())
-      throw UnstableRun("unstable run: non-finite positions or velocities at step " +
-                        std::to_string(k) + "; reduce integrator.dt (now " +
-                        std::to_string(sc.integrator.dt) + ")");
-    const double peak = sim.model->take_peak_overlap();
-    if (peak > kUnstableOverlap)
-      throw UnstableRun("unstable run: overlap " + std::to_string(peak) + " (R_i + R_j) by step " +
-                        std::to_string(k) + " exceeds 0.2; reduce integrator.dt (now " +
-                        std::to_string(sc.integrator.dt) + ") or the agitation");
+    check_stable(sim, k);
     if (2 * k > sc.steps) {
       const ThermoSample t = measure_thermo(s, *sim.model, probe);
       temperature.push_back(t.temperature);

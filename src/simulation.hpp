@@ -20,9 +20,15 @@ struct Simulation {
   std::unique_ptr<Stepper> stepper;
 };
 
-// Builds the state (explicit or random placement), the model and the stepper; rejects
-// overlapping initial disks with InputError.
+// Builds the state (explicit or random placement, or a packing file with initial.from: its box,
+// positions and contact histories), the model and the stepper; rejects overlapping initial
+// disks (except in a packing) and a packing whose N, radii or phi differ from the scene's with
+// InputError.
 Simulation build_simulation(const Scene& scene);
+
+// Throws UnstableRun (naming `step`) for non-finite positions, velocities or spins, or an overlap
+// above 20% of R_i + R_j met by any force evaluation since the last check.
+void check_stable(const Simulation& sim, std::int64_t step);
 
 struct RunSummary {
   double temperature = 0, temperature_error = 0; // mean over the second half, block error

@@ -1,14 +1,23 @@
-// granudiff command line: `granudiff run SCENE.toml [--set section.key=VALUE]... [--out FILE.h5]`.
-// Exit status: 0 success, 2 bad input (one line naming key, value and what is allowed),
-// 3 numerically unstable run, 1 anything else.
+// granudiff command line:
+//   granudiff run SCENE.toml [--set section.key=VALUE]... [--out FILE.h5]
+//   granudiff prepare SCENE.toml [--set ...]... --out PACKING.h5 [--reuse]
+//   granudiff jam SCENE.toml [--set ...]... [--out FILE.h5]
+// Exit status: 0 success, 2 bad input (one line naming key, value and what is allowed; also a
+// compression or a temperature calibration that cannot succeed), 3 numerically unstable run,
+// 1 anything else.
 #include "src/input_error.hpp"
+#include "src/io/packing_file.hpp"
 #include "src/io/run_writer.hpp"
+#include "src/prepare/compress.hpp"
+#include "src/prepare/jam.hpp"
 #include "src/scene.hpp"
 #include "src/simulation.hpp"
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -64,6 +73,94 @@ int run(const std::string& scene_path, const std::vector<std::string>& sets,
   return 0;
 }
 
+void print_step(const CompressionStep& s) {
+  const PackingMeasures& m = s.measures;
+  std::printf("  %5d  phi %.4f  P %10.4g  z %5.3f  E %10.4g  residual %9.3g  relax %7lld\n",
+              s.index, m.phi, m.pressure, m.contact_number, m.energy, m.residual,
+              (long long)s.relax_steps);
+  std::fflush(stdout);
+}
+
+int prepare(const std::string& scene_path, const std::vector<std::string>& sets,
+            const std::string& out_path, bool reuse) {
+  const Scene scene = load_scene(scene_path, sets, ScenePurpose::prepare);
+  if (out_path.empty()) throw InputError("--out", "(missing)", "prepare needs --out PACKING.h5");
+  const std::string key = preparation_key(scene.resolved);
+  if (reuse && std::filesystem::exists(out_path)) {
+    try {
+      if (read_packing(out_path, "--out").preparation_key == key) {
+        std::printf("granudiff prepare: %s is up to date (same preparation parameters)\n",
+                    out_path.c_str());
+        return 0;
+      }
+    } catch (const InputError&) {
+      // not a packing of ours: prepare it again
+    }
+  }
+  { RunWriter probe(out_path); } // a bad --out fails now, not after the compression
+  std::printf("granudiff prepare: %d disks, box %.4g x %.4g (phi %.4f) -> phi %.4f in steps of "
+              "%g, seed %llu\n",
+              scene.n, scene.lx, scene.ly, scene.disk_area() / (scene.lx * scene.ly), *scene.phi,
+              scene.prepare.dphi, (unsigned long long)scene.seed);
+  std::printf("  %5s  %-10s  %-12s  %-7s  %-12s  %-18s  %s\n", "step", "phi", "pressure", "z",
+              "energy/disk", "residual", "FIRE steps");
+  const auto start = std::chrono::steady_clock::now();
+  int last_percent = -1;
+  const PreparedPacking p = prepare_packing(scene, [&](const CompressionStep& s) {
+    const int percent = static_cast<int>(std::floor(100 * s.measures.phi + 1e-9));
+    if (percent != last_percent || s.measures.phi >= *scene.phi) print_step(s);
+    last_percent = percent;
+  });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_packing(out_path, p.record, p.log, scene.resolved);
+  const PackingRecord& r = p.record;
+  std::printf("granudiff prepare: phi %.6f, box %.6g x %.6g\n", r.phi, r.lx, r.ly);
+  std::printf("  pressure (contact)           %.5g\n", r.pressure);
+  std::printf("  mean contact number z        %.4g\n", r.contact_number);
+  std::printf("  elastic energy per disk      %.4g\n", r.energy);
+  std::printf("  force residual               %.3g (tolerance %g)\n", r.force_residual,
+              scene.prepare.force_tolerance);
+  std::printf("  largest overlap              %.3g (R_i + R_j)\n", r.max_overlap);
+  std::printf("  compression steps            %lld, FIRE steps %lld\n", r.compression_steps,
+              r.relaxation_steps);
+  std::printf("  wall time                    %.3g s\n", seconds);
+  std::printf("  wrote %s\n", out_path.c_str());
+  return 0;
+}
+
+int jam(const std::string& scene_path, const std::vector<std::string>& sets,
+        const std::string& out_path) {
+  const Scene scene = load_scene(scene_path, sets, ScenePurpose::jam);
+  if (!out_path.empty()) {
+    RunWriter probe(out_path);
+  } // a bad --out fails now
+  const JamParams& j = scene.jam;
+  std::printf("granudiff jam: %d disks, mu = %g, from phi %.4f in steps of %g, %lld seed%s from "
+              "%llu; phi_J: P / Kn > %g\n",
+              scene.n, scene.mu, scene.disk_area() / (scene.lx * scene.ly), scene.prepare.dphi,
+              (long long)j.seeds, j.seeds > 1 ? "s" : "", (unsigned long long)scene.seed,
+              j.pressure_threshold);
+  double last_pressure = 0;
+  const JamResult r = measure_jamming(scene, [&](std::uint64_t, const CompressionStep& s) {
+    last_pressure = s.measures.pressure / scene.kn;
+  });
+  for (const JamCurve& c : r.curves)
+    std::printf("  seed %-6llu phi_J %.4f  z_J %.3f  (stopped at phi %.4f, P / Kn %.3g)\n",
+                (unsigned long long)c.seed, c.phi_J, c.z_J, c.log.phi.back(),
+                c.log.pressure.back());
+  (void)last_pressure;
+  std::printf("granudiff jam: phi_J = %.4f +- %.4f (mean +- standard error over %zu seeds; "
+              "spread %.4f; resolution %g)\n",
+              r.phi_J_mean, r.phi_J_error, r.curves.size(), r.phi_J_std, scene.prepare.dphi);
+  std::printf("  wall time                    %.3g s\n", r.seconds);
+  if (!out_path.empty()) {
+    write_jam(out_path, r, scene);
+    std::printf("  wrote %s\n", out_path.c_str());
+  }
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -76,6 +173,21 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", sets, "override a scene key: section.key=VALUE (TOML value)")
       ->allow_extra_args(false);
   run_cmd->add_option("--out", out_path, "HDF5 output file");
+  bool reuse = false;
+  CLI::App* prepare_cmd =
+      app.add_subcommand("prepare", "place disks at random and compress them to system.phi");
+  prepare_cmd->add_option("scene", scene_path, "scene file (TOML)")->required();
+  prepare_cmd->add_option("--set", sets, "override a scene key: section.key=VALUE (TOML value)")
+      ->allow_extra_args(false);
+  prepare_cmd->add_option("--out", out_path, "packing file (HDF5)")->required();
+  prepare_cmd->add_flag("--reuse", reuse,
+                        "keep --out if it holds a packing of the same preparation parameters");
+  CLI::App* jam_cmd =
+      app.add_subcommand("jam", "compress un-agitated packings through jamming: phi_J over seeds");
+  jam_cmd->add_option("scene", scene_path, "scene file (TOML)")->required();
+  jam_cmd->add_option("--set", sets, "override a scene key: section.key=VALUE (TOML value)")
+      ->allow_extra_args(false);
+  jam_cmd->add_option("--out", out_path, "HDF5 file of the compression curves");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -84,6 +196,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run_cmd) return run(scene_path, sets, out_path);
+    if (*prepare_cmd) return prepare(scene_path, sets, out_path, reuse);
+    if (*jam_cmd) return jam(scene_path, sets, out_path);
   } catch (const InputError& e) {
     std::fprintf(stderr, "granudiff: error: %s\n", e.what());
     return 2;

@@ -41,6 +41,14 @@ Handle create_group(hid_t parent, const std::string& name) {
                 "H5Gcreate2");
 }
 
+Handle open_group(hid_t parent, const std::string& name) {
+  return Handle(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), H5Gclose, "H5Gopen2");
+}
+
+bool exists(hid_t parent, const std::string& name) {
+  return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0;
+}
+
 namespace {
 void attribute(hid_t object, const std::string& name, hid_t type, hid_t space, const void* data) {
   Handle attr(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
@@ -80,6 +88,77 @@ void write_dataset(hid_t parent, const std::string& name, const std::vector<hsiz
                         H5P_DEFAULT, H5P_DEFAULT),
              H5Dclose, "H5Dcreate2");
   check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
+}
+
+void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                   const long long* data) {
+  Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
+               "H5Screate_simple");
+  Handle set(H5Dcreate2(parent, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT),
+             H5Dclose, "H5Dcreate2");
+  check(H5Dwrite(set.get(), H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
+}
+
+namespace {
+template <class T>
+std::vector<T> read_all(hid_t parent, const std::string& name, hid_t type,
+                        std::vector<hsize_t>& shape) {
+  Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, ("H5Dopen2 " + name).c_str());
+  Handle space(H5Dget_space(set.get()), H5Sclose, "H5Dget_space");
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) throw std::runtime_error("HDF5 error in H5Sget_simple_extent_ndims");
+  shape.assign(rank, 0);
+  check(H5Sget_simple_extent_dims(space.get(), shape.data(), nullptr), "H5Sget_simple_extent_dims");
+  hsize_t count = 1;
+  for (hsize_t d : shape)
+    count *= d;
+  std::vector<T> out(count);
+  if (count) check(H5Dread(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "H5Dread");
+  return out;
+}
+
+Handle open_attribute(hid_t object, const std::string& name) {
+  return Handle(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, ("H5Aopen " + name).c_str());
+}
+} // namespace
+
+DoubleArray read_doubles(hid_t parent, const std::string& name) {
+  DoubleArray a;
+  a.data = read_all<double>(parent, name, H5T_NATIVE_DOUBLE, a.shape);
+  return a;
+}
+
+IntArray read_ints(hid_t parent, const std::string& name) {
+  IntArray a;
+  a.data = read_all<long long>(parent, name, H5T_NATIVE_LLONG, a.shape);
+  return a;
+}
+
+double read_double_attribute(hid_t object, const std::string& name) {
+  Handle attr = open_attribute(object, name);
+  double v = 0;
+  check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v), "H5Aread");
+  return v;
+}
+
+long long read_int_attribute(hid_t object, const std::string& name) {
+  Handle attr = open_attribute(object, name);
+  long long v = 0;
+  check(H5Aread(attr.get(), H5T_NATIVE_LLONG, &v), "H5Aread");
+  return v;
+}
+
+std::string read_string_attribute(hid_t object, const std::string& name) {
+  Handle attr = open_attribute(object, name);
+  Handle type(H5Aget_type(attr.get()), H5Tclose, "H5Aget_type");
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
+    throw std::runtime_error("HDF5 attribute " + name + " is not a fixed-length string");
+  std::string v(H5Tget_size(type.get()), '\0');
+  check(H5Aread(attr.get(), type.get(), v.data()), "H5Aread");
+  while (!v.empty() && v.back() == '\0')
+    v.pop_back();
+  return v;
 }
 
 GrowingDataset::GrowingDataset(hid_t parent, const std::string& name, std::vector<hsize_t> record)

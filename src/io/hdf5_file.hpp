@@ -29,6 +29,9 @@ void check(herr_t status, const char* what);
 Handle create_file(const std::string& path);
 Handle open_file_readonly(const std::string& path);
 Handle create_group(hid_t parent, const std::string& name);
+Handle open_group(hid_t parent, const std::string& name);
+// Whether a link `name` (a group or dataset) exists directly under parent.
+bool exists(hid_t parent, const std::string& name);
 
 // Attributes on any object.
 void write_attribute(hid_t object, const std::string& name, double value);
@@ -39,6 +42,24 @@ void write_attribute(hid_t object, const std::string& name, const std::vector<do
 // A fixed-size double dataset with the given shape.
 void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
                    const double* data);
+// A fixed-size 64-bit integer dataset.
+void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                   const long long* data);
+
+// Readers (throw std::runtime_error on a missing object or a type HDF5 cannot convert).
+struct DoubleArray {
+  std::vector<hsize_t> shape;
+  std::vector<double> data; // row-major
+};
+struct IntArray {
+  std::vector<hsize_t> shape;
+  std::vector<long long> data;
+};
+DoubleArray read_doubles(hid_t parent, const std::string& name);
+IntArray read_ints(hid_t parent, const std::string& name);
+double read_double_attribute(hid_t object, const std::string& name);
+long long read_int_attribute(hid_t object, const std::string& name);
+std::string read_string_attribute(hid_t object, const std::string& name);
 
 // A double dataset that grows along its first axis, one record of shape `record` at a time.
 class GrowingDataset {

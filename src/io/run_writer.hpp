@@ -31,6 +31,8 @@ public:
   // Values named "group/name", each written as attribute `name` of group `/group`.
   void write_counters(const std::map<std::string, double>& values);
   void finish();
+  // The open (partial) file, for writers of other layouts (src/io/packing_file.hpp).
+  hid_t file() const { return file_.get(); }
 
 private:
   std::string path_, partial_;

@@ -1,0 +1,54 @@
+#pragma once
+// The packing file written by `granudiff prepare` and read by a run with initial.from.
+// Layout (README "Packing file"):
+//   /                  attributes: schema_version, granudiff_version, git_revision,
+//                      library_versions, kind = "packing"
+//   /parameters        the resolved preparation scene (as in a run file)
+//   /packing           attributes: n, box [2], phi, pressure (contact virial, the packing is at
+//                      rest), contact_number, energy (elastic, per disk), force_residual,
+//                      max_overlap, seed, compression_steps, relaxation_steps,
+//                      preparation_key; datasets:
+//     position [N, 2]  folded into the box [0, Lx) x [0, Ly)
+//     radius   [N]
+//     pairs    [P, 2]  int64, the touching pairs (i < j), sorted
+//     history  [P]     their tangential histories s (zeros in a frictionless preparation)
+//   /compression       the protocol's log, one entry per compression step: phi, pressure,
+//                      contact_number, energy, residual, relaxation_steps [K]
+#include "src/state.hpp"
+
+#include <Eigen/Core>
+#include <string>
+#include <toml++/toml.h>
+#include <vector>
+
+namespace granudiff {
+
+struct PackingRecord {
+  Eigen::Array2Xd position;
+  Eigen::ArrayXd radius;
+  double lx = 0, ly = 0;
+  std::vector<Pair> pairs;
+  std::vector<double> history;
+  double phi = 0, pressure = 0, contact_number = 0, energy = 0, force_residual = 0, max_overlap = 0;
+  long long seed = 0, compression_steps = 0, relaxation_steps = 0;
+  // The preparation parameters as one string (system, contact, prepare keys and run.seed), so
+  // that a cached packing can be recognised (granudiff prepare --reuse).
+  std::string preparation_key;
+};
+
+struct CompressionLog {
+  std::vector<double> phi, pressure, contact_number, energy, residual, relaxation_steps;
+};
+
+// Writes PATH (through PATH.partial, renamed when complete).
+void write_packing(const std::string& path, const PackingRecord& packing, const CompressionLog& log,
+                   const toml::table& resolved);
+
+// Reads a packing; a missing or malformed file is an InputError naming `key` (initial.from).
+PackingRecord read_packing(const std::string& path, const std::string& key = "initial.from");
+
+// The preparation key of a resolved scene: every system, contact and prepare key and run.seed,
+// as "key=value;" in key order.
+std::string preparation_key(const toml::table& resolved);
+
+} // namespace granudiff

@@ -1,0 +1,186 @@
+#include "src/prepare/compress.hpp"
+
+#include "models/make_model.hpp"
+#include "src/box.hpp"
+#include "src/input_error.hpp"
+#include "src/placement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace granudiff {
+
+namespace {
+std::unique_ptr<Model> unagitated_model(Scene scene) {
+  scene.agitation.reset(); // relaxation is mechanical only: no damping of the background, no kicks
+  return make_model(scene);
+}
+
+std::string show(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+} // namespace
+
+Packing::Packing(const Scene& scene)
+    : scene_(scene), model_(unagitated_model(scene)), lx0_(scene.lx), ly0_(scene.ly),
+      phi0_(scene.disk_area() / (scene.lx * scene.ly)) {
+  state_.position = scene.placement == "random"
+                        ? place_randomly(model_->particles().radius, model_->box(), scene.seed)
+                        : scene.position;
+  state_.velocity = Eigen::Array2Xd::Zero(2, scene.n);
+  state_.omega = Eigen::ArrayXd::Zero(scene.n);
+  model_->refresh_pairs(state_);
+}
+
+double Packing::phi() const {
+  return scene_.disk_area() / (scene_.lx * scene_.ly);
+}
+
+void Packing::scale_to(double phi) {
+  // The box of area fraction phi, computed from the initial one so that no rounding drifts.
+  const double lx = lx0_ * std::sqrt(phi0_ / phi);
+  state_.position *= lx / scene_.lx;
+  scene_.lx = lx;
+  scene_.ly = ly0_ * std::sqrt(phi0_ / phi);
+  model_ = unagitated_model(scene_); // a model of the new box; its list is built on refresh
+  model_->refresh_pairs(state_);     // carries every history over
+}
+
+FireResult Packing::relax() {
+  FireOptions o;
+  o.dt_start = scene_.prepare.fire_dt;
+  o.force_tolerance = scene_.prepare.force_tolerance;
+  o.max_steps = scene_.prepare.max_relax_steps;
+  const FireResult r = fire_relax(state_, *model_, o);
+  if (!r.converged)
+    throw InputError("prepare.max_relax_steps", std::to_string(o.max_steps),
+                     "compression did not converge: at phi = " + show(phi()) +
+                         " the largest net force is still " + show(r.residual) +
+                         " > prepare.force_tolerance = " + show(o.force_tolerance) +
+                         "; raise prepare.max_relax_steps or prepare.force_tolerance, or "
+                         "lower system.phi");
+  if (model_->take_peak_overlap() > 0.2)
+    throw UnstableRun(
+        "unstable relaxation: an overlap above 0.2 (R_i + R_j) at phi = " + show(phi()) +
+        "; reduce prepare.fire_dt (now " + show(o.dt_start) + ") or prepare.dphi");
+  return r;
+}
+
+PackingMeasures Packing::measure() const {
+  Forces f;
+  model_->evaluate(state_, 0.0, f);
+  PackingMeasures m;
+  const double area = scene_.lx * scene_.ly;
+  const double n = state_.size();
+  m.phi = phi();
+  m.pressure = f.virial / (2 * area);
+  m.contact_number = 2.0 * f.contacts / n;
+  m.residual = force_residual(f, *model_);
+  m.max_overlap = f.max_overlap;
+  const auto& x = state_.position;
+  const auto& r = model_->particles().radius;
+  const Box& box = model_->box();
+  const bool history = model_->has_history() && state_.history.size() == state_.pairs.size();
+  double energy = 0;
+  for (std::size_t k = 0; k < state_.pairs.size(); ++k) {
+    const Pair& p = state_.pairs[k];
+    double dx = x(0, p.i) - x(0, p.j), dy = x(1, p.i) - x(1, p.j);
+    minimum_image<true>(box, dx, dy);
+    const double delta = r[p.i] + r[p.j] - std::sqrt(dx * dx + dy * dy);
+    if (delta <= 0) continue;
+    energy += 0.4 * scene_.kn * delta * delta * std::sqrt(delta);
+    if (history)
+      energy += 0.5 * scene_.kt * std::sqrt(delta) * state_.history[k] * state_.history[k];
+  }
+  m.energy = energy / n;
+  return m;
+}
+
+PackingRecord Packing::record() const {
+  PackingRecord p;
+  const PackingMeasures m = measure();
+  const int n = state_.size();
+  p.lx = scene_.lx;
+  p.ly = scene_.ly;
+  p.position.resize(2, n);
+  for (int i = 0; i < n; ++i) {
+    p.position(0, i) = wrap(state_.position(0, i), p.lx);
+    p.position(1, i) = wrap(state_.position(1, i), p.ly);
+  }
+  p.radius = model_->particles().radius;
+  const auto& r = p.radius;
+  const bool history = model_->has_history() && state_.history.size() == state_.pairs.size();
+  for (std::size_t k = 0; k < state_.pairs.size(); ++k) {
+    const Pair& q = state_.pairs[k];
+    double dx = state_.position(0, q.i) - state_.position(0, q.j);
+    double dy = state_.position(1, q.i) - state_.position(1, q.j);
+    minimum_image<true>(model_->box(), dx, dy);
+    const double reach = r[q.i] + r[q.j];
+    if (dx * dx + dy * dy >= reach * reach) continue;
+    p.pairs.push_back(q);
+    p.history.push_back(history ? state_.history[k] : 0.0);
+  }
+  p.phi = m.phi;
+  p.pressure = m.pressure;
+  p.contact_number = m.contact_number;
+  p.energy = m.energy;
+  p.force_residual = m.residual;
+  p.max_overlap = m.max_overlap;
+  p.seed = static_cast<long long>(scene_.seed);
+  p.preparation_key = preparation_key(scene_.resolved);
+  return p;
+}
+
+void compress(Packing& packing, double phi_target,
+              const std::function<bool(const CompressionStep&)>& on_step) {
+  const double dphi = packing.scene().prepare.dphi;
+  CompressionStep step;
+  step.relax_steps = packing.relax().steps;
+  step.measures = packing.measure();
+  if (!on_step(step)) return;
+  // phi_k = phi_0 + k dphi (not accumulated, so no drift), the last step landing on the target.
+  const double phi0 = packing.phi();
+  while (packing.phi() < phi_target) {
+    ++step.index;
+    const double phi = std::min(phi0 + step.index * dphi, phi_target);
+    packing.scale_to(phi);
+    step.relax_steps = packing.relax().steps;
+    step.measures = packing.measure();
+    if (!on_step(step)) return;
+    if (phi >= phi_target) break;
+  }
+}
+
+} // namespace granudiff
+
+namespace granudiff {
+
+PreparedPacking prepare_packing(const Scene& scene,
+                                const std::function<void(const CompressionStep&)>& progress) {
+  Packing packing(scene);
+  PreparedPacking out;
+  long long relax_total = 0, steps = 0;
+  compress(packing, *scene.phi, [&](const CompressionStep& s) {
+    CompressionLog& l = out.log;
+    l.phi.push_back(s.measures.phi);
+    l.pressure.push_back(s.measures.pressure);
+    l.contact_number.push_back(s.measures.contact_number);
+    l.energy.push_back(s.measures.energy);
+    l.residual.push_back(s.measures.residual);
+    l.relaxation_steps.push_back(double(s.relax_steps));
+    relax_total += s.relax_steps;
+    steps = s.index;
+    if (progress) progress(s);
+    return true;
+  });
+  out.record = packing.record();
+  out.record.compression_steps = steps;
+  out.record.relaxation_steps = relax_total;
+  return out;
+}
+
+} // namespace granudiff

@@ -1,0 +1,83 @@
+#pragma once
+// Quasistatic compression, the seed's preparation protocol.
+//
+// Start: the scene's disks (random sequential placement, src/placement.hpp, unless
+// initial.position is given) in the initial box (system.box, or the seed-shaped 57 : 102 box
+// of area fraction prepare.phi_initial), at rest, without agitation. Then, until the target:
+//   1. affine compression: phi <- min(phi + prepare.dphi, target); box and unwrapped positions
+//      are scaled by sqrt(phi_old / phi_new) about the origin (minimum-image separations scale
+//      the same way); contact histories are kept;
+//   2. relaxation to mechanical equilibrium by FIRE (src/prepare/fire.hpp) until the largest
+//      net force and torque / R are below prepare.force_tolerance; a relaxation that needs more
+//      than prepare.max_relax_steps iterations is an InputError naming that key (exit 2).
+// Deterministic for a seed (placement and FIRE draw nothing else; one thread).
+//
+// Measures of a relaxed packing (at rest, so the virial has no kinetic part):
+//   pressure P = sum_contacts r_ij F_n,ij / (2 A), contact number z = 2 (touching pairs) / N
+//   (rattlers included), elastic energy per disk E = (1/N) sum_contacts [(2/5) Kn delta^{5/2} +
+//   (1/2) Kt delta^{1/2} s^2], residual max_i max(|F_i|, |tau_i| / R_i), and the largest overlap
+//   delta / (R_i + R_j).
+#include "models/model.hpp"
+#include "src/io/packing_file.hpp"
+#include "src/prepare/fire.hpp"
+#include "src/scene.hpp"
+#include "src/state.hpp"
+
+#include <functional>
+#include <memory>
+
+namespace granudiff {
+
+struct PackingMeasures {
+  double phi = 0, pressure = 0, contact_number = 0, energy = 0, residual = 0, max_overlap = 0;
+};
+
+struct CompressionStep {
+  int index = 0;                // 0: the initial placement
+  PackingMeasures measures;     // after the relaxation
+  std::int64_t relax_steps = 0; // FIRE iterations of this step
+};
+
+class Packing {
+public:
+  // Places the scene's disks in its box (scene.lx, scene.ly); no relaxation yet.
+  explicit Packing(const Scene& scene);
+
+  double phi() const;
+  // Affine compression (or expansion) to area fraction phi; no relaxation.
+  void scale_to(double phi);
+  // FIRE relaxation; InputError (prepare.max_relax_steps) if it does not converge.
+  FireResult relax();
+  PackingMeasures measure() const;
+
+  const Scene& scene() const { return scene_; } // with the current box
+  const State& state() const { return state_; }
+  const Model& model() const { return *model_; }
+
+  // The packing as written to a file: positions folded into the box, the touching pairs and
+  // their histories, the measures.
+  PackingRecord record() const;
+
+private:
+  Scene scene_;
+  State state_;
+  std::unique_ptr<Model> model_;
+  double lx0_, ly0_, phi0_; // the initial box: every box is computed from it (no drift)
+};
+
+// Compresses `packing` from its current phi to phi_target (the initial state is relaxed and
+// reported first, as step 0). on_step is called after every relaxation; returning false stops
+// the compression early (the jamming measurement stops past jamming).
+void compress(Packing& packing, double phi_target,
+              const std::function<bool(const CompressionStep&)>& on_step);
+
+// The whole preparation of `granudiff prepare`: place, compress to system.phi, and report every
+// step to `progress` (may be empty).
+struct PreparedPacking {
+  PackingRecord record;
+  CompressionLog log;
+};
+PreparedPacking prepare_packing(const Scene& scene,
+                                const std::function<void(const CompressionStep&)>& progress);
+
+} // namespace granudiff

@@ -1,0 +1,52 @@
+#pragma once
+// The jamming point of the scene's packings (`granudiff jam`).
+//
+// For each of jam.seeds seeds (run.seed, run.seed + 1, ...): the preparation protocol of
+// src/prepare/compress.hpp (random placement in the initial box, affine steps of prepare.dphi,
+// FIRE to prepare.force_tolerance, no agitation) from the initial box upwards, recording after
+// every relaxation phi, the pressure P, the contact number z and the elastic energy per disk, until
+// P / Kn exceeds jam.pressure_stop or phi reaches jam.phi_max. phi_J of a seed is the first
+// phi of the curve with P / Kn > jam.pressure_threshold (its resolution is prepare.dphi); the
+// report is the mean over seeds, their standard deviation and the standard error of the mean.
+//
+// Why a threshold of 1e-6 Kn: below jamming a relaxed packing keeps contact forces of the order
+// of the force tolerance (1e-4 = 5e-10 Kn in force units, lengths in small diameters), so P / Kn
+// stays below about 1e-9; one dphi = 1e-3 step past jamming gives P / Kn ~ (dphi)^{3/2} ~ 3e-5
+// (Hertz: P ~ Kn (phi - phi_J)^{3/2}). 1e-6 sits three decades above the floor and well below one
+// step's rise, so phi_J does not depend on the threshold at this resolution (checked: any
+// threshold from 1e-8 to 1e-5 gives the same phi_J).
+#include "src/io/packing_file.hpp"
+#include "src/prepare/compress.hpp"
+#include "src/scene.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace granudiff {
+
+struct JamCurve {
+  std::uint64_t seed = 0;
+  CompressionLog log;
+  double phi_J = 0; // first phi with P / Kn above the threshold
+  double z_J = 0;   // contact number there
+};
+
+struct JamResult {
+  std::vector<JamCurve> curves;
+  double phi_J_mean = 0, phi_J_std = 0, phi_J_error = 0; // std: over seeds (0 for one seed)
+  double seconds = 0;
+};
+
+// Throws InputError (jam.phi_max) when a packing does not jam below jam.phi_max.
+JamResult
+measure_jamming(const Scene& scene,
+                const std::function<void(std::uint64_t seed, const CompressionStep&)>& progress);
+
+// /jam: attributes phi_J (mean), phi_J_std, phi_J_error, seeds, pressure_threshold,
+// pressure_stop, dphi; datasets phi_J [k], z_J [k], seed [k]; one group /jam/seed_<s> per seed
+// with phi, pressure (P / Kn), contact_number, energy, residual, relaxation_steps.
+void write_jam(const std::string& path, const JamResult& result, const Scene& scene);
+
+} // namespace granudiff
