@@ -48,6 +48,7 @@ add_library(granudiff_core STATIC
   src/prepare/fire.cpp
   src/prepare/compress.cpp
   src/prepare/jam.cpp
+  src/prepare/calibrate.cpp
   models/make_model.cpp
   integrators/verlet_kick.cpp
   integrators/stepper_registry.cpp

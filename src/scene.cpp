@@ -46,11 +46,14 @@ const std::vector<std::string> kKeys = {
     "agitation.temperature",
     "agitation.calibration_tolerance",
     "agitation.calibration_block",
+    "agitation.calibration_warmup",
     "agitation.calibration_max_steps",
     "agitation.Gamma_max",
     "initial.from",
     "prepare.phi_initial",
     "prepare.dphi",
+    "prepare.dphi_coarse",
+    "prepare.phi_fine",
     "prepare.force_tolerance",
     "prepare.fire_dt",
     "prepare.max_relax_steps",
@@ -291,10 +294,16 @@ void read_prepare(Reader& in, PrepareParams& p) {
           "must be > 0 and at most 0.55 (random sequential placement of disks stalls near 0.55)");
   p.dphi = in.number("prepare.dphi", 1e-3);
   require(p.dphi > 0 && p.dphi <= 0.05, "prepare.dphi", p.dphi, "must be > 0 and at most 0.05");
+  p.dphi_coarse = in.number("prepare.dphi_coarse", 0.01);
+  require(p.dphi_coarse >= p.dphi && p.dphi_coarse <= 0.05, "prepare.dphi_coarse", p.dphi_coarse,
+          "must be at least prepare.dphi = " + show_number(p.dphi) + " and at most 0.05");
+  p.phi_fine = in.number("prepare.phi_fine", 0.7);
+  require(p.phi_fine > 0 && p.phi_fine < kClosePacking, "prepare.phi_fine", p.phi_fine,
+          "must be > 0 and below 0.9069");
   p.force_tolerance = in.number("prepare.force_tolerance", 1e-4);
   require(p.force_tolerance > 0 && std::isfinite(p.force_tolerance), "prepare.force_tolerance",
           p.force_tolerance, "must be > 0");
-  p.fire_dt = in.number("prepare.fire_dt", 1e-4);
+  p.fire_dt = in.number("prepare.fire_dt", 3e-4);
   require(p.fire_dt > 0 && std::isfinite(p.fire_dt), "prepare.fire_dt", p.fire_dt, "must be > 0");
   p.max_relax_steps = in.integer("prepare.max_relax_steps", std::int64_t{200'000});
   require(p.max_relax_steps >= 1, "prepare.max_relax_steps", double(p.max_relax_steps),
@@ -326,8 +335,9 @@ void read_agitation(Reader& in, Scene& s) {
     throw InputError("agitation.temperature", in.shown("agitation.temperature"),
                      "give exactly one of agitation.Gamma and agitation.temperature, not both");
   if (!by_temperature) {
-    for (const char* key : {"agitation.calibration_tolerance", "agitation.calibration_block",
-                            "agitation.calibration_max_steps", "agitation.Gamma_max"})
+    for (const char* key :
+         {"agitation.calibration_tolerance", "agitation.calibration_block",
+          "agitation.calibration_warmup", "agitation.calibration_max_steps", "agitation.Gamma_max"})
       if (in.has(key))
         throw InputError(key, in.shown(key),
                          "only with agitation.temperature (a calibrated Gamma)");
@@ -348,7 +358,9 @@ void read_agitation(Reader& in, Scene& s) {
             "must be > 0 and below 0.5 (relative)");
     c.block = in.integer("agitation.calibration_block", std::int64_t{2000});
     require(c.block >= 1, "agitation.calibration_block", double(c.block), "must be >= 1 steps");
-    c.max_steps = in.integer("agitation.calibration_max_steps", std::int64_t{1'000'000});
+    c.warmup = in.integer("agitation.calibration_warmup", std::int64_t{100'000});
+    require(c.warmup >= 0, "agitation.calibration_warmup", double(c.warmup), "must be >= 0 steps");
+    c.max_steps = in.integer("agitation.calibration_max_steps", std::int64_t{2'000'000});
     require(c.max_steps >= c.block, "agitation.calibration_max_steps", double(c.max_steps),
             "must be at least agitation.calibration_block = " + std::to_string(c.block));
     c.Gamma_max = in.number("agitation.Gamma_max", 100 * a.Gamma);

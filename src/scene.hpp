@@ -19,7 +19,8 @@ struct CalibrationParams {
   double temperature = 0;             // target T = m<v^2>/2, > 0
   double tolerance = 0.01;            // relative: |T - target| and 3 standard errors below this
   std::int64_t block = 2000;          // steps per measuring block
-  std::int64_t max_steps = 1'000'000; // equilibration longer than this is an error
+  std::int64_t warmup = 100'000;      // steps run (unmeasured) once T is within 3 tol of target
+  std::int64_t max_steps = 2'000'000; // equilibration longer than this is an error
   double Gamma_max = 0; // a calibration needing more is an error (default 100 x guess)
 };
 
@@ -33,10 +34,12 @@ struct AgitationParams {
 
 // Quasistatic compression ([prepare]; src/prepare/compress.hpp and fire.hpp).
 struct PrepareParams {
-  double phi_initial = 0.4;               // area fraction of the default placement box
-  double dphi = 1e-3;                     // area-fraction increment of one affine compression step
+  double phi_initial = 0.4;  // area fraction of the default placement box
+  double dphi = 1e-3;        // area-fraction increment of one affine step above phi_fine
+  double dphi_coarse = 0.01; // ... and below phi_fine, far from jamming
+  double phi_fine = 0.7;
   double force_tolerance = 1e-4;          // relaxed when max |F_i| and max |tau_i| / R_i are below
-  double fire_dt = 1e-4;                  // FIRE's initial step (its largest is 10 times this)
+  double fire_dt = 3e-4;                  // FIRE's initial step (its largest is 10 times this)
   std::int64_t max_relax_steps = 200'000; // per relaxation; more is a compression that failed
 };
 

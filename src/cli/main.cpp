@@ -8,6 +8,7 @@
 #include "src/input_error.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/io/run_writer.hpp"
+#include "src/prepare/calibrate.hpp"
 #include "src/prepare/compress.hpp"
 #include "src/prepare/jam.hpp"
 #include "src/scene.hpp"
@@ -20,12 +21,14 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 using namespace granudiff;
 
 namespace {
 
-void print_summary(const Simulation& sim, const RunSummary& r) {
+void print_summary(const Simulation& sim, const RunSummary& r,
+                   const std::optional<CalibrationResult>& cal) {
   const Scene& s = sim.scene;
   std::printf("granudiff: %d disks, %lld steps of dt = %g with %s\n", s.n, (long long)s.steps,
               s.integrator.dt, s.integrator.name.c_str());
@@ -36,6 +39,12 @@ void print_summary(const Simulation& sim, const RunSummary& r) {
     std::printf(
         "  temperature T = m<v^2>/2     %.5g (too few samples for an error: see run.check_every)\n",
         r.temperature);
+  if (cal) {
+    std::printf("  calibrated Gamma (frozen)    %.6g (free-disk guess %.6g; target T = %g)\n",
+                cal->Gamma, cal->Gamma_initial, cal->temperature_target);
+    std::printf("  equilibration                %lld steps (t = %.4g) in %d rounds\n",
+                (long long)cal->equilibration_steps, cal->equilibration_time, cal->rounds);
+  }
   std::printf("  pressure (kinetic + contact) %.5g (contact part %.5g)\n", r.pressure,
               r.pressure_contact);
   std::printf("  mean contact number z        %.4g\n", r.contact_number);
@@ -51,7 +60,16 @@ int run(const std::string& scene_path, const std::vector<std::string>& sets,
   std::unique_ptr<RunWriter> writer;
   if (!out_path.empty()) {
     writer = std::make_unique<RunWriter>(out_path);
-    writer->write_parameters(scene.resolved);
+    writer->write_parameters(sim.scene.resolved);
+  }
+  std::optional<CalibrationResult> cal;
+  if (scene.agitation && scene.agitation->calibration) {
+    std::printf("granudiff: calibrating Gamma to T = %g (tolerance %g)\n",
+                scene.agitation->calibration->temperature, scene.agitation->calibration->tolerance);
+    cal = calibrate_temperature(sim, [](const std::string& line) {
+      std::printf("%s\n", line.c_str());
+      std::fflush(stdout);
+    });
   }
   const RunSummary r = run_simulation(sim, writer.get());
   if (writer) {
@@ -66,9 +84,21 @@ int run(const std::string& scene_path, const std::vector<std::string>& sets,
                            {"force_evaluations", double(r.force_evaluations)},
                            {"final_time", sim.state.time}});
     writer->write_counters(sim.stepper->counters());
+    if (cal)
+      writer->write_counters(
+          {{"calibration/temperature_target", cal->temperature_target},
+           {"calibration/Gamma", cal->Gamma},
+           {"calibration/Gamma_initial", cal->Gamma_initial},
+           {"calibration/temperature", r.temperature},
+           {"calibration/temperature_error", r.temperature_error},
+           {"calibration/equilibration_temperature", cal->temperature},
+           {"calibration/equilibration_temperature_error", cal->temperature_error},
+           {"calibration/equilibration_steps", double(cal->equilibration_steps)},
+           {"calibration/equilibration_time", cal->equilibration_time},
+           {"calibration/rounds", double(cal->rounds)}});
     writer->finish();
   }
-  print_summary(sim, r);
+  print_summary(sim, r, cal);
   if (writer) std::printf("  wrote %s\n", out_path.c_str());
   return 0;
 }

@@ -137,16 +137,25 @@ PackingRecord Packing::record() const {
 
 void compress(Packing& packing, double phi_target,
               const std::function<bool(const CompressionStep&)>& on_step) {
-  const double dphi = packing.scene().prepare.dphi;
+  const PrepareParams& o = packing.scene().prepare;
   CompressionStep step;
   step.relax_steps = packing.relax().steps;
   step.measures = packing.measure();
   if (!on_step(step)) return;
-  // phi_k = phi_0 + k dphi (not accumulated, so no drift), the last step landing on the target.
+  // Coarse steps up to phi_fine, then phi_k = phi_fine + k dphi (multiples, not accumulated, so
+  // no rounding drifts), the last step landing on the target.
   const double phi0 = packing.phi();
+  int coarse = 0, fine = 0;
   while (packing.phi() < phi_target) {
     ++step.index;
-    const double phi = std::min(phi0 + step.index * dphi, phi_target);
+    double phi = phi0 + (coarse + 1) * o.dphi_coarse;
+    if (phi <= o.phi_fine) {
+      ++coarse;
+    } else {
+      const double base = std::max(phi0, std::min(o.phi_fine, phi0 + coarse * o.dphi_coarse));
+      phi = base + (++fine) * o.dphi;
+    }
+    phi = std::min(phi, phi_target);
     packing.scale_to(phi);
     step.relax_steps = packing.relax().steps;
     step.measures = packing.measure();

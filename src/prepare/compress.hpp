@@ -4,9 +4,11 @@
 // Start: the scene's disks (random sequential placement, src/placement.hpp, unless
 // initial.position is given) in the initial box (system.box, or the seed-shaped 57 : 102 box
 // of area fraction prepare.phi_initial), at rest, without agitation. Then, until the target:
-//   1. affine compression: phi <- min(phi + prepare.dphi, target); box and unwrapped positions
-//      are scaled by sqrt(phi_old / phi_new) about the origin (minimum-image separations scale
-//      the same way); contact histories are kept;
+//   1. affine compression: phi <- min(phi + dphi, target), with dphi = prepare.dphi_coarse (0.01)
+//      up to prepare.phi_fine (0.7, far below jamming for any friction: the random-loose limit of
+//      frictional disks is about 0.77) and prepare.dphi (1e-3) above it; box and unwrapped
+//      positions are scaled by sqrt(phi_old / phi_new) about the origin (minimum-image separations
+//      scale the same way); contact histories are kept;
 //   2. relaxation to mechanical equilibrium by FIRE (src/prepare/fire.hpp) until the largest
 //      net force and torque / R are below prepare.force_tolerance; a relaxation that needs more
 //      than prepare.max_relax_steps iterations is an InputError naming that key (exit 2).

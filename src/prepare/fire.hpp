@@ -34,7 +34,7 @@
 namespace granudiff {
 
 struct FireOptions {
-  double dt_start = 1e-4;
+  double dt_start = 3e-4;
   double dt_max_factor = 10;
   int n_min = 5;
   double f_inc = 1.1, f_dec = 0.5, alpha_start = 0.1, f_alpha = 0.99;
