@@ -33,7 +33,10 @@ measure_jamming(const Scene& scene,
       l.energy.push_back(m.energy);
       l.residual.push_back(m.residual);
       l.relaxation_steps.push_back(double(step.relax_steps));
-      if (!jammed && p > j.pressure_threshold) {
+      // Small packings jam and unjam again near the onset: phi_J starts the final jammed branch.
+      if (p <= j.pressure_threshold) {
+        jammed = false;
+      } else if (!jammed) {
         jammed = true;
         curve.phi_J = m.phi;
         curve.z_J = m.contact_number;
