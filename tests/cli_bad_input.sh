@@ -11,7 +11,6 @@ set -uo pipefail
 bin=${1:?usage: cli_bad_input.sh GRANUDIFF SOURCE_DIR}
 src=${2:?usage: cli_bad_input.sh GRANUDIFF SOURCE_DIR}
 two="$src/studies/scenes/two-disk.toml"
-agitated="$src/studies/scenes/agitated.toml"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failures=0
@@ -96,9 +95,9 @@ run_case "unstable two-disk run (checked every step)" 3 "unstable" -- \
   --set run.check_every=1
 run_case "unstable two-disk run (default checks)" 3 "unstable" -- \
   "$two" --set integrator.dt=0.05 --set 'initial.velocity=[[10.0,0.0],[-10.0,0.0]]'
+printf '[system]\nn = 200\nbox = [16.12, 28.84]\n[agitation]\nGamma = 6.0\n[initial]\nplacement = "random"\n[run]\nsteps = 1000\nseed = 20261213\n' >"$tmp/agitated-random.toml"
 run_case "unstable agitated run" 3 "unstable|integrator.dt" -- \
-  "$agitated" --set integrator.dt=0.01 --set run.steps=1000 --set system.n=200 \
-  --set 'system.box=[16.12,28.84]'
+  "$tmp/agitated-random.toml" --set integrator.dt=0.01
 
 # A good run: status 0, summary on stdout, nothing on stderr, a readable HDF5 file.
 cases=$((cases + 1))
