@@ -434,6 +434,11 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
       throw InputError("system.box", in.shown("system.box"),
                        "must not be given with initial.from: the box comes from the packing");
   } else {
+    if (run && s.phi)
+      throw InputError("initial.from", "(missing)",
+                       "a run at system.phi = " + show_number(*s.phi) +
+                           " starts from a packing: set initial.from to the file that "
+                           "granudiff prepare writes");
     if (in.has("system.box") || run) {
       if (!in.has("system.box"))
         throw InputError("system.box", "(missing)",
@@ -448,11 +453,6 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
       std::tie(s.lx, s.ly) = seed_box(s.disk_area(), s.prepare.phi_initial);
       in.record("system.box", {s.lx, s.ly});
     }
-    if (run && s.phi)
-      throw InputError("initial.from", "(missing)",
-                       "a run at system.phi = " + show_number(*s.phi) +
-                           " starts from a packing: set initial.from to the file that "
-                           "granudiff prepare writes");
     if (!run && !in.has("initial.position") && !in.has("initial.placement"))
       in.string("initial.placement", std::string("random")); // the seed's protocol
     if (!in.has("initial.position") && !in.has("initial.placement"))
