@@ -358,7 +358,7 @@ void read_agitation(Reader& in, Scene& s) {
             "must be > 0 and below 0.5 (relative)");
     c.block = in.integer("agitation.calibration_block", std::int64_t{2000});
     require(c.block >= 1, "agitation.calibration_block", double(c.block), "must be >= 1 steps");
-    c.warmup = in.integer("agitation.calibration_warmup", std::int64_t{100'000});
+    c.warmup = in.integer("agitation.calibration_warmup", std::int64_t{200'000});
     require(c.warmup >= 0, "agitation.calibration_warmup", double(c.warmup), "must be >= 0 steps");
     c.max_steps = in.integer("agitation.calibration_max_steps", std::int64_t{2'000'000});
     require(c.max_steps >= c.block, "agitation.calibration_max_steps", double(c.max_steps),

@@ -19,7 +19,7 @@ struct CalibrationParams {
   double temperature = 0;             // target T = m<v^2>/2, > 0
   double tolerance = 0.01;            // relative: |T - target| and 3 standard errors below this
   std::int64_t block = 2000;          // steps per measuring block
-  std::int64_t warmup = 100'000;      // steps run (unmeasured) once T is within 3 tol of target
+  std::int64_t warmup = 200'000;      // steps run (unmeasured) once T is within 3 tol of target
   std::int64_t max_steps = 2'000'000; // equilibration longer than this is an error
   double Gamma_max = 0; // a calibration needing more is an error (default 100 x guess)
 };

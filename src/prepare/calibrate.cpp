@@ -74,7 +74,9 @@ CalibrationResult calibrate_temperature(Simulation& sim,
                            c.Gamma_max, Gamma));
     set_kick_strength(sim, Gamma);
     ++r.rounds;
-    advance(discard, nullptr);
+    // After the warm-up a change of Gamma is small, but the structure answers it slowly (in the
+    // demo packing T first undershoots, then recovers over ~15 / gamma): discard more.
+    advance(warmed ? std::max(discard, c.warmup / 5) : discard, nullptr);
     fail_if_too_long(NAN, NAN);
     std::vector<double> blocks;
     double mean = 0, se = INFINITY;

@@ -6,7 +6,10 @@
 // T = m<v^2>/2 per disk is sampled every run.check_every steps. Gamma starts at the free-disk
 // value Gamma_0 = 4 m gamma T* (models/agitation.hpp). Then, in rounds at fixed Gamma:
 //   1. discard ceil(3 / (gamma dt)) steps (the kinetic energy relaxes at rate 2 gamma or faster,
-//      so the memory of the previous Gamma has decayed to e^{-6});
+//      so the memory of the previous Gamma has decayed to e^{-6}); after the warm-up below,
+//      max(that, warmup / 5) steps: the structure of a packing near jamming answers even a small
+//      change of Gamma slowly (measured in the demo packing: T undershoots for ~5 / gamma and
+//      recovers over ~15 / gamma);
 //   2. measure blocks of agitation.calibration_block steps, block means T_k, until, after at
 //      least 5 blocks, the standard error se = sd(T_k)/sqrt(K) of their mean T is below
 //      tol T* / 3 (tol = agitation.calibration_tolerance), or T is off the target by more than
