@@ -44,6 +44,10 @@ add_library(granudiff_core STATIC
   src/io/run_writer.cpp
   models/make_model.cpp
   integrators/verlet_kick.cpp
+  integrators/stochastic_heun.cpp
+  integrators/euler_maruyama.cpp
+  integrators/baoab.cpp
+  integrators/gjf.cpp
   integrators/stepper_registry.cpp
 )
 target_include_directories(granudiff_core PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})

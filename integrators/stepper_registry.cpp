@@ -1,4 +1,8 @@
+#include "integrators/baoab.hpp"
+#include "integrators/euler_maruyama.hpp"
+#include "integrators/gjf.hpp"
 #include "integrators/stepper.hpp"
+#include "integrators/stochastic_heun.hpp"
 #include "integrators/verlet_kick.hpp"
 #include "src/input_error.hpp"
 
@@ -15,13 +19,18 @@ using Factory = std::function<std::unique_ptr<Stepper>(const StepperOptions&)>;
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> rows = {
       {"verlet", [](const StepperOptions& o) { return std::make_unique<VerletKick>(o.dt); }},
+      {"heun", [](const StepperOptions& o) { return std::make_unique<StochasticHeun>(o.dt); }},
+      {"euler", [](const StepperOptions& o) { return std::make_unique<EulerMaruyama>(o.dt); }},
+      {"baoab", [](const StepperOptions& o) { return std::make_unique<Baoab>(o.dt); }},
+      {"gjf", [](const StepperOptions& o) { return std::make_unique<GronbechJensenFarago>(o.dt); }},
   };
   return rows;
 }
 
 std::string join(const std::vector<std::string>& names) {
   std::string out;
-  for (const auto& k : names) out += (out.empty() ? "" : ", ") + k;
+  for (const auto& k : names)
+    out += (out.empty() ? "" : ", ") + k;
   return out;
 }
 } // namespace
@@ -29,7 +38,8 @@ std::string join(const std::vector<std::string>& names) {
 const std::vector<std::string>& stepper_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out;
-    for (const auto& row : registry()) out.push_back(row.first);
+    for (const auto& row : registry())
+      out.push_back(row.first);
     return out;
   }();
   return names;
@@ -40,14 +50,16 @@ void validate_stepper_options(const StepperOptions& o) {
   if (std::find(names.begin(), names.end(), o.name) == names.end())
     throw InputError("integrator.stepper", "\"" + o.name + "\"", "must be one of " + join(names));
   if (o.splitting != "lie" && o.splitting != "strang")
-    throw InputError("integrator.splitting", "\"" + o.splitting + "\"", "must be \"lie\" or \"strang\"");
+    throw InputError("integrator.splitting", "\"" + o.splitting + "\"",
+                     "must be \"lie\" or \"strang\"");
 }
 
 std::unique_ptr<Stepper> make_stepper(const StepperOptions& o) {
   validate_stepper_options(o);
   for (const auto& [key, factory] : registry())
     if (key == o.name) return factory(o);
-  throw InputError("integrator.stepper", "\"" + o.name + "\"", "must be one of " + join(stepper_names()));
+  throw InputError("integrator.stepper", "\"" + o.name + "\"",
+                   "must be one of " + join(stepper_names()));
 }
 
 } // namespace granudiff

@@ -1,0 +1,55 @@
+#include "integrators/gjf.hpp"
+
+#include <cmath>
+
+namespace granudiff {
+
+namespace {
+void half_kick(State& s, const Particles& p, const Forces& f, double h) {
+  s.velocity += (f.force.rowwise() * p.inv_mass.transpose()) * (0.5 * h);
+  s.omega += f.torque * p.inv_inertia * (0.5 * h);
+}
+} // namespace
+
+void GronbechJensenFarago::step(State& state, Model& model) {
+  const Particles& p = model.particles();
+  const auto& agitation = model.agitation();
+  const double h = dt_;
+  const int n = state.size();
+  if (primed_step_ != state.step || forces_.force.cols() != n) {
+    model.refresh_pairs(state);
+    model.evaluate(state, 0.0, forces_);
+    ++evaluations_;
+  }
+
+  half_kick(state, p, forces_, h); // velocity: v + (h/(2m)) F, spins: w^{n+1/2}
+  double a = 1, b = 1;
+  if (agitation) {
+    const double g = 0.5 * agitation->gamma * h;
+    a = (1 - g) / (1 + g);
+    b = 1 / (1 + g);
+    half_ = state.velocity;
+    impulse_.resize(2, n);
+    const double amplitude = std::sqrt(agitation->Gamma * h);
+    for (int i = 0; i < n; ++i) {
+      const auto r = agitation->unit_kick(state.step, i);
+      impulse_(0, i) = amplitude * r[0];
+      impulse_(1, i) = amplitude * r[1];
+    }
+    // The drift velocity vbar = b (v + (h/(2m)) F + beta / (2m)).
+    state.velocity = b * (half_ + (impulse_.rowwise() * p.inv_mass.transpose()) * 0.5);
+  }
+  state.position += h * state.velocity;
+  model.refresh_pairs(state);
+  model.evaluate(state, h, forces_); // at (x^{n+1}, vbar, w^{n+1/2}), history advanced by h v_t
+  ++evaluations_;
+  commit_history(state, forces_);
+  if (agitation) // v^{n+1} = a (v + (h/(2m)) F^n) + (h/(2m)) F^{n+1} + (b/m) beta
+    state.velocity = a * half_ + (impulse_.rowwise() * p.inv_mass.transpose()) * b;
+  half_kick(state, p, forces_, h);
+  state.time += h;
+  ++state.step;
+  primed_step_ = state.step;
+}
+
+} // namespace granudiff
