@@ -37,8 +37,11 @@
 // Velocity-dependent contact forces (normal damping, slip rate) break the B/A/O separation:
 // they are evaluated at the velocities available at the B step, here the drift velocity vbar
 // (the analogue of Verlet's half-step velocity), which lags the B step by h/2: for those
-// terms the order drops to 1 (as for stepper "verlet"). Uniform kicks: weak order 1 for
-// generic observables (second moments of linear problems keep the Gaussian values).
+// terms the order drops to 1 (as for stepper "verlet"; deterministic, on a sticking oblique
+// impact, the measured order falls from 1.9 towards 1 as h decreases). Contact onset with
+// normal damping is a force jump (0 to gamma_n |v_n|): first order per collision for every
+// fixed-step scheme. Uniform kicks: weak order 1 for generic observables (second moments of
+// linear problems keep the Gaussian values).
 // Cost: one force evaluation per step (plus one on the first step).
 #include "integrators/stepper.hpp"
 

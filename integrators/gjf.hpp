@@ -25,7 +25,9 @@
 // Orders for this SDE (additive noise, Gaussian kicks): strong order 1; weak order 2 for
 // position-dependent forces, with the exact configurational and diffusive properties above.
 // Velocity-dependent contact forces (normal damping, slip rate) are evaluated at vbar, which
-// lags the evaluation instant by h/2: first order for those terms (as for "verlet" and "baoab").
+// lags the evaluation instant by h/2: first order for those terms (as for "verlet" and "baoab");
+// contact onset with normal damping is a force jump, first order per collision for every
+// fixed-step scheme.
 // Uniform kicks keep the variance, so the second-moment properties above are unchanged; generic
 // observables fall to weak order 1.
 // Cost: one force evaluation per step (plus one on the first step).

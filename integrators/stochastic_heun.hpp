@@ -21,11 +21,15 @@
 // stationary variances of an Ornstein-Uhlenbeck disk or a harmonic trap, error O(h^2)). With
 // uniform kicks (fourth moment 1.8 instead of 3) weak order 2 survives only for observables
 // that see no more than the variance of the kicks (second moments of linear problems); generic
-// observables fall to weak order 1. Deterministic order 2 for smooth forces.
+// observables fall to weak order 1. A free disk's diffusion coefficient is exact at every h (its
+// stationary <v^2> is low by (gamma h)^2 / 4). Deterministic order 2 for smooth forces.
 // Velocity-dependent forces (normal damping, slip rate v_t): evaluated at each stage's own
-// velocities, i.e. treated exactly like the rest of the drift; order 2 for them as long as
-// they are smooth. The Coulomb cap and contact onset/release are non-smooth events: near them
-// every scheme is about first order.
+// velocities, i.e. treated exactly like the rest of the drift, so they keep order 2. Measured
+// on oblique two-disk impacts without normal damping (tests/test_stepper_deterministic.cpp):
+// order 1.9 (sticking) and 2.8 (gross sliding on the Coulomb cap). With normal damping the
+// force jumps from 0 to gamma_n |v_n| at contact onset: every fixed-step scheme, this one
+// included, is then first order per collision (error ~ gamma_n |v_n| h / m_eff, depending on
+// where in the step the contact begins).
 // Cost: two force evaluations per step (stage 1 reused from the end of the previous step).
 #include "integrators/stepper.hpp"
 

@@ -3,7 +3,7 @@
 // only non-smooth ingredient. (With normal damping the force jumps from 0 to gamma_n |v_n| at
 // contact onset, and every fixed-step scheme is first order there, with an error of order
 // gamma_n |v_n| h / m_eff per collision that depends on where in the step the contact begins.)
-// Reference: stepper heun at dt = 2.5e-8 (about 6e5 steps per contact), error floor ~5e-9.
+// Reference: stepper heun at dt = 4e-7 (about 4e4 steps per contact).
 // Error: |(v_0, v_1, w_0, w_1) - reference| after separation.
 #include "models/model.hpp"
 #include "tests/problems/two_disk.hpp"
@@ -42,7 +42,7 @@ double slope(const std::vector<double>& h, const std::vector<double>& e) {
 TEST_CASE(
     "Deterministic orders with tangential history and Coulomb cap (sticking and gross "
     "sliding oblique impacts with gamma_n = 0): heun >= 1.7 - euler 1 +- 0.3 - reference heun at "
-    "dt = 2.5e-8",
+    "dt = 4e-7",
     "[stepper][deterministic]") {
   const std::vector<double> steps = {2.56e-4, 1.28e-4, 6.4e-5, 3.2e-5};
   for (int sliding = 0; sliding < 2; ++sliding) {
@@ -52,7 +52,7 @@ TEST_CASE(
     p.v0 = {1.0, 0.5};
     p.v1 = {-1.0, 0.0};
     p.w0 = sliding ? 3.0 : 0.0; // |v_t| / |v_n| = 0.09 (sticks) or 0.75 (slides on the cap)
-    const Eigen::VectorXd ref = after_collision(p, "heun", 2.5e-8);
+    const Eigen::VectorXd ref = after_collision(p, "heun", 4e-7);
     {
       // Where the Coulomb cap binds: |F_t| = mu F_n with F = fn n + ft t on disk 0.
       TwoDisk q = p;

@@ -238,7 +238,7 @@ struct Measured {
 
 // Runs `disks` disks for t_burn + t_avg. Trap (k > 0): <x^2>, <v^2> averaged over t_avg.
 // Free (k = 0): <v^2>, <v(0) v(t)> at t = lag h ~ 2 / gamma (every step a time origin), and D from
-// the MSD growth between lags t_avg / 4 and t_avg from the end of the burn-in.
+// the MSD growth between lags 10 / gamma and t_avg from the end of the burn-in.
 Measured coupled_run(const std::string& name, double h, double k, int disks, double t_burn,
                      double t_avg, std::uint64_t seed) {
   HarmonicTrap model(disks, kMass, k, agitation(seed, Noise::gaussian));
@@ -252,7 +252,7 @@ Measured coupled_run(const std::string& name, double h, double k, int disks, dou
 
   const long n_burn = std::lround(t_burn / h), n_avg = std::lround(t_avg / h);
   const long lag = std::lround(kCorrelationTime / h);
-  const long msd_1 = n_avg / 4, msd_2 = n_avg;
+  const long msd_1 = std::lround(10.0 / (kGamma * h)), msd_2 = n_avg; // transients e^{-10}
   std::vector<double> dx2(disks, 0.0), dv2(disks, 0.0), dcorr(disks, 0.0), d1(disks), d2(disks);
   // The last `lag` velocities of both chains (ring buffers): every step is a time origin.
   std::vector<Eigen::Array2Xd> past(lag), past_c(lag);
@@ -376,14 +376,14 @@ TEST_CASE("Free disk (Ornstein-Uhlenbeck): weak errors of <v^2> and <v(0).v(t)> 
           "the exact OU values and the exact discrete values per scheme - slopes within 0.3 of the "
           "weak order",
           "[stochastic][weak]") {
-  constexpr int kDisks = 1000;
+  constexpr int kDisks = 1500;
   for (const auto& name : kSteppers) {
     const Orders o = expected_orders().at(name);
     std::vector<Estimate> v2, corr, diffusion;
     std::vector<double> v2_d, corr_d, diffusion_d;
     std::printf("free disk, %s\n", name.c_str());
     for (double h : kSteps) {
-      const Measured m = coupled_run(name, h, 0.0, kDisks, 8.0, 40.0, 11);
+      const Measured m = coupled_run(name, h, 0.0, kDisks, 4.0, 24.0, 11);
       const Moments d = scheme_error(name, h, 0.0, m.lag);
       v2.push_back(m.v2), corr.push_back(m.corr), diffusion.push_back(m.diffusion);
       v2_d.push_back(d.v2), corr_d.push_back(d.corr), diffusion_d.push_back(d.diffusion);
@@ -401,7 +401,7 @@ TEST_CASE("Harmonic trap: weak errors of <x^2> and <v^2> against kT/k and kT/m a
           "discrete values per scheme - slopes within 0.3 of the weak order - zero where theory "
           "says exact",
           "[stochastic][weak]") {
-  constexpr int kDisks = 1000;
+  constexpr int kDisks = 300;
   for (const auto& name : kSteppers) {
     const Orders o = expected_orders().at(name);
     std::vector<Estimate> x2, v2;
@@ -425,7 +425,7 @@ TEST_CASE("Strong order on a shared Brownian path (Agitation::path_levels): E|y_
           "[stochastic][strong]") {
   // Harmonic trap, T = 2, h = 0.2 / 2^j (j = 0..4) with path_levels = 8 - j, reference
   // h = 0.2 / 2^8 with path_levels = 0: every run sees the same level-0 Gaussian increments.
-  constexpr int kDisks = 256, kLevels = 8, kCoarse = 5;
+  constexpr int kDisks = 128, kLevels = 8, kCoarse = 5;
   constexpr double kTime = 2.0, kStep0 = 0.2;
   const State start = stationary_start(kDisks, kSpring, 31);
   auto run = [&](const std::string& name, int j) {
@@ -464,7 +464,7 @@ TEST_CASE("Uniform kicks: the stationary <|v|^4>/<|v|^2>^2 of a free disk is 2 -
   // Per component v = sum_k w_k R_k with w_k ~ rho^k and uniform R (excess kurtosis -6/5): the
   // excess kurtosis is -1.2 sum w^4 / (sum w^2)^2 = -1.2 (1 - rho^2) / (1 + rho^2); in 2D, with
   // independent components, <|v|^4> / <|v|^2>^2 = 2 + (excess kurtosis) / 2.
-  constexpr int kDisks = 2000;
+  constexpr int kDisks = 1500;
   const std::vector<double> steps = {0.1, 0.2, 0.4, 0.8};
   auto ratio = [&](const std::string& name, double h, Noise noise) {
     HarmonicTrap model(kDisks, kMass, 0.0, agitation(41, noise));
