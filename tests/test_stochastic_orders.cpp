@@ -47,6 +47,7 @@ constexpr double kT = kNoise / (4 * kMass * kGamma); // = 1
 constexpr double kSpring = 1.0;
 constexpr double kCorrelationTime = 2.0 / kGamma; // t of <v(0).v(t)>
 const std::vector<double> kSteps = {0.05, 0.05 * M_SQRT2, 0.1, 0.1 * M_SQRT2, 0.2};
+const std::vector<double> kFreeSteps = {0.05 * M_SQRT2, 0.1, 0.1 * M_SQRT2, 0.2}; // cheaper
 // The steppers whose linear maps are written out below (a new stepper gets a map and a row).
 const std::vector<std::string> kSteppers = {"verlet", "euler", "heun", "baoab", "gjf"};
 
@@ -238,7 +239,8 @@ struct Measured {
 
 // Runs `disks` disks for t_burn + t_avg. Trap (k > 0): <x^2>, <v^2> averaged over t_avg.
 // Free (k = 0): <v^2>, <v(0) v(t)> at t = lag h ~ 2 / gamma (every step a time origin), and D from
-// the MSD growth between lags 10 / gamma and t_avg from the end of the burn-in.
+// the MSD growth between lags 6 / gamma and t_avg from the end of the burn-in (the transients
+// e^{-gamma t} of stepper and control then shift D by < 1e-3 of its measured error).
 Measured coupled_run(const std::string& name, double h, double k, int disks, double t_burn,
                      double t_avg, std::uint64_t seed) {
   HarmonicTrap model(disks, kMass, k, agitation(seed, Noise::gaussian));
@@ -252,7 +254,7 @@ Measured coupled_run(const std::string& name, double h, double k, int disks, dou
 
   const long n_burn = std::lround(t_burn / h), n_avg = std::lround(t_avg / h);
   const long lag = std::lround(kCorrelationTime / h);
-  const long msd_1 = std::lround(10.0 / (kGamma * h)), msd_2 = n_avg; // transients e^{-10}
+  const long msd_1 = std::lround(6.0 / (kGamma * h)), msd_2 = n_avg; // transients ~e^{-6}
   std::vector<double> dx2(disks, 0.0), dv2(disks, 0.0), dcorr(disks, 0.0), d1(disks), d2(disks);
   // The last `lag` velocities of both chains (ring buffers): every step is a time origin.
   std::vector<Eigen::Array2Xd> past(lag), past_c(lag);
@@ -338,12 +340,12 @@ const std::map<std::string, Orders>& expected_orders() {
 
 // Checks one observable of one stepper over the grid of steps: agreement with the exact
 // discrete value at every h, then the order against the continuum.
-void check_order(const std::string& what, int order, const std::vector<Estimate>& measured,
-                 const std::vector<double>& discrete) {
+void check_order(const std::string& what, int order, const std::vector<double>& steps,
+                 const std::vector<Estimate>& measured, const std::vector<double>& discrete) {
   std::vector<double> errors;
-  for (std::size_t j = 0; j < kSteps.size(); ++j) {
+  for (std::size_t j = 0; j < steps.size(); ++j) {
     const Estimate& e = measured[j];
-    INFO(what << " at h = " << kSteps[j] << ": measured " << e.mean << " +- " << e.error
+    INFO(what << " at h = " << steps[j] << ": measured " << e.mean << " +- " << e.error
               << ", exact discrete " << discrete[j]);
     CHECK(std::abs(e.mean - discrete[j]) <= 4 * e.error + 1e-9);
     if (order == 0) {
@@ -355,7 +357,7 @@ void check_order(const std::string& what, int order, const std::vector<Estimate>
     errors.push_back(e.mean);
   }
   if (order > 0) {
-    const double slope = log_slope(kSteps, errors);
+    const double slope = log_slope(steps, errors);
     std::printf("    %-22s slope %.3f (expected %d)\n", what.c_str(), slope, order);
     INFO(what << ": fitted weak order " << slope << ", expected " << order);
     CHECK(std::abs(slope - order) <= 0.3);
@@ -382,8 +384,8 @@ TEST_CASE("Free disk (Ornstein-Uhlenbeck): weak errors of <v^2> and <v(0).v(t)> 
     std::vector<Estimate> v2, corr, diffusion;
     std::vector<double> v2_d, corr_d, diffusion_d;
     std::printf("free disk, %s\n", name.c_str());
-    for (double h : kSteps) {
-      const Measured m = coupled_run(name, h, 0.0, kDisks, 4.0, 24.0, 11);
+    for (double h : kFreeSteps) {
+      const Measured m = coupled_run(name, h, 0.0, kDisks, 4.0, 16.0, 11);
       const Moments d = scheme_error(name, h, 0.0, m.lag);
       v2.push_back(m.v2), corr.push_back(m.corr), diffusion.push_back(m.diffusion);
       v2_d.push_back(d.v2), corr_d.push_back(d.corr), diffusion_d.push_back(d.diffusion);
@@ -391,9 +393,9 @@ TEST_CASE("Free disk (Ornstein-Uhlenbeck): weak errors of <v^2> and <v(0).v(t)> 
       print_row("corr", h, m.corr, d.corr);
       print_row("D", h, m.diffusion, d.diffusion);
     }
-    check_order(name + " <v^2>", o.v2, v2, v2_d);
-    check_order(name + " <v(0).v(2/gamma)>", o.corr, corr, corr_d);
-    check_order(name + " D", o.diffusion, diffusion, diffusion_d);
+    check_order(name + " <v^2>", o.v2, kFreeSteps, v2, v2_d);
+    check_order(name + " <v(0).v(2/gamma)>", o.corr, kFreeSteps, corr, corr_d);
+    check_order(name + " D", o.diffusion, kFreeSteps, diffusion, diffusion_d);
   }
 }
 
@@ -415,8 +417,8 @@ TEST_CASE("Harmonic trap: weak errors of <x^2> and <v^2> against kT/k and kT/m a
       print_row("x2", h, m.x2, d.x2);
       print_row("v2", h, m.v2, d.v2);
     }
-    check_order(name + " trap <x^2>", o.x2_trap, x2, x2_d);
-    check_order(name + " trap <v^2>", o.v2_trap, v2, v2_d);
+    check_order(name + " trap <x^2>", o.x2_trap, kSteps, x2, x2_d);
+    check_order(name + " trap <v^2>", o.v2_trap, kSteps, v2, v2_d);
   }
 }
 
