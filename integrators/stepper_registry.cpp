@@ -1,4 +1,8 @@
+#include "integrators/baoab.hpp"
+#include "integrators/euler_maruyama.hpp"
+#include "integrators/gjf.hpp"
 #include "integrators/stepper.hpp"
+#include "integrators/stochastic_heun.hpp"
 #include "integrators/verlet_kick.hpp"
 #include "src/input_error.hpp"
 
@@ -15,6 +19,10 @@ using Factory = std::function<std::unique_ptr<Stepper>(const StepperOptions&)>;
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> rows = {
       {"verlet", [](const StepperOptions& o) { return std::make_unique<VerletKick>(o.dt); }},
+      {"heun", [](const StepperOptions& o) { return std::make_unique<StochasticHeun>(o.dt); }},
+      {"euler", [](const StepperOptions& o) { return std::make_unique<EulerMaruyama>(o.dt); }},
+      {"baoab", [](const StepperOptions& o) { return std::make_unique<Baoab>(o.dt); }},
+      {"gjf", [](const StepperOptions& o) { return std::make_unique<GronbechJensenFarago>(o.dt); }},
   };
   return rows;
 }
