@@ -18,7 +18,7 @@ if(GRANUDIFF_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(SUNDIALS 6.4 REQUIRED)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial nvecmanyvector)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -44,6 +44,7 @@ add_library(granudiff_core STATIC
   src/io/run_writer.cpp
   models/make_model.cpp
   integrators/verlet_kick.cpp
+  integrators/arkode_erk.cpp
   integrators/stepper_registry.cpp
 )
 target_include_directories(granudiff_core PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
@@ -52,6 +53,9 @@ target_compile_definitions(granudiff_core PUBLIC
   SUNDIALS_VERSION_STRING="${SUNDIALS_VERSION}")
 target_link_libraries(granudiff_core PUBLIC
   Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5)
+# Only integrators/arkode_erk.cpp includes SUNDIALS headers.
+target_link_libraries(granudiff_core PRIVATE
+  SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::nvecmanyvector)
 
 add_executable(granudiff src/cli/main.cpp)
 target_link_libraries(granudiff PRIVATE granudiff_core CLI11::CLI11)

@@ -1,4 +1,5 @@
 #include "integrators/stepper.hpp"
+#include "integrators/arkode_erk.hpp"
 #include "integrators/verlet_kick.hpp"
 #include "src/input_error.hpp"
 
@@ -15,6 +16,7 @@ using Factory = std::function<std::unique_ptr<Stepper>(const StepperOptions&)>;
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> rows = {
       {"verlet", [](const StepperOptions& o) { return std::make_unique<VerletKick>(o.dt); }},
+      {"arkode", [](const StepperOptions& o) { return std::make_unique<ArkodeErk>(o); }},
   };
   return rows;
 }
@@ -41,6 +43,7 @@ void validate_stepper_options(const StepperOptions& o) {
     throw InputError("integrator.stepper", "\"" + o.name + "\"", "must be one of " + join(names));
   if (o.splitting != "lie" && o.splitting != "strang")
     throw InputError("integrator.splitting", "\"" + o.splitting + "\"", "must be \"lie\" or \"strang\"");
+  validate_arkode_options(o); // integrator.table (checked for every stepper: a typo is an error)
 }
 
 std::unique_ptr<Stepper> make_stepper(const StepperOptions& o) {

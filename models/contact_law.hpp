@@ -20,6 +20,7 @@ template <class Normal, class Damping, class Tangential> struct ContactLaw {
   Damping damping;
   Tangential tangential;
   static constexpr bool has_history = Tangential::has_history;
+  static constexpr bool can_clamp = Damping::active; // elastic alone is never attractive
 
   // s_trial: history at the evaluation instant (stored value plus the stepper's increment).
   PairForce evaluate(const ContactGeometry& g, double s_trial) const {
@@ -28,6 +29,11 @@ template <class Normal, class Damping, class Tangential> struct ContactLaw {
     const double fn = std::max(0.0, normal.elastic(g) + damping.force(g));
     const TangentialResult t = tangential.evaluate(g, s_trial, fn);
     return {fn, t.force, t.history};
+  }
+
+  // The normal force before the clamp (for event location): negative where it clamps.
+  double unclamped_normal(const ContactGeometry& g) const {
+    return normal.elastic(g) + damping.force(g);
   }
 };
 

@@ -8,12 +8,14 @@
 namespace granudiff {
 
 struct LinearDamping {
+  static constexpr bool active = true; // can pull, so the total normal force can clamp at 0
   double gamma_n;
   double force(const ContactGeometry& g) const { return -gamma_n * g.vn; }
 };
 
 // gamma_n = 0: the pair loop carries no damping term at all.
 struct NoDamping {
+  static constexpr bool active = false;
   double force(const ContactGeometry&) const { return 0.0; }
 };
 

@@ -93,6 +93,31 @@ public:
     }
   }
 
+  void event_functions(const State& state, std::vector<double>& out) const override {
+    out.assign(2 * state.pairs.size(), 1.0);
+    const auto& x = state.position;
+    const auto& v = state.velocity;
+    const auto& radius = particles_.radius;
+    for (std::size_t k = 0; k < state.pairs.size(); ++k) {
+      const Pair& p = state.pairs[k];
+      double dx = x(0, p.i) - x(0, p.j), dy = x(1, p.i) - x(1, p.j);
+      minimum_image<Periodic>(box_, dx, dy);
+      ContactGeometry g{};
+      g.r = std::sqrt(dx * dx + dy * dy);
+      out[2 * k] = g.r - (radius[p.i] + radius[p.j]);
+      if constexpr (Law::can_clamp) {
+        // Continued to separated pairs with delta_+ = 0 (the damping term alone), so that
+        // neither onset nor release is a sign change of this function.
+        g.nx = dx / g.r;
+        g.ny = dy / g.r;
+        g.delta = std::max(0.0, -out[2 * k]);
+        g.sqrt_delta = std::sqrt(g.delta);
+        g.vn = (v(0, p.i) - v(0, p.j)) * g.nx + (v(1, p.i) - v(1, p.j)) * g.ny;
+        out[2 * k + 1] = law_.unclamped_normal(g);
+      }
+    }
+  }
+
 private:
   Law law_;
   std::optional<NeighbourList> list_;

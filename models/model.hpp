@@ -41,6 +41,16 @@ public:
   virtual bool has_history() const = 0;
   virtual long neighbour_builds() const = 0;
 
+  // Event functions for steppers that restart at the non-smooth points of the force law (the
+  // ARKODE stepper locates their roots in two-disk scenes). For listed pair k:
+  //   out[2k]     surface gap r - R_i - R_j: a sign change is contact onset (-) or release (+);
+  //   out[2k + 1] the total normal force before the clamp at 0, F_el(delta_+) + F_damp, whose
+  //               sign change marks where max(0, .) switches; +1 for a law that cannot clamp.
+  // Both are continuous in (x, v). Pure; the default reports no events.
+  virtual void event_functions(const State& /*state*/, std::vector<double>& out) const {
+    out.clear();
+  }
+
   const Particles& particles() const { return particles_; }
   const Box& box() const { return box_; }
   const std::optional<Agitation>& agitation() const { return agitation_; }

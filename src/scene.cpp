@@ -270,7 +270,7 @@ Scene read_scene(toml::table table) {
   o.name = in.string("integrator.stepper", std::string("verlet"));
   o.dt = in.number("integrator.dt", 5e-4);
   require(o.dt > 0 && std::isfinite(o.dt), "integrator.dt", o.dt, "must be > 0");
-  o.splitting = in.string("integrator.splitting", std::string("strang"));
+  o.splitting = in.string("integrator.splitting", std::string("lie"));
   o.table = in.string("integrator.table", std::string("dormand-prince"));
   o.adaptive = in.boolean("integrator.adaptive", false);
   o.rtol = in.number("integrator.rtol", 1e-8);
