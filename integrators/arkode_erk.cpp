@@ -44,7 +44,8 @@ const Table* find_table(const std::string& name) {
 
 std::string join(const std::vector<std::string>& names) {
   std::string out;
-  for (const auto& k : names) out += (out.empty() ? "\"" : ", \"") + k + "\"";
+  for (const auto& k : names)
+    out += (out.empty() ? "\"" : ", \"") + k + "\"";
   return out;
 }
 
@@ -69,6 +70,78 @@ std::string flag_name(int code) {
   return out;
 }
 
+// z = sum_i c_i X_i for serial vectors. SUNDIALS 6.4 ships this as a scalar loop (its arrays
+// may alias, and the library is built without alias versioning); it takes more time than the
+// force evaluations of a dormand-prince step. This version reads up to four vectors per pass and
+// tells the compiler the arrays do not alias; z may only coincide with X[0], as in ARKODE's
+// calls (anything else falls back to the library).
+int (*library_linear_combination)(int, sunrealtype*, N_Vector*, N_Vector) = nullptr;
+
+int linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
+  for (int i = 1; i < nvec; ++i)
+    if (X[i] == z) return library_linear_combination(nvec, c, X, z);
+  const sunindextype n = N_VGetLength_Serial(z);
+  double* __restrict zd = N_VGetArrayPointer_Serial(z);
+  if (X[0] == z) {
+    if (c[0] != 1.0)
+      for (sunindextype j = 0; j < n; ++j)
+        zd[j] *= c[0];
+  } else {
+    const double* __restrict x = N_VGetArrayPointer_Serial(X[0]);
+    for (sunindextype j = 0; j < n; ++j)
+      zd[j] = c[0] * x[j];
+  }
+  int i = 1;
+  for (; i + 3 < nvec; i += 4) {
+    const double* __restrict a = N_VGetArrayPointer_Serial(X[i]);
+    const double* __restrict b = N_VGetArrayPointer_Serial(X[i + 1]);
+    const double* __restrict d = N_VGetArrayPointer_Serial(X[i + 2]);
+    const double* __restrict e = N_VGetArrayPointer_Serial(X[i + 3]);
+    const double ca = c[i], cb = c[i + 1], cd = c[i + 2], ce = c[i + 3];
+    for (sunindextype j = 0; j < n; ++j)
+      zd[j] += ca * a[j] + cb * b[j] + cd * d[j] + ce * e[j];
+  }
+  for (; i < nvec; ++i) {
+    const double* __restrict a = N_VGetArrayPointer_Serial(X[i]);
+    const double ca = c[i];
+    for (sunindextype j = 0; j < n; ++j)
+      zd[j] += ca * a[j];
+  }
+  return 0;
+}
+
+// sum_j (x_j w_j)^2 with four partial sums (the library's single accumulator does not
+// vectorise); ARKODE takes a weighted norm of y_n at every step, even with a fixed step.
+sunrealtype weighted_square_sum(N_Vector x, N_Vector w) {
+  const sunindextype n = N_VGetLength_Serial(x);
+  const double* __restrict xd = N_VGetArrayPointer_Serial(x);
+  const double* __restrict wd = N_VGetArrayPointer_Serial(w);
+  double s[4] = {0, 0, 0, 0};
+  sunindextype j = 0;
+  for (; j + 3 < n; j += 4)
+    for (int k = 0; k < 4; ++k)
+      s[k] += (xd[j + k] * wd[j + k]) * (xd[j + k] * wd[j + k]);
+  for (; j < n; ++j)
+    s[0] += (xd[j] * wd[j]) * (xd[j] * wd[j]);
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
+sunrealtype weighted_rms_norm(N_Vector x, N_Vector w) {
+  return std::sqrt(weighted_square_sum(x, w) / N_VGetLength_Serial(x));
+}
+
+// z = c x (ARKODE copies y and f several times per step with c = 1).
+void scale(sunrealtype c, N_Vector x, N_Vector z) {
+  const sunindextype n = N_VGetLength_Serial(z);
+  const double* xd = N_VGetArrayPointer_Serial(x);
+  double* zd = N_VGetArrayPointer_Serial(z);
+  if (c == 1.0) {
+    if (xd != zd) std::copy(xd, xd + n, zd);
+  } else {
+    for (sunindextype j = 0; j < n; ++j)
+      zd[j] = c * xd[j];
+  }
+}
+
 // The vector y over a State's own arrays: serial vectors made on position, velocity, omega and
 // (when there is any) history, combined in a ManyVector. No copies.
 class StateVector {
@@ -81,7 +154,8 @@ public:
     add(s.omega.data(), s.omega.size(), ctx);
     if (!s.history.empty()) add(s.history.data(), static_cast<sunindextype>(s.history.size()), ctx);
     std::array<N_Vector, 4> raw{};
-    for (std::size_t k = 0; k < parts_.size(); ++k) raw[k] = parts_[k].get();
+    for (std::size_t k = 0; k < parts_.size(); ++k)
+      raw[k] = parts_[k].get();
     many_.reset(N_VNew_ManyVector(static_cast<sunindextype>(parts_.size()), raw.data(), ctx));
     if (!many_) throw std::runtime_error("ARKODE: N_VNew_ManyVector failed");
     if (N_VEnableFusedOps_ManyVector(many_.get(), SUNTRUE) != 0)
@@ -110,6 +184,11 @@ private:
     if (!v) throw std::runtime_error("ARKODE: N_VMake_Serial failed");
     if (N_VEnableFusedOps_Serial(v.get(), SUNTRUE) != 0)
       throw std::runtime_error("ARKODE: N_VEnableFusedOps_Serial failed");
+    library_linear_combination = v->ops->nvlinearcombination; // clones copy the ops
+    v->ops->nvlinearcombination = linear_combination;
+    v->ops->nvwsqrsumlocal = weighted_square_sum;
+    v->ops->nvwrmsnorm = weighted_rms_norm;
+    v->ops->nvscale = scale;
     parts_.push_back(std::move(v));
   }
 
@@ -119,14 +198,17 @@ private:
   std::array<Eigen::Index, 4> lengths_{-1, -1, -1, -1};
 };
 
-double* part(N_Vector y, int k) { return N_VGetSubvectorArrayPointer_ManyVector(y, k); }
+double* part(N_Vector y, int k) {
+  return N_VGetSubvectorArrayPointer_ManyVector(y, k);
+}
 
 } // namespace
 
 const std::vector<std::string>& arkode_table_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out;
-    for (const Table& t : kTables) out.push_back(t.name);
+    for (const Table& t : kTables)
+      out.push_back(t.name);
     return out;
   }();
   return names;
@@ -226,7 +308,8 @@ struct ArkodeErk::Impl {
     acc = forces.force.rowwise() * p.inv_mass.transpose();
     if (gamma > 0) acc -= gamma * s.velocity;
     Eigen::Map<Eigen::ArrayXd>(part(dv, 2), n) = forces.torque * p.inv_inertia;
-    if (!s.history.empty()) std::copy(forces.slip_rate.begin(), forces.slip_rate.end(), part(dv, 3));
+    if (!s.history.empty())
+      std::copy(forces.slip_rate.begin(), forces.slip_rate.end(), part(dv, 3));
   }
 
   // After each accepted step: histories onto the cap (0 where the disks do not touch).
@@ -326,7 +409,8 @@ struct ArkodeErk::Impl {
     if (options.adaptive) { // start from the last step size, not ARKODE's estimate
       double h = 0;
       check(ERKStepGetCurrentStep(mem.get(), &h), "ERKStepGetCurrentStep");
-      if (h > 0) check(ERKStepSetInitStep(mem.get(), std::min(h, options.dt)), "ERKStepSetInitStep");
+      if (h > 0)
+        check(ERKStepSetInitStep(mem.get(), std::min(h, options.dt)), "ERKStepSetInitStep");
     }
     check(ERKStepReset(mem.get(), t, y.get()), "ERKStepReset");
     ++resets;
@@ -401,7 +485,8 @@ struct ArkodeErk::Impl {
     const State& s = *state;
     double dx = s.position(0, 0) - s.position(0, 1), dy = s.position(1, 0) - s.position(1, 1);
     if (model->box().periodic) minimum_image<true>(model->box(), dx, dy);
-    const double dvx = s.velocity(0, 0) - s.velocity(0, 1), dvy = s.velocity(1, 0) - s.velocity(1, 1);
+    const double dvx = s.velocity(0, 0) - s.velocity(0, 1),
+                 dvy = s.velocity(1, 0) - s.velocity(1, 1);
     return (dx * dvx + dy * dvy) / std::hypot(dx, dy);
   }
 
@@ -416,7 +501,7 @@ struct ArkodeErk::Impl {
     check(ERKStepGetRootInfo(mem.get(), found.data()), "ERKStepGetRootInfo");
     ++root_returns;
     restep_to(t_root);
-    const bool onset = found[0] < 0, release = found[0] > 0;
+    const bool onset = found[0]<0, release = found[0]> 0;
     if (onset) {
       const double eta = 8 * std::numeric_limits<double>::epsilon() *
                          (state->position.abs().maxCoeff() + model->particles().radius.maxCoeff());
@@ -476,6 +561,8 @@ struct ArkodeErk::Impl {
     }
   }
 
+  // A kick changes v, so also F_n (normal damping) and the cap: the histories are projected
+  // again, onto the cap after the kick.
   void kick(const Agitation& a, double fraction) {
     const Particles& p = model->particles();
     const double amplitude = fraction * std::sqrt(a.Gamma * options.dt);
@@ -483,6 +570,11 @@ struct ArkodeErk::Impl {
       const auto r = a.unit_kick(state->step, i);
       state->velocity(0, i) += amplitude * p.inv_mass[i] * r[0];
       state->velocity(1, i) += amplitude * p.inv_mass[i] * r[1];
+    }
+    if (!state->history.empty()) {
+      model->evaluate(*state, 0.0, projected);
+      ++projections;
+      std::copy(projected.history.begin(), projected.history.end(), state->history.begin());
     }
     needs_reset = true;
   }
@@ -493,7 +585,7 @@ struct ArkodeErk::Impl {
     const auto& agitation = md.agitation();
     gamma = agitation ? agitation->gamma : 0.0;
 
-    md.refresh_pairs(s); // fixed for the whole macro step (the skin covers it)
+    md.refresh_pairs(s); // a no-op unless the State was set from outside; fixed over the step
     const long builds = md.neighbour_builds();
     const bool replaced = s.step != primed_step; // first step, or a State set from outside
     bool dirty = needs_reset || replaced || builds != builds_seen;
@@ -533,6 +625,9 @@ struct ArkodeErk::Impl {
     s.time = t1;
     ++s.step;
     primed_step = s.step;
+    // Refreshed at the end too, like every stepper, so that a rebuilt list belongs to the
+    // positions returned; a rebuild re-lays out s, which the next step sees (resize or reset).
+    md.refresh_pairs(s);
   }
 
   std::map<std::string, double> counters() const {
@@ -561,8 +656,14 @@ struct ArkodeErk::Impl {
 ArkodeErk::ArkodeErk(const StepperOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 ArkodeErk::~ArkodeErk() = default;
 
-void ArkodeErk::step(State& state, Model& model) { impl_->step(state, model); }
-long ArkodeErk::force_evaluations() const { return impl_->rhs_calls + impl_->projections; }
-std::map<std::string, double> ArkodeErk::counters() const { return impl_->counters(); }
+void ArkodeErk::step(State& state, Model& model) {
+  impl_->step(state, model);
+}
+long ArkodeErk::force_evaluations() const {
+  return impl_->rhs_calls + impl_->projections;
+}
+std::map<std::string, double> ArkodeErk::counters() const {
+  return impl_->counters();
+}
 
 } // namespace granudiff

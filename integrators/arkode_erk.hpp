@@ -1,53 +1,73 @@
 #pragma once
-// ARKODE ERKStep (SUNDIALS 6.4) with operator-split kicks (stepper "arkode").
+// ARKODE ERKStep (SUNDIALS 6.4) with operator-split kicks (stepper "arkode"): the
+// high-accuracy deterministic reference, not the production workhorse.
 //
 // Scheme. y = (x [2N], v [2N], w [N], s [P]) with the deterministic right-hand side
 //   x' = v,   v' = F(x, v, w, s) / m - gamma v,   w' = tau(x, v, w, s) / I,   s' = v_t(x, v, w)
-// (F, tau from evaluate(y, h = 0): the history is projected on the Coulomb cap inside the force;
-// gamma = 0 without [agitation]). Phi_dt is one explicit Runge-Kutta step of size dt of the
-// table integrator.table (integrator.adaptive = false), or ARKODE's error-controlled steps over
-// dt (integrator.adaptive = true: rtol, atol, internal steps never longer than dt). After every
-// accepted step the histories are projected on the cap (ERKStepSetPostprocessStepFn):
-// s <- Proj_cap(s), 0 for pairs not touching, which also erases the history on separation.
-// The kicks K(c): v <- v + c sqrt(Gamma dt) R^n / m (R^n of step n, the noise convention of
-// models/agitation.hpp) are split off:
-//   lie:    y^{n+1} = K(1) Phi_dt y^n
-//   strang: y^{n+1} = K(1/2) Phi_dt K(1/2) y^n      (the same R^n on both sides, so the step's
-//           impulse is sqrt(Gamma dt) R^n, as for every other stepper: same noise path)
-// A kick is a discontinuity: ARKODE is reset (ERKStepReset, no allocation) after each one.
+// (F, tau from evaluate(y, h = 0), which uses the history projected on the Coulomb cap; v_t = 0
+// for pairs not touching; gamma = 0 without [agitation]). Phi_dt is one explicit Runge-Kutta
+// step of size dt of the table integrator.table (integrator.adaptive = false), or ARKODE's
+// error-controlled steps over dt (adaptive = true: rtol, atol; internal steps never longer
+// than dt). After every accepted step (ERKStepSetPostprocessStepFn) the histories are projected:
+// s <- Proj_cap(s), and s = 0 for pairs not touching, which erases the history on separation.
+// A kick K(c): v <- v + c sqrt(Gamma dt) R^n / m, with R^n the unit kick of step n
+// (models/agitation.hpp), after which the histories are projected again (a kick changes v_n,
+// so the damping part of F_n and the cap):
+//   lie (default):  y^{n+1} = K(1) Phi_dt y^n
+//   strang:         y^{n+1} = K(1/2) Phi_dt K(1/2) y^n    (the same R^n on both sides: the
+//                   step's impulse is sqrt(Gamma dt) R^n and the noise path that of every
+//                   other stepper)
+// A kick is a discontinuity: ARKODE is reset after it (ERKStepReset, no allocation).
+// Free disks: lie is exactly the defining AR(1) v <- e^{-gamma dt} v + sqrt(Gamma dt) R / m
+// (to the table's accuracy for e^{-gamma dt}); strang gives
+// <v^2> = (Gamma / (2 gamma m^2)) (gamma dt / 2) coth(gamma dt / 2), the continuum value to
+// O((gamma dt)^2) rather than the project's definition, hence lie is the default.
 //
-// Orders. Deterministic, fixed step: the table's order q on smooth stretches (heun-euler 2,
-// bogacki-shampine 3, dormand-prince 5, verner 6, fehlberg 8; SUNDIALS 6.4 has no Verner 8(7)).
-// A Hertz contact is not smooth: F ~ delta^{3/2} ~ tau^{3/2} after onset, so the first step
-// after onset and the last before release carry a quadrature error O(dt^{5/2}) that no
-// integer-order table removes: a whole collision converges as dt^{min(q, 5/2)}, with a constant
-// that depends on where release falls in a step. Normal damping adds a jump (gamma_n |v_n| at
-// onset) and a kink (where the total normal force clamps at 0); stick-slip adds kinks. In
-// two-disk scenes ARKODE root finding (gap and clamp functions, Model::event_functions)
-// restarts the integrator exactly at each of these points, which keeps the collision at
-// dt^{min(q, 5/2)}; elsewhere (many disks) each contact event costs O(dt) (the jump) or O(dt^2)
-// (a kink). Adaptive: the error controller grades the steps at these points; the error falls
-// in proportion to rtol. Stochastic (additive noise): weak order 1 for lie; 2 for strang with
-// Gaussian kicks when F is linear in v (true between contact events here: damping and slip
-// rates are linear in v), else 1 (uniform kicks have the wrong fourth moment; the common R
-// misplaces the Laplacian-in-v term of a velocity-nonlinear drift); strong order 1 for both.
+// Orders. Deterministic, fixed step: the table's order q on smooth stretches (measured in
+// test_deterministic_orders: heun-euler 2, bogacki-shampine 3, dormand-prince 5, verner 6,
+// fehlberg 8; SUNDIALS 6.4 has no Verner 8(7), so "verner" is Verner 6(5) and the eighth-order
+// table is Fehlberg 8(7)). A Hertz contact is not smooth: F ~ delta^{3/2} ~ tau^{3/2} after
+// onset and before release, which every Runge-Kutta step integrates with a quadrature error
+// O(dt^{5/2}); normal damping adds a jump at onset (gamma_n |v_n|) and a kink where the total
+// normal force clamps at 0; stick-slip adds kinks. In two-disk scenes ARKODE root finding on
+// the gap and on the unclamped normal force (Model::event_functions) restarts the integrator
+// at each of these points: the step that found a root is redone up to it, and at onset the
+// restart is moved (Newton steps on the gap, then a bridge of a few rounding errors) to just
+// inside the contact, so that no stage sees the wrong side of the jump. A collision then
+// converges as dt^{min(q, 5/2)} (dormand-prince measured 2.5 elastic and damped); restarting
+// does not recover more, because of the tau^{3/2}. Fehlberg's table has an interior stage at
+// c = 0 that can fall outside the contact just after onset: with damping its collisions are
+// first order. In many-disk scenes contacts are not located: O(dt) per damped onset, O(dt^2)
+// per kink. Adaptive: the error controller grades the steps there; the collision error falls
+// in proportion to rtol. Internal steps never exceed dt, and a Hertz contact lasts longer the
+// more grazing it is (t_c ~ v_n^{-1/5}), so a dt that resolves contacts cannot step over one.
+// Stochastic (additive noise): strong order 1 for both; weak order 1 for lie; for strang 2
+// with Gaussian kicks while F is linear in v (true between contact events here: damping and
+// slip rates are linear in v), else 1 (uniform kicks have the wrong fourth moment; the common
+// R misplaces the Laplacian-in-v term of a velocity-nonlinear drift). Derived, not measured;
+// the free-disk case is checked through its exact one-step map in test_arkode.
 //
 // Velocity-dependent forces (normal damping, the slip rate that drives s, background damping)
 // are evaluated exactly at every stage value: no half-step velocities, no lagged history.
 //
-// Cost per macro step, in force evaluations (counted, see test_arkode): fixed step, s stages:
-// s + 1 without kicks (the postprocess hook disables "first same as last", which SUNDIALS 6.4
-// gets wrong for tables ending at c = 1, upstream issue 311) plus 1 after each reset (kicks),
-// plus 1 projection in frictional scenes: heun-euler 3-5, bogacki-shampine 5-7,
-// dormand-prince 8-10, verner 9-11, fehlberg 14-16, against 1 for verlet.
+// Cost per macro step, in force evaluations (checked in test_arkode): s for a table of s
+// stages (the postprocess hook disables first-same-as-last, which SUNDIALS 6.4 gets wrong for
+// tables ending at c = 1, upstream issue 311; the recomputed f(t_{n+1}, y_{n+1}) is the next
+// step's first stage), +1 per reset (after kicks), +1 projection per step and +1 per kick in
+// frictional scenes. Deterministic frictionless / agitated frictional (lie): heun-euler 2 / 5,
+// bogacki-shampine 4 / 7, dormand-prince 7 / 10, verner 8 / 11, fehlberg 13 / 16; verlet: 1.
+// Root restarts in two-disk scenes cost a few steps more per contact event.
 //
-// State vector: a ManyVector of four serial vectors that wrap the State's own arrays
-// (N_VMake_Serial on position, velocity, omega, history): ARKODE writes its stage values and its
-// result straight into the State. ARKODE also calls the right-hand side on vectors it owns (its
-// copy of y_n, interpolated states); those are copied into a scratch State first (6N + P
-// doubles, cheaper than any force evaluation). The pair list is refreshed only at the start of
-// a macro step; a rebuild re-lays out s, so the vectors are rebuilt and ARKODE is resized or
-// reset there.
+// State vector: a ManyVector of serial vectors that wrap the State's own arrays (N_VMake_Serial
+// on position, velocity, omega and history; the last omitted while P = 0): ARKODE writes its
+// stage values and its result straight into the State, and the right-hand side evaluates the
+// State itself for those. ARKODE also calls it on vectors it owns (its copy of y_n,
+// interpolated states); those are copied into a scratch State first (6N + P doubles, cheaper
+// than a force evaluation). SUNDIALS 6.4's serial kernels for linear combinations, weighted
+// norms and scaling are scalar loops that cost more than the force evaluations; the adapter
+// installs equivalent ones the compiler can vectorise. The pair list is refreshed at both ends
+// of a macro step and fixed within it (the skin covers a step); a rebuild re-lays out s, so the
+// vectors are rebuilt and ARKODE is resized (ERKStepResize) or reset before the next step.
 #include "integrators/stepper.hpp"
 
 #include <memory>

@@ -53,9 +53,13 @@ using granudiff::test::TwoDisk;
 
 constexpr double kKn = 2e5, kMeff = 0.5, kV0 = 2.0;
 
-double delta_max(double v0) { return std::pow(5 * kMeff * v0 * v0 / (4 * kKn), 0.4); }
+double delta_max(double v0) {
+  return std::pow(5 * kMeff * v0 * v0 / (4 * kKn), 0.4);
+}
 // t_c = 2 (2/5) B(2/5, 1/2) delta_max / v0
-double contact_time(double v0) { return 2 * 0.4 * gsl_sf_beta(0.4, 0.5) * delta_max(v0) / v0; }
+double contact_time(double v0) {
+  return 2 * 0.4 * gsl_sf_beta(0.4, 0.5) * delta_max(v0) / v0;
+}
 
 struct Expected {
   double elastic, damped; // fitted slope within 0.3
@@ -76,7 +80,8 @@ const std::map<std::string, Expected> kExpected = {
 double fitted_slope(const std::vector<double>& dt, const std::vector<double>& err) {
   const std::size_t n = dt.size();
   double mx = 0, my = 0;
-  for (std::size_t k = 0; k < n; ++k) mx += std::log(dt[k]) / n, my += std::log(err[k]) / n;
+  for (std::size_t k = 0; k < n; ++k)
+    mx += std::log(dt[k]) / n, my += std::log(err[k]) / n;
   double sxy = 0, sxx = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const double x = std::log(dt[k]) - mx;
@@ -124,18 +129,25 @@ Outcome run_impact(const Impact& im, const std::string& stepper, int n,
   Simulation sim = granudiff::build_simulation(scene);
   const double vn_before = normal_velocity(sim);
   const long steps = 3 + n + n / 4 + 4; // to 1.25 t_c after onset: well separated
-  for (long k = 0; k < steps; ++k) sim.stepper->step(sim.state, *sim.model);
+  for (long k = 0; k < steps; ++k)
+    sim.stepper->step(sim.state, *sim.model);
   REQUIRE(granudiff::test::gap(sim) > 0);
   const auto& v = sim.state.velocity;
   const auto& w = sim.state.omega;
   const auto& r = sim.model->particles().radius;
-  return {-normal_velocity(sim) / vn_before, v(0, 0), v(1, 0), v(0, 1), v(1, 1), r[0] * w[0],
+  return {-normal_velocity(sim) / vn_before,
+          v(0, 0),
+          v(1, 0),
+          v(0, 1),
+          v(1, 1),
+          r[0] * w[0],
           r[1] * w[1]};
 }
 
 double distance(const Outcome& a, const Outcome& b) {
   double d = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) d = std::max(d, std::abs(a[k] - b[k]));
+  for (std::size_t k = 0; k < a.size(); ++k)
+    d = std::max(d, std::abs(a[k] - b[k]));
   return d;
 }
 
@@ -258,8 +270,10 @@ TEST_CASE("ARKODE fixed step: every table converges at its order on a smooth str
           "[orders][arkode]") {
   const double tc = contact_time(kV0), dmax = delta_max(kV0), span = 0.3 * tc;
   const std::map<std::string, std::vector<int>> steps = {
-      {"heun-euler", {8, 16, 32, 64, 128}},  {"bogacki-shampine", {4, 8, 16, 32, 64}},
-      {"dormand-prince", {3, 4, 6, 8, 12, 16}}, {"verner", {3, 4, 6, 8, 12, 16}},
+      {"heun-euler", {8, 16, 32, 64, 128}},
+      {"bogacki-shampine", {4, 8, 16, 32, 64}},
+      {"dormand-prince", {3, 4, 6, 8, 12, 16}},
+      {"verner", {3, 4, 6, 8, 12, 16}},
       {"fehlberg", {1, 2, 3, 4, 5}},
   };
   REQUIRE(steps.size() == granudiff::arkode_table_names().size());
@@ -289,12 +303,14 @@ TEST_CASE("ARKODE fixed step: every table converges at its order on a smooth str
           Simulation sim = granudiff::build_simulation(scene);
           // Start at maximal compression (a scene may not start overlapping; the state may).
           sim.state.position(0, 1) = 1.0 + p.r_small + p.r_large - dmax;
-          for (int k = 0; k < n; ++k) sim.stepper->step(sim.state, *sim.model);
+          for (int k = 0; k < n; ++k)
+            sim.stepper->step(sim.state, *sim.model);
           // delta' = -(v_0 - v_1) . n = v_0x - v_1x here; the reference splits it -+ 1/2.
           const auto& v = sim.state.velocity;
-          const double err = std::max({std::abs(v(0, 0) - 0.5 * y[1]), std::abs(v(0, 1) + 0.5 * y[1]),
-                                       std::abs(v(1, 0)), std::abs(v(1, 1))}) /
-                             kV0;
+          const double err =
+              std::max({std::abs(v(0, 0) - 0.5 * y[1]), std::abs(v(0, 1) + 0.5 * y[1]),
+                        std::abs(v(1, 0)), std::abs(v(1, 1))}) /
+              kV0;
           CAPTURE(n, err);
           REQUIRE(err > 1e-13);
           dts.push_back(p.dt);
