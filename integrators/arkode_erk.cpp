@@ -245,7 +245,8 @@ struct ArkodeErk::Impl {
 
   std::int64_t primed_step = -1; // state.step at which ARKODE's y_n is the State
   long builds_seen = -1;
-  bool needs_reset = false; // the State changed behind ARKODE's back (a kick)
+  bool needs_reset = false;     // the State changed behind ARKODE's back (a kick)
+  std::vector<double> returned; // the State as the last step left it (without kicks)
 
   // Root finding (two-disk scenes).
   bool roots = false;
@@ -436,14 +437,34 @@ struct ArkodeErk::Impl {
     check(ERKStepSetRootDirection(mem.get(), direction.data()), "ERKStepSetRootDirection");
   }
 
+  static void pack(const State& s, std::vector<double>& out) {
+    out.clear();
+    out.insert(out.end(), s.position.data(), s.position.data() + s.position.size());
+    out.insert(out.end(), s.velocity.data(), s.velocity.data() + s.velocity.size());
+    out.insert(out.end(), s.omega.data(), s.omega.data() + s.omega.size());
+    out.insert(out.end(), s.history.begin(), s.history.end());
+  }
+  // The State as step() returned it, unchanged? (Else ARKODE's own y_n is stale.)
+  bool untouched(const State& s) const {
+    const auto same = [](const double* a, const double* b, std::size_t n) {
+      return std::equal(a, a + n, b);
+    };
+    std::size_t at = 0;
+    const std::size_t n = s.position.size() + s.velocity.size() + s.omega.size() + s.history.size();
+    if (returned.size() != n) return false;
+    for (const auto& [data, size] : {std::pair{s.position.data(), std::size_t(s.position.size())},
+                                     std::pair{s.velocity.data(), std::size_t(s.velocity.size())},
+                                     std::pair{s.omega.data(), std::size_t(s.omega.size())},
+                                     std::pair{s.history.data(), s.history.size()}}) {
+      if (!same(data, returned.data() + at, size)) return false;
+      at += size;
+    }
+    return true;
+  }
+
   void save_prev(double t) {
     t_prev = t;
-    y_prev.clear();
-    State& s = *state;
-    y_prev.insert(y_prev.end(), s.position.data(), s.position.data() + s.position.size());
-    y_prev.insert(y_prev.end(), s.velocity.data(), s.velocity.data() + s.velocity.size());
-    y_prev.insert(y_prev.end(), s.omega.data(), s.omega.data() + s.omega.size());
-    y_prev.insert(y_prev.end(), s.history.begin(), s.history.end());
+    pack(*state, y_prev);
   }
   void restore_prev() {
     State& s = *state;
@@ -587,7 +608,9 @@ struct ArkodeErk::Impl {
 
     md.refresh_pairs(s); // a no-op unless the State was set from outside; fixed over the step
     const long builds = md.neighbour_builds();
-    const bool replaced = s.step != primed_step; // first step, or a State set from outside
+    // First step, or a State set or changed from outside (O(N) to check, cheaper than being
+    // wrong: ARKODE would go on from its own copy of y).
+    const bool replaced = s.step != primed_step || (!needs_reset && !untouched(s));
     bool dirty = needs_reset || replaced || builds != builds_seen;
     if (replaced || builds != builds_seen) {
       scratch.pairs = s.pairs;
@@ -628,6 +651,7 @@ struct ArkodeErk::Impl {
     // Refreshed at the end too, like every stepper, so that a rebuilt list belongs to the
     // positions returned; a rebuild re-lays out s, which the next step sees (resize or reset).
     md.refresh_pairs(s);
+    if (!needs_reset) pack(s, returned);
   }
 
   std::map<std::string, double> counters() const {

@@ -354,3 +354,23 @@ TEST_CASE("lie and strang both run an agitated frictional packing through neighb
   CHECK(temperature["lie"] > 0.1);
   CHECK(temperature["lie"] == Approx(temperature["strang"]).epsilon(0.2));
 }
+
+// Reference: free flight is exact (x1 = x0 + v dt). A State changed between steps, with the step
+// counter left alone, must be integrated from its new values, not from ARKODE's own copy.
+TEST_CASE("a State changed between steps is integrated from its new values", "[arkode]") {
+  const std::string text = "[system]\nn = 4\nbox = [40.0, 40.0]\n[contact]\nmu = 0.1\n"
+                           "[initial]\nposition = [[5.0, 5.0], [15.0, 5.0], [5.0, 15.0], "
+                           "[15.0, 15.0]]\nvelocity = [[0.1, 0.0], [0.0, 0.0], [0.0, 0.0], "
+                           "[0.0, 0.0]]\n[integrator]\nstepper = \"arkode\"\ndt = 0.01\n"
+                           "[run]\nsteps = 0\n";
+  Simulation sim = granudiff::build_simulation(granudiff::parse_scene(text, {}));
+  sim.stepper->step(sim.state, *sim.model);
+  CHECK(sim.state.position(0, 0) == Approx(5.001).epsilon(1e-14));
+  sim.state.velocity(0, 0) = -0.3;
+  sim.state.position(1, 2) += 0.01; // less than half the skin: no list rebuild
+  sim.stepper->step(sim.state, *sim.model);
+  CHECK(sim.state.position(0, 0) == Approx(5.001 - 0.003).epsilon(1e-14));
+  CHECK(sim.state.position(1, 2) == Approx(15.01).epsilon(1e-14));
+  CHECK(sim.model->neighbour_builds() == 1);
+  CHECK(sim.state.velocity(0, 0) == -0.3);
+}
