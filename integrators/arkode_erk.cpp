@@ -255,7 +255,6 @@ struct ArkodeErk::Impl {
 
   // Counters.
   long rhs_calls = 0, projections = 0, resets = 0, root_returns = 0, collisions = 0;
-  long base_steps = 0, base_attempts = 0, base_rhs = 0, base_failures = 0;
   double t_start = NAN, t_end = NAN;
 
   std::exception_ptr callback_error;
@@ -388,22 +387,11 @@ struct ArkodeErk::Impl {
     }
   }
 
-  // A new layout of y (the history length changed): ARKODE re-clones its vectors from y.
+  // A new layout of y (the history length changed): ARKODE re-clones its vectors from y and
+  // keeps its counters.
   void resize() {
-    accumulate_counters();
     check(ERKStepResize(mem.get(), y.get(), 1.0, state->time, nullptr, nullptr), "ERKStepResize");
     ++resets;
-  }
-
-  // ARKODE's counters may restart with a resize; keep the running totals here.
-  void accumulate_counters() {
-    long steps = 0, attempts = 0, rhs_evals = 0, failures = 0, expsteps = 0, accsteps = 0;
-    check(ERKStepGetTimestepperStats(mem.get(), &expsteps, &accsteps, &attempts, &rhs_evals,
-                                     &failures),
-          "ERKStepGetTimestepperStats");
-    check(ERKStepGetNumSteps(mem.get(), &steps), "ERKStepGetNumSteps");
-    base_steps += steps, base_attempts += attempts, base_rhs += rhs_evals,
-        base_failures += failures;
   }
 
   void reset(double t) {
@@ -661,10 +649,10 @@ struct ArkodeErk::Impl {
       ERKStepGetTimestepperStats(mem.get(), &expsteps, &accsteps, &attempts, &rhs_evals, &failures);
       ERKStepGetNumSteps(mem.get(), &steps);
     }
-    out["integrator/steps"] = double(base_steps + steps);
-    out["integrator/step_attempts"] = double(base_attempts + attempts);
-    out["integrator/rhs_evaluations"] = double(base_rhs + rhs_evals);
-    out["integrator/error_test_failures"] = double(base_failures + failures);
+    out["integrator/steps"] = double(steps);
+    out["integrator/step_attempts"] = double(attempts);
+    out["integrator/rhs_evaluations"] = double(rhs_evals);
+    out["integrator/error_test_failures"] = double(failures);
     out["integrator/projections"] = double(projections);
     out["integrator/resets"] = double(resets);
     out["integrator/root_returns"] = double(root_returns);

@@ -347,6 +347,12 @@ TEST_CASE("lie and strang both run an agitated frictional packing through neighb
       CHECK(violations == 0);
       CHECK(contacts > steps); // contacts happen
       CHECK(sim.model->neighbour_builds() >= 3);
+      // ARKODE's counters survive the resizes: one fixed step per macro step, and every force
+      // evaluation is either an ARKODE right-hand side or a projection.
+      const auto k = sim.stepper->counters();
+      CHECK(k.at("integrator/steps") == steps);
+      CHECK(k.at("integrator/rhs_evaluations") + k.at("integrator/projections") ==
+            double(sim.stepper->force_evaluations()));
       temperature[splitting] = t_sum / (steps / 2);
     }
   }
