@@ -3,6 +3,7 @@
 #include "integrators/gjf.hpp"
 #include "integrators/stepper.hpp"
 #include "integrators/stochastic_heun.hpp"
+#include "integrators/arkode_erk.hpp"
 #include "integrators/verlet_kick.hpp"
 #include "src/input_error.hpp"
 
@@ -23,6 +24,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"euler", [](const StepperOptions& o) { return std::make_unique<EulerMaruyama>(o.dt); }},
       {"baoab", [](const StepperOptions& o) { return std::make_unique<Baoab>(o.dt); }},
       {"gjf", [](const StepperOptions& o) { return std::make_unique<GronbechJensenFarago>(o.dt); }},
+      {"arkode", [](const StepperOptions& o) { return std::make_unique<ArkodeErk>(o); }},
   };
   return rows;
 }
@@ -52,6 +54,7 @@ void validate_stepper_options(const StepperOptions& o) {
   if (o.splitting != "lie" && o.splitting != "strang")
     throw InputError("integrator.splitting", "\"" + o.splitting + "\"",
                      "must be \"lie\" or \"strang\"");
+  validate_arkode_options(o); // integrator.table (checked for every stepper: a typo is an error)
 }
 
 std::unique_ptr<Stepper> make_stepper(const StepperOptions& o) {
