@@ -1,4 +1,9 @@
+#include "integrators/baoab.hpp"
+#include "integrators/euler_maruyama.hpp"
+#include "integrators/gjf.hpp"
 #include "integrators/stepper.hpp"
+#include "integrators/stochastic_heun.hpp"
+#include "integrators/arkode_erk.hpp"
 #include "integrators/verlet_kick.hpp"
 #include "src/input_error.hpp"
 
@@ -15,6 +20,11 @@ using Factory = std::function<std::unique_ptr<Stepper>(const StepperOptions&)>;
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> rows = {
       {"verlet", [](const StepperOptions& o) { return std::make_unique<VerletKick>(o.dt); }},
+      {"heun", [](const StepperOptions& o) { return std::make_unique<StochasticHeun>(o.dt); }},
+      {"euler", [](const StepperOptions& o) { return std::make_unique<EulerMaruyama>(o.dt); }},
+      {"baoab", [](const StepperOptions& o) { return std::make_unique<Baoab>(o.dt); }},
+      {"gjf", [](const StepperOptions& o) { return std::make_unique<GronbechJensenFarago>(o.dt); }},
+      {"arkode", [](const StepperOptions& o) { return std::make_unique<ArkodeErk>(o); }},
   };
   return rows;
 }
@@ -44,6 +54,7 @@ void validate_stepper_options(const StepperOptions& o) {
   if (o.splitting != "lie" && o.splitting != "strang")
     throw InputError("integrator.splitting", "\"" + o.splitting + "\"",
                      "must be \"lie\" or \"strang\"");
+  validate_arkode_options(o); // integrator.table (checked for every stepper: a typo is an error)
 }
 
 std::unique_ptr<Stepper> make_stepper(const StepperOptions& o) {
