@@ -95,7 +95,7 @@ TEST_CASE("contact onset and end from root finding: free flight and the Hertz co
 // the history is exactly 0 whenever the disks do not touch, so also after separation. The
 // impact must slide (on the cap at 90% of the touching steps) and reach the clamp (F_n = 0
 // while touching, where the cap is 0 and so is the history).
-TEST_CASE("Coulomb cap holds after every macro step; the history is 0 after separation",
+TEST_CASE("Coulomb cap holds after every macro step and the history is 0 after separation",
           "[arkode][friction]") {
   const double v0 = 2.0, tc = contact_time(v0), gamma_n = 5, mu = 0.1;
   for (const bool adaptive : {false, true}) {

@@ -1,16 +1,24 @@
 // Free disks under background damping and random kicks: the discrete noise convention of
 // models/agitation.hpp, checked through the steppers.
 //
-// Per step every disk gets v <- exp(-gamma dt) v + sqrt(Gamma dt) R / m, each component of R of
-// variance 1/2 (uniform on [-sqrt(3/2), sqrt(3/2)], or N(0, 1/2)). A free disk is then an AR(1)
-// process with the exact stationary variance (both components)
-//   <v^2> = Gamma dt / (m^2 (1 - exp(-2 gamma dt))),
-// which differs from the continuum Gamma / (2 gamma m^2) by the factor
-// 2 gamma dt / (1 - exp(-2 gamma dt)) = 1.1033 at gamma dt = 0.1, and from the seed's printed
-// 2 Gamma convention (Gamma / (gamma m^2)) by a factor 1.81. All statistical tests are within 3
-// standard errors; each disk is an independent process (the disks never touch, which the run
-// checks), so the standard errors come from the spread of per-disk time averages across disks,
-// which needs no model of the time correlation.
+// Every disk gets the impulse sqrt(Gamma dt) R per step, each component of R of variance 1/2
+// (uniform on [-sqrt(3/2), sqrt(3/2)], or N(0, 1/2)). With F = 0 every stepper is then a linear
+// one-step map per velocity component, v' = rho v + s sqrt(Gamma dt) R_c / m, its row in
+// tests/problems/steppers.hpp (decay rho, kick_scale s, derived there from each scheme): an
+// AR(1) process with the exact stationary variance (both components)
+//   <v^2> = s^2 Gamma dt / (m^2 (1 - rho^2)).
+// In closed form: verlet Gamma dt / (m^2 (1 - exp(-2 gamma dt))) (apply_agitation,
+// Agitation::free_v2); euler Gamma / (gamma m^2 (2 - gamma dt)); heun
+// (Gamma / (2 gamma m^2)) (2 - gamma dt) / (2 - gamma dt + (gamma dt)^2 / 2); baoab and gjf the
+// continuum Gamma / (2 gamma m^2) at every dt. At gamma dt = 0.5 (used here) these are 1.582,
+// 1.333, 0.923, 1 and 1 times the continuum, and the seed's printed 2 Gamma convention would
+// give 2: pairwise 7.7% apart or more, over 50 standard errors, so each scheme is pinned. The
+// one-step decays rho (exp(-0.5) = 0.6065, 1 - 0.5, 0.625, 0.6065, 0.6) are resolved by the
+// lag-1 residual to >= 10 standard errors as well. All statistical tests are within 3 standard
+// errors; each disk is an independent process (the disks never touch, which the run checks), so
+// the standard errors come from the spread of per-disk time averages across disks, which needs
+// no model of the time correlation. A stepper whose free-disk map is not known (its row says
+// why) skips only the checks that need it, with a warning.
 #include "models/agitation.hpp"
 #include "src/rng.hpp"
 #include "src/scene.hpp"
@@ -22,17 +30,20 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <vector>
 
 using namespace granudiff;
+using granudiff::test::StepperTraits;
+using granudiff::test::traits;
 
 namespace {
 
 // Disks on a square lattice of spacing 20 in a periodic box: the run's rms displacement is
-// about 1, so they never touch (checked). Contacts would be elastic anyway (mu = gamma_n = 0).
+// about 2.5, so they never touch (checked). Contacts would be elastic anyway (mu = gamma_n = 0).
 struct FreeDisks {
   int side = 32; // side^2 disks
   double spacing = 20;
-  double gamma = 2, Gamma = 0.036, dt = 0.05, mass = 1; // gamma dt = 0.1, <v^2> about 0.01
+  double gamma = 2, Gamma = 0.04, dt = 0.25, mass = 1; // gamma dt = 0.5, <v^2> about 0.01
   std::uint64_t seed = 20261213;
   std::string noise = "uniform", stepper = "verlet";
 
@@ -52,8 +63,9 @@ struct FreeDisks {
       << "\n[run]\nsteps = 0\nseed = " << seed << "\n";
     return parse_scene(t.str(), {}, "free-disk test");
   }
-  // Exact stationary <v^2> of the discrete scheme (both components), written out here.
-  double exact_v2() const { return Gamma * dt / (mass * mass * (1 - std::exp(-2 * gamma * dt))); }
+  double gh() const { return gamma * dt; }
+  // Exact stationary <v^2> of the stepper's discrete scheme (both components).
+  double exact_v2(const StepperTraits& tr) const { return tr.free_v2(Gamma, gamma, mass, dt); }
   double continuum_v2() const { return Gamma / (2 * gamma * mass * mass); }
 };
 
@@ -70,14 +82,13 @@ MeanSe over_disks(const Eigen::ArrayXd& x) {
 // Per-disk time averages over `samples` steps after `burn_in` steps from rest.
 struct Averages {
   Eigen::ArrayXd vx, vy, vx2, vy2, vxvy;
-  Eigen::ArrayXd lag_residual; // v(s) . (v(s+1) - exp(-gamma dt) v(s)): mean 0
+  Eigen::ArrayXd lag_residual; // v(s) . (v(s+1) - rho v(s)): mean 0 for the scheme's decay rho
   long contacts = 0;           // touching pairs summed over all steps (must be 0)
 };
 
-Averages run_free(const FreeDisks& fd, int burn_in, int samples) {
+Averages run_free(const FreeDisks& fd, double decay, int burn_in, int samples) {
   Simulation sim = build_simulation(fd.scene());
   const int n = sim.state.size();
-  const double decay = std::exp(-fd.gamma * fd.dt);
   Averages a;
   a.vx = a.vy = a.vx2 = a.vy2 = a.vxvy = a.lag_residual = Eigen::ArrayXd::Zero(n);
   Forces probe;
@@ -104,34 +115,97 @@ Averages run_free(const FreeDisks& fd, int burn_in, int samples) {
   return a;
 }
 
+// The known one-step decays and stationary <v^2> of all rows, for the "pins the scheme" checks.
+std::vector<double> other_values(const std::string& stepper, double own,
+                                 double (*value)(const StepperTraits&)) {
+  std::vector<double> out;
+  for (const auto& row : granudiff::test::stepper_traits_table())
+    if (row.name != stepper && row.free_disk_known()) {
+      const double v = value(row);
+      if (std::abs(v - own) > 1e-9 * std::abs(own)) out.push_back(v);
+    }
+  return out;
+}
+
 } // namespace
 
-// Reference: the exact AR(1) stationary variance above (the test's own formula, and
-// Agitation::free_v2 must agree with it to 1e-14). Tolerance: 3 standard errors, with the
-// continuum value and the seed's 2 Gamma value required to lie beyond 10 standard errors.
-// Also zero mean, isotropy, no x-y correlation and the one-step damping factor exp(-gamma dt)
-// (lag-1 residual, a martingale increment of mean 0), each within 3 standard errors.
-TEST_CASE("free disks: stationary <v^2> = Gamma dt / (m^2 (1 - exp(-2 gamma dt))), 3 SE",
+// Reference: the closed forms of the steppers' documentation (header above), written out
+// independently of the table's (rho, s), which must reproduce them to 1e-12 at every gamma dt;
+// baoab and gjf equal the continuum exactly; Agitation::free_v2 (the defining AR(1) of
+// apply_agitation, verlet's scheme) equals verlet's value. Every registered stepper has a row.
+TEST_CASE("free disks: each stepper's one-step map gives its documented closed-form stationary "
+          "<v^2> (1e-12)",
+          "[agitation][free][formula]") {
+  const double Gamma = 0.04, gamma = 2, m = 1.5;
+  for (const auto& stepper : granudiff::test::steppers_under_test()) {
+    const StepperTraits& tr = traits(stepper);
+    DYNAMIC_SECTION(stepper) {
+      if (!tr.free_disk_known()) {
+        WARN(stepper << ": free-disk map unknown (" << tr.free_disk_unknown
+                     << "): closed-form check skipped");
+        continue;
+      }
+      for (const double h : {1e-3, 0.05, 0.25, 0.6}) {
+        const double g = gamma * h, continuum = Gamma / (2 * gamma * m * m);
+        double closed = NAN;
+        // arkode (lie): verlet's AR(1) to the table's accuracy in exp(-gamma h).
+        if (stepper == "verlet" || stepper == "arkode")
+          closed = Gamma * h / (m * m * (1 - std::exp(-2 * g)));
+        if (stepper == "euler") closed = Gamma / (gamma * m * m * (2 - g));
+        if (stepper == "heun") closed = continuum * (2 - g) / (2 - g + g * g / 2);
+        if (stepper == "baoab" || stepper == "gjf") closed = continuum;
+        CAPTURE(h, closed, tr.free_v2(Gamma, gamma, m, h));
+        if (std::isnan(closed)) {
+          FAIL("no documented closed form for stepper " << stepper << " in this test");
+        }
+        CHECK(tr.free_v2(Gamma, gamma, m, h) == Approx(closed).epsilon(1e-12));
+        if (stepper == "verlet") {
+          const Agitation ag{gamma, Gamma, 1};
+          CHECK(ag.free_v2(m, h) == Approx(closed).epsilon(1e-12));
+        }
+      }
+    }
+  }
+}
+
+// Reference: each stepper's exact discrete stationary <v^2> (its row), 3 standard errors, with
+// every other scheme's value, the continuum (where it differs) and the seed's 2 Gamma value
+// beyond 10 standard errors. Also zero mean, isotropy, no x-y correlation, and the scheme's
+// one-step decay rho (lag-1 residual, a martingale increment of mean 0) within 3 SE, every other
+// scheme's decay beyond 10 SE.
+TEST_CASE("free disks: stationary <v^2> is each scheme's exact discrete value at gamma dt = 0.5 "
+          "(3 SE)",
           "[agitation][free]") {
   for (const auto& stepper : granudiff::test::steppers_under_test())
     for (const std::string noise : {"uniform", "gaussian"}) {
-      DYNAMIC_SECTION(stepper << ", " << noise << " noise") {
+      const StepperTraits& tr = traits(stepper);
+      DYNAMIC_SECTION(stepper << " with " << noise << " noise") {
         FreeDisks fd;
         fd.stepper = stepper;
         fd.noise = noise;
-        const Agitation ag{fd.gamma, fd.Gamma, fd.seed};
-        REQUIRE(ag.free_v2(fd.mass, fd.dt) == Approx(fd.exact_v2()).epsilon(1e-14));
-        // Burn-in 150 steps: the memory of v = 0 decays as exp(-2 gamma dt 150) = e^-30.
-        const Averages a = run_free(fd, 150, 4000);
+        const bool known = tr.free_disk_known();
+        if (!known)
+          WARN(stepper << ": free-disk map unknown (" << tr.free_disk_unknown
+                       << "): <v^2> and lag-1 decay checks skipped");
+        const double decay = known ? tr.decay(fd.gh()) : std::exp(-fd.gh());
+        // Burn-in 50 steps: the memory of v = 0 decays as rho^100 < 1e-20.
+        const Averages a = run_free(fd, decay, 50, 1500);
         REQUIRE(a.contacts == 0);
 
         const MeanSe v2 = over_disks(a.vx2 + a.vy2);
-        const double exact = fd.exact_v2(), continuum = fd.continuum_v2();
-        CAPTURE(v2.mean, v2.se, exact, continuum, (v2.mean - exact) / v2.se,
-                (v2.mean - continuum) / v2.se);
-        CHECK(std::abs(v2.mean - exact) < 3 * v2.se);
-        CHECK(std::abs(v2.mean - continuum) > 10 * v2.se);     // pins the discretisation
-        CHECK(std::abs(v2.mean - 2 * continuum) > 10 * v2.se); // pins the factor 2
+        if (known) {
+          const double exact = fd.exact_v2(tr), continuum = fd.continuum_v2();
+          CAPTURE(v2.mean, v2.se, exact, continuum, (v2.mean - exact) / v2.se);
+          CHECK(std::abs(v2.mean - exact) < 3 * v2.se);
+          std::vector<double> others = other_values(
+              stepper, exact, [](const StepperTraits& r) { return FreeDisks{}.exact_v2(r); });
+          others.push_back(2 * continuum); // the seed's printed 2 Gamma
+          if (std::abs(exact / continuum - 1) > 1e-9) others.push_back(continuum);
+          for (const double other : others) {
+            CAPTURE(other, (v2.mean - other) / v2.se);
+            CHECK(std::abs(v2.mean - other) > 10 * v2.se); // pins the scheme
+          }
+        }
 
         for (const Eigen::ArrayXd* mean : {&a.vx, &a.vy}) {
           const MeanSe m = over_disks(*mean);
@@ -145,83 +219,166 @@ TEST_CASE("free disks: stationary <v^2> = Gamma dt / (m^2 (1 - exp(-2 gamma dt))
         CAPTURE(xy.mean, xy.se, xy.mean / xy.se);
         CHECK(std::abs(xy.mean) < 3 * xy.se);
 
-        // Lag 1: <v(s) . v(s+1)> = exp(-gamma dt) <v^2> (exact damping). The first-order
-        // factor 1 - gamma dt would leave a residual of (exp(-gamma dt) - 1 + gamma dt) <v^2>.
-        const MeanSe lag = over_disks(a.lag_residual);
-        const double euler_residual = (std::exp(-fd.gamma * fd.dt) - 1 + fd.gamma * fd.dt) * exact;
-        CAPTURE(lag.mean, lag.se, lag.mean / lag.se, euler_residual / lag.se);
-        CHECK(std::abs(lag.mean) < 3 * lag.se);
-        CHECK(euler_residual > 10 * lag.se); // the test resolves the difference
+        // Lag 1: <v(s) . v(s+1)> = rho <v^2>. Another decay rho' would leave a residual of
+        // (rho - rho') <v^2>.
+        if (known) {
+          const MeanSe lag = over_disks(a.lag_residual);
+          CAPTURE(decay, lag.mean, lag.se, lag.mean / lag.se);
+          CHECK(std::abs(lag.mean) < 3 * lag.se);
+          for (const double other : other_values(stepper, decay, [](const StepperTraits& r) {
+                 return r.decay(FreeDisks{}.gh());
+               })) {
+            const double residual = (decay - other) * v2.mean;
+            CAPTURE(other, residual / lag.se);
+            CHECK(std::abs(residual) > 10 * lag.se); // the test resolves the scheme's decay
+          }
+        }
       }
     }
 }
 
-// Reference: <v^2> scales as 1/m^2 (impulse sqrt(Gamma dt) R shared by a mass m), so m = 2
-// gives a quarter of the m = 1 value; 3 SE, with the 1/m scaling (half) beyond 10 SE.
-TEST_CASE("free disks: mass 2 gives <v^2> = Gamma dt / (4 (1 - exp(-2 gamma dt))), 3 SE",
+// Reference: <v^2> scales as 1/m^2 (the impulse sqrt(Gamma dt) R is shared by a mass m) in every
+// scheme: the m = 2 velocities are exactly half the m = 1 ones, step by step (1e-12 relative;
+// any linear scheme divides the kick by m), and the m = 2 <v^2> is the exact discrete value
+// within 3 SE, with the 1/m scaling (twice the value) beyond 10 SE.
+TEST_CASE("free disks: mass 2 gives a quarter of the m = 1 stationary <v^2> (3 SE) and half the "
+          "velocities (1e-12)",
           "[agitation][free]") {
   for (const auto& stepper : granudiff::test::steppers_under_test()) {
-    CAPTURE(stepper);
-    FreeDisks fd;
-    fd.stepper = stepper;
-    fd.mass = 2;
-    const Averages a = run_free(fd, 150, 2000);
-    REQUIRE(a.contacts == 0);
-    const MeanSe v2 = over_disks(a.vx2 + a.vy2);
-    const Agitation ag{fd.gamma, fd.Gamma, fd.seed};
-    const double exact = fd.exact_v2(), unit_mass = ag.free_v2(1.0, fd.dt);
-    CAPTURE(v2.mean, v2.se, exact, (v2.mean - exact) / v2.se);
-    REQUIRE(exact == Approx(unit_mass / 4).epsilon(1e-14));
-    CHECK(ag.free_v2(fd.mass, fd.dt) == Approx(exact).epsilon(1e-14));
-    CHECK(std::abs(v2.mean - exact) < 3 * v2.se);
-    CHECK(std::abs(v2.mean - unit_mass / 2) > 10 * v2.se);
+    const StepperTraits& tr = traits(stepper);
+    DYNAMIC_SECTION(stepper) {
+      FreeDisks fd;
+      fd.stepper = stepper;
+      fd.side = 10;
+      FreeDisks heavy = fd;
+      heavy.mass = 2;
+      Simulation light_sim = build_simulation(fd.scene()),
+                 heavy_sim = build_simulation(heavy.scene());
+      double worst = 0;
+      for (int s = 0; s < 30; ++s) {
+        light_sim.stepper->step(light_sim.state, *light_sim.model);
+        heavy_sim.stepper->step(heavy_sim.state, *heavy_sim.model);
+        const Eigen::Array2Xd& vl = light_sim.state.velocity;
+        worst = std::max(worst, (2 * heavy_sim.state.velocity - vl).abs().maxCoeff() /
+                                    vl.abs().maxCoeff());
+      }
+      CAPTURE(worst);
+      CHECK(worst < 1e-12);
+
+      if (!tr.free_disk_known()) {
+        WARN(stepper << ": free-disk map unknown (" << tr.free_disk_unknown
+                     << "): <v^2> check skipped");
+        continue;
+      }
+      heavy.side = 32;
+      const Averages a = run_free(heavy, tr.decay(heavy.gh()), 50, 800);
+      REQUIRE(a.contacts == 0);
+      const MeanSe v2 = over_disks(a.vx2 + a.vy2);
+      const double exact = heavy.exact_v2(tr), unit_mass = fd.exact_v2(tr);
+      CAPTURE(v2.mean, v2.se, exact, (v2.mean - exact) / v2.se);
+      REQUIRE(exact == Approx(unit_mass / 4).epsilon(1e-14));
+      CHECK(std::abs(v2.mean - exact) < 3 * v2.se);
+      CHECK(std::abs(v2.mean - unit_mass / 2) > 10 * v2.se);
+    }
   }
 }
 
-// Reference: one step from v = 0 leaves each component equal to a single kick
-// sqrt(Gamma dt) R_x / m, so |v_x| <= sqrt(Gamma dt) sqrt(3/2) / m (bound approached to 1% by
-// the largest of 40960 samples) and the kurtosis <x^4> / <x^2>^2 = 9/5 (uniform; 3 for the
-// Gaussian switch), within 3 standard errors of the delta-method estimate
+// Kick statistics of n samples x: largest |x|, and the kurtosis <x^4> / <x^2>^2 with its
+// delta-method standard error
 // Var(k) = [Var(x^4) - 2 k Cov(x^4, x^2) <x^2> + k^2 <x^2>^2 Var(x^2)] / (n <x^2>^4).
-// The triangular law (sum of two uniforms, kurtosis 2.4) would be 40 SE away.
-TEST_CASE("free disks: one-step kicks are bounded by sqrt(Gamma dt) sqrt(3/2) / m, kurtosis 9/5",
+struct KickStats {
+  double largest = 0, m2 = 0, m4 = 0, m6 = 0, m8 = 0;
+  long count = 0;
+  void add(double x) {
+    largest = std::max(largest, std::abs(x));
+    const double x2 = x * x;
+    m2 += x2, m4 += x2 * x2, m6 += x2 * x2 * x2, m8 += x2 * x2 * x2 * x2;
+    ++count;
+  }
+  // Checks the bound |x| <= bound (approached to 1%) for uniform noise, and the kurtosis 9/5
+  // (uniform) or 3 (Gaussian) within 3 SE. The triangular law (sum of two uniforms, kurtosis
+  // 2.4) would be 40 SE away.
+  void check(const std::string& noise, double bound) const {
+    const double a2 = m2 / count, a4 = m4 / count, a6 = m6 / count, a8 = m8 / count;
+    const double k = a4 / (a2 * a2);
+    const double var_k =
+        ((a8 - a4 * a4) - 2 * k * (a6 - a4 * a2) * a2 + k * k * a2 * a2 * (a4 - a2 * a2)) /
+        (count * std::pow(a2, 4));
+    const double se = std::sqrt(var_k), expected = noise == "uniform" ? 1.8 : 3.0;
+    CAPTURE(largest / bound, k, se, (k - expected) / se);
+    if (noise == "uniform") {
+      CHECK(largest <= bound);
+      CHECK(largest > 0.99 * bound);
+    }
+    CHECK(std::abs(k - expected) < 3 * se);
+  }
+};
+
+// Reference: apply_agitation on v = 0 leaves each component equal to a single kick
+// sqrt(Gamma dt) R_x / m, so |v_x| <= sqrt(Gamma dt) sqrt(3/2) / m, kurtosis 9/5 (uniform) or 3
+// (Gaussian) (KickStats::check), 40960 samples. Through a stepper, one step from v = 0 of a free
+// disk is the pure kick kick_scale(gamma dt) sqrt(Gamma dt) R / m (its row: 1 for verlet and
+// euler, 1 - gamma dt/2 for heun, the OU factor c for baoab, 1/(1 + gamma dt/2) for gjf), with R
+// the step's unit kick Agitation::unit_kick(step, disk): checked exactly (1e-12 relative), then
+// the same bound with that scale and the same kurtosis.
+TEST_CASE("free disks: one-step kicks from rest are bounded by kick_scale sqrt(Gamma dt) "
+          "sqrt(3/2) / m with kurtosis 9/5",
           "[agitation][free]") {
-  for (const auto& stepper : granudiff::test::steppers_under_test())
+  for (const double mass : {1.0, 2.0})
+    for (const std::string noise : {"uniform", "gaussian"}) {
+      DYNAMIC_SECTION("apply_agitation with m = " << mass << " and " << noise << " noise") {
+        const Agitation ag{2.0, 0.04, 20261213,
+                           noise == "uniform" ? Noise::uniform : Noise::gaussian};
+        const double dt = 0.25;
+        const Particles p = Particles::binary(1024, 0.5, 0.5, mass);
+        KickStats stats;
+        for (int s = 0; s < 20; ++s) {
+          Eigen::Array2Xd v = Eigen::Array2Xd::Zero(2, 1024);
+          apply_agitation(ag, p, s, dt, v);
+          for (const double x : v.reshaped())
+            stats.add(x);
+        }
+        stats.check(noise, std::sqrt(ag.Gamma * dt) * std::sqrt(1.5) / mass);
+      }
+    }
+  for (const auto& stepper : granudiff::test::steppers_under_test()) {
+    const StepperTraits& tr = traits(stepper);
     for (const double mass : {1.0, 2.0})
       for (const std::string noise : {"uniform", "gaussian"}) {
-        DYNAMIC_SECTION(stepper << ", m = " << mass << ", " << noise << " noise") {
+        DYNAMIC_SECTION(stepper << " with m = " << mass << " and " << noise << " noise") {
+          if (!tr.free_disk_known()) {
+            WARN(stepper << ": free-disk map unknown (" << tr.free_disk_unknown
+                         << "): one-step kick checks skipped");
+            continue;
+          }
           FreeDisks fd;
           fd.stepper = stepper;
           fd.mass = mass;
           fd.noise = noise;
           Simulation sim = build_simulation(fd.scene());
-          const double bound = std::sqrt(fd.Gamma * fd.dt) * std::sqrt(1.5) / mass;
-          double largest = 0, m2 = 0, m4 = 0, m6 = 0, m8 = 0;
-          long count = 0;
+          const Agitation& ag = *sim.model->agitation();
+          const double scale = tr.kick_scale(fd.gh()) * std::sqrt(fd.Gamma * fd.dt) / mass;
+          KickStats stats;
+          double worst = 0;
           for (int s = 0; s < 20; ++s) {
             sim.state.velocity.setZero();
+            const std::int64_t step = sim.state.step;
             sim.stepper->step(sim.state, *sim.model);
-            for (const double x : sim.state.velocity.reshaped()) {
-              largest = std::max(largest, std::abs(x));
-              const double x2 = x * x;
-              m2 += x2, m4 += x2 * x2, m6 += x2 * x2 * x2, m8 += x2 * x2 * x2 * x2;
-              ++count;
+            for (int i = 0; i < sim.state.size(); ++i) {
+              const auto r = ag.unit_kick(step, i);
+              for (int c = 0; c < 2; ++c) {
+                const double x = sim.state.velocity(c, i);
+                worst = std::max(worst, std::abs(x - scale * r[c]) / (scale * std::sqrt(1.5)));
+                stats.add(x);
+              }
             }
           }
-          m2 /= count, m4 /= count, m6 /= count, m8 /= count;
-          const double k = m4 / (m2 * m2);
-          const double var_k =
-              ((m8 - m4 * m4) - 2 * k * (m6 - m4 * m2) * m2 + k * k * m2 * m2 * (m4 - m2 * m2)) /
-              (count * std::pow(m2, 4));
-          const double se = std::sqrt(var_k), expected = noise == "uniform" ? 1.8 : 3.0;
-          CAPTURE(largest / bound, k, se, (k - expected) / se);
-          if (noise == "uniform") {
-            CHECK(largest <= bound);
-            CHECK(largest > 0.99 * bound);
-          }
-          CHECK(std::abs(k - expected) < 3 * se);
+          CAPTURE(tr.kick_scale(fd.gh()), worst);
+          CHECK(worst < 1e-12);
+          stats.check(noise, scale * std::sqrt(1.5));
         }
       }
+  }
 }
 
 // Reference: bit-for-bit equality (same seed) and a different value for every disk (other
@@ -250,7 +407,8 @@ TEST_CASE("free disks: the noise is reproducible for a seed and changes with it"
 // Reference: the counter-based keying. Disk k's kick at step s is a pure function of
 // (seed, step, k): sqrt(Gamma dt) / m * sqrt(3/2) (2 u - 1) with u = Philox(seed, kicks
 // stream, s, k), exactly, whatever the number of disks and the order they are visited in.
-TEST_CASE("free disks: the kick of disk k at step s depends only on (seed, s, k)", "[agitation]") {
+TEST_CASE("free disks: the kick of disk k at step s depends only on seed and s and k",
+          "[agitation]") {
   const double gamma = 2, Gamma = 0.036, dt = 0.05;
   const Agitation ag{gamma, Gamma, 99};
   const CounterRng rng(99, Stream::kicks);

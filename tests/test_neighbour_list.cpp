@@ -160,7 +160,7 @@ TEST_CASE("neighbour list: pairs equal the brute-force O(N^2) search (periodic a
 // Reference: each surviving pair keeps its history value, a new pair gets 0, a vanished pair is
 // gone (history array parallel to pairs); refresh() rebuilds exactly when some disk moved more
 // than skin / 2 since the last build.
-TEST_CASE("neighbour list: histories survive rebuilds; refresh only past skin / 2",
+TEST_CASE("neighbour list: histories survive rebuilds and refresh only past skin / 2",
           "[neighbours]") {
   const double skin = 0.3;
   for (const bool periodic : {true, false}) {

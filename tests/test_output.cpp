@@ -61,7 +61,8 @@ std::vector<double> read_all(hid_t file, const char* path, std::size_t count) {
 
 } // namespace
 
-TEST_CASE("run file: every resolved key, unwrapped trajectory [F, N, 2], renamed when complete",
+TEST_CASE("run file: every resolved key and the unwrapped F x N x 2 trajectory - renamed when "
+          "complete",
           "[output]") {
   const fs::path dir = scratch_dir("layout");
   const std::string path = (dir / "run.h5").string();

@@ -126,7 +126,7 @@ TEST_CASE("scene: defaults are filled in and recorded in Scene::resolved", "[sce
   }
 }
 
-TEST_CASE("scene: --set overrides, bare words as strings, TOML integers as numbers", "[scene]") {
+TEST_CASE("scene: --set overrides - bare words as strings - TOML integers as numbers", "[scene]") {
   SECTION("overrides replace and add keys and sections; resolved shows them") {
     const Scene s = parse_scene(Text{}.str(), {"contact.mu=0.3", "initial.velocity=[[1,0],[-1,0]]",
                                                "integrator.stepper=verlet", "run.steps=7",
@@ -194,7 +194,7 @@ TEST_CASE("scene: --set overrides, bare words as strings, TOML integers as numbe
 
 // Reference: the message format "key = value: allowed" of InputError, one line, naming the key,
 // the offending value and the rule.
-TEST_CASE("scene: each bad input throws InputError naming key, value and what is allowed",
+TEST_CASE("scene: each bad input throws InputError naming key and value and what is allowed",
           "[scene]") {
   SECTION("unknown key and unknown section") {
     Text t;

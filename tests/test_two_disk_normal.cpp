@@ -13,6 +13,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -141,6 +142,17 @@ double reference_restitution(double v0, double gamma_n, bool clamp) {
   return -delta_dot_end / v0;
 }
 
+// Least-squares slope of log(err) against log(dt).
+double loglog_slope(const std::vector<double>& dt, const std::vector<double>& err) {
+  const std::size_t n = dt.size();
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = std::log(dt[k]), y = std::log(err[k]);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
 } // namespace
 
 TEST_CASE("Hertz closed forms reproduce the tabulated delta_max and t_c (1e-6 relative)",
@@ -156,10 +168,28 @@ TEST_CASE("Hertz closed forms reproduce the tabulated delta_max and t_c (1e-6 re
   }
 }
 
-TEST_CASE("Elastic head-on Hertz impact: delta_max and t_c against the closed forms (0.5%), "
-          "restitution 1 (1e-4)",
+namespace {
+
+// Steps per contact at which restitution 1 is asserted within 1e-4. Symplectic steppers and
+// those of collision order 2 or more (tests/problems/steppers.hpp) err far less at 2000. A
+// first-order stepper gains energy in proportion to dt: explicit Euler's energy changes by
+// (h^2/2)(f^2/m_eff + v^2 f'(delta)) per step, f = Kn delta^{3/2}, which integrated over the exact
+// contact (u = delta/delta_max, u'^2 = 1 - u^{5/2}, Beta integrals) gives
+//   e - 1 = C / N + O(N^-2),  C = (tau_c / 2) [(5/4) B(8/5, 1/2) + (3/2) B(3/5, 3/2)] = 5.568,
+// with tau_c = (4/5) B(2/5, 1/2) = 2.943 and N = t_c/dt steps per contact, whatever v0 (Hertz
+// impacts are self-similar). Measured 2.7886e-3 at N = 2000 (C/N = 2.7838e-3). The bound then
+// holds from N = 55700 on; first-order steppers are checked at 64 x 2000 = 128000.
+int restitution_steps(const granudiff::test::StepperTraits& tr) {
+  return tr.symplectic || tr.collision_order() >= 2 ? 2000 : 128000;
+}
+
+} // namespace
+
+TEST_CASE("Elastic head-on Hertz impact: delta_max and t_c against the closed forms (0.5%) and "
+          "restitution 1 (1e-4) at 2000 steps per contact (first-order steppers: 128000)",
           "[two_disk][normal][elastic]") {
   for (const auto& stepper : granudiff::test::steppers_under_test()) {
+    const int n_restitution = restitution_steps(granudiff::test::traits(stepper));
     for (const double v0 : {0.5, 2.0, 10.0}) {
       DYNAMIC_SECTION(stepper << ", v0 = " << v0) {
         const double dmax = hertz_delta_max(v0), tc = hertz_contact_time(v0);
@@ -168,18 +198,65 @@ TEST_CASE("Elastic head-on Hertz impact: delta_max and t_c against the closed fo
           const Outcome o = simulate(head_on(v0, 0.0, dt, stepper, phase), 100000);
           REQUIRE(o.c.separated);
           const double t_contact = o.c.t_end - o.c.t_start;
-          CAPTURE(phase, dmax, o.c.max_overlap, tc, t_contact, o.e);
+          CAPTURE(phase, dmax, o.c.max_overlap, tc, t_contact, o.e, n_restitution);
           CHECK(o.c.max_overlap == Approx(dmax).epsilon(5e-3));
           CHECK(t_contact == Approx(tc).epsilon(5e-3));
-          CHECK(std::abs(o.e - 1) < 1e-4);
+          if (n_restitution == 2000) CHECK(std::abs(o.e - 1) < 1e-4);
         }
+        // First-order steppers: the self-similar impact at v0 = 2 only (e does not depend on v0).
+        if (n_restitution != 2000 && v0 == 2.0)
+          for (const double phase : kPhases) {
+            const Outcome o = simulate(head_on(v0, 0.0, tc / n_restitution, stepper, phase),
+                                       n_restitution + n_restitution / 4);
+            REQUIRE(o.c.separated);
+            CAPTURE(phase, n_restitution, o.e);
+            CHECK(std::abs(o.e - 1) < 1e-4);
+          }
       }
     }
   }
 }
 
-TEST_CASE("Damped-impact reference ODE (rk8pd, rtol 1e-12) reproduces tabulated restitutions "
-          "(1e-5), clamped and unclamped",
+TEST_CASE("Elastic head-on Hertz impact with non-symplectic steppers: |e - 1| falls at least as "
+          "dt^(collision order) over 2000 to 16000 steps per contact (fitted slope >= order - 0.3)",
+          "[two_disk][normal][elastic]") {
+  // Non-symplectic steppers keep a smooth O(dt^p) energy error after the contact (explicit
+  // Euler: e - 1 = 5.568 / N, see restitution_steps). Symplectic ones are exempt: their smooth
+  // error cancels and what remains depends on where onset and release fall in a step, with no
+  // power law per impact (test_conservation). Largest |e - 1| over the onset phases, v0 = 2;
+  // values below 1e-10, ten times the rounding scatter (arkode: 5e-12 .. 3e-11 at every N here),
+  // carry no slope. Measured: euler 2.79e-3 .. 3.48e-4, slope 1.00; heun 4.1e-9, 6.1e-10 (then
+  // rounding), slope 2.7, faster than its order 2 (slopes 3 to 4.4 at larger dt in
+  // test_deterministic_orders), which the lower bound allows; arkode at rounding throughout.
+  const std::vector<int> steps = {2000, 4000, 8000, 16000};
+  const double v0 = 2.0, tc = hertz_contact_time(v0);
+  for (const auto& stepper : granudiff::test::steppers_under_test()) {
+    const auto& tr = granudiff::test::traits(stepper);
+    if (tr.symplectic) continue;
+    DYNAMIC_SECTION(stepper) {
+      std::vector<double> worst, fit_dt, fit_worst;
+      for (const int n : steps) {
+        double w = 0;
+        for (const double phase : kPhases) {
+          const Outcome o = simulate(head_on(v0, 0.0, tc / n, stepper, phase), n + n / 4);
+          REQUIRE(o.c.separated);
+          w = std::max(w, std::abs(o.e - 1));
+        }
+        worst.push_back(w);
+        if (w > 1e-10) fit_dt.push_back(tc / n), fit_worst.push_back(w);
+      }
+      CAPTURE(worst, tr.collision_order());
+      if (fit_dt.size() >= 2) {
+        const double slope = loglog_slope(fit_dt, fit_worst);
+        CAPTURE(slope);
+        CHECK(slope >= tr.collision_order() - 0.3);
+      }
+    }
+  }
+}
+
+TEST_CASE("Damped-impact reference ODE (rk8pd with rtol 1e-12) reproduces tabulated "
+          "restitutions (1e-5) clamped and unclamped",
           "[two_disk][normal][damped][reference]") {
   // A check of the reference solver. The clamped values are this model's; the unclamped ones
   // (attractive end phase allowed) differ visibly at large gamma_n.
@@ -198,8 +275,8 @@ TEST_CASE("Damped-impact reference ODE (rk8pd, rtol 1e-12) reproduces tabulated 
   CHECK(std::abs(reference_restitution(2.0, 0.0, true) - 1) < 1e-9);
 }
 
-TEST_CASE("Damped head-on impact: restitution against the clamped ODE reference (0.5%), "
-          "distinct from the unclamped one, e < 1 and decreasing in gamma_n",
+TEST_CASE("Damped head-on impact: restitution against the clamped ODE reference (0.5%) - "
+          "distinct from the unclamped one - e < 1 and decreasing in gamma_n",
           "[two_disk][normal][damped]") {
   for (const auto& stepper : granudiff::test::steppers_under_test()) {
     for (const double v0 : {0.5, 2.0}) {

@@ -242,7 +242,7 @@ TEST_CASE("spin changes have the physical sign: friction opposing v_ct > 0 spins
 }
 
 TEST_CASE("onset of gross sliding at |v_ct|/|v_n| = 0.50 (Maw-Barber-Fawcett): sliding values "
-          "hold within 0.5% at 0.6, fail by > 2% at 0.4",
+          "hold within 0.5% at 0.6 and fail by > 2% at 0.4",
           "[oblique]") {
   // Reference: for F_t = -Kt delta^{1/2} s (displacement history), gross sliding throughout the
   // contact holds for psi_1 >= 4 chi - 2/3, chi = Kt/Kn, kappa = 2 Kt/(3 Kn),
@@ -269,17 +269,22 @@ TEST_CASE("onset of gross sliding at |v_ct|/|v_n| = 0.50 (Maw-Barber-Fawcett): s
   }
 }
 
-TEST_CASE("no-slip impact: Kt/Kn = 1/3 gives v_ct'/v_ct0 = -1 within 1e-3; Kt = Kn matches an "
-          "independent ODE (rk8pd) within 2e-3",
+TEST_CASE("no-slip impact: Kt/Kn = 1/3 gives v_ct'/v_ct0 = -1 within 1e-3 and Kt = Kn matches "
+          "an independent ODE (rk8pd) within 2e-3 (first-order steppers at dt/8)",
           "[oblique]") {
   // Reference: with mu -> infinity (1e6) the tangential equation s'' = -(3 Kt/m_eff) delta^{1/2} s
   // and the normal one delta'' = -(Kn/m_eff) delta^{3/2} coincide for s = (v_ct0/|v_n|) delta
   // when Kt = Kn/3, so v_ct' = -v_ct0 exactly (elastic: delta' -> -|v_n|). At Kt = Kn the ratio
   // (about +0.173) comes from the GSL solution of the same two ODEs (rigid geometry); the
   // tolerance 2e-3 covers the turn of the line of centres and the lever arms R - delta/2.
+  // The model's own limit (arkode, unchanged from dt to dt/32) is v_ct'/v_ct0 + 1 = 1.0e-4; the
+  // second-order steppers scatter about it by up to 3.5e-4 with the onset phase. A first-order
+  // stepper adds an error proportional to dt (explicit Euler: v_ct'/v_ct0 + 1 = -1.6e-3, -1.1e-3,
+  // -5.0e-4, -1.1e-4 at dt = 2e-5, dt/2, dt/4, dt/8), so it is checked at dt/8.
   for (const auto& stepper : steppers_under_test()) {
     DYNAMIC_SECTION(stepper) {
       Impact im;
+      if (traits(stepper).collision_order() < 2) im.dt /= 8;
       im.mu = 1e6;
       im.vt_rel = 0.01;
       im.kt = 2e5 / 3;
@@ -290,7 +295,7 @@ TEST_CASE("no-slip impact: Kt/Kn = 1/3 gives v_ct'/v_ct0 = -1 within 1e-3; Kt = 
       const double ratio_equal = equal.vct_after / equal.vct;
       const double ode_equal = no_slip_ratio_ode(2e5, 2e5, 0.01);
       const double ode_third = no_slip_ratio_ode(2e5, 2e5 / 3, 0.01);
-      CAPTURE(ratio_third, ratio_equal, ode_equal, ode_third, third.turn, equal.turn);
+      CAPTURE(im.dt, ratio_third, ratio_equal, ode_equal, ode_third, third.turn, equal.turn);
       CHECK(std::abs(ode_third + 1) < 1e-9); // the ODE solver itself reproduces the exact case
       CHECK(std::abs(ratio_third + 1) < 1e-3);
       CHECK(ratio_equal > 0); // far from -1: the test discriminates Kt/Kn
@@ -299,8 +304,8 @@ TEST_CASE("no-slip impact: Kt/Kn = 1/3 gives v_ct'/v_ct0 = -1 within 1e-3; Kt = 
   }
 }
 
-TEST_CASE("Coulomb cap |F_t| <= mu F_n (relative slack 1e-12) at every step of a sliding impact, "
-          "clamped F_n >= 0, history exactly 0 after separation",
+TEST_CASE("Coulomb cap |F_t| <= mu F_n (relative slack 1e-12) at every step of a sliding impact "
+          "with clamped F_n >= 0 and history exactly 0 after separation",
           "[oblique]") {
   // Reference: the model's law (total normal force elastic + damping clamped at >= 0, the
   // tangential force projected on mu F_n). At every step the forces are re-evaluated from the
