@@ -1,15 +1,9 @@
 #include "integrators/gjf.hpp"
+#include "integrators/half_kick.hpp"
 
 #include <cmath>
 
 namespace granudiff {
-
-namespace {
-void half_kick(State& s, const Particles& p, const Forces& f, double h) {
-  s.velocity += (f.force.rowwise() * p.inv_mass.transpose()) * (0.5 * h);
-  s.omega += f.torque * p.inv_inertia * (0.5 * h);
-}
-} // namespace
 
 void GronbechJensenFarago::step(State& state, Model& model) {
   const Particles& p = model.particles();

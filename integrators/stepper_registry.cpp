@@ -1,9 +1,9 @@
+#include "integrators/arkode_erk.hpp"
 #include "integrators/baoab.hpp"
 #include "integrators/euler_maruyama.hpp"
 #include "integrators/gjf.hpp"
 #include "integrators/stepper.hpp"
 #include "integrators/stochastic_heun.hpp"
-#include "integrators/arkode_erk.hpp"
 #include "integrators/verlet_kick.hpp"
 #include "src/input_error.hpp"
 
