@@ -36,35 +36,18 @@ if(NOT GRANUDIFF_GIT_REVISION)
   set(GRANUDIFF_GIT_REVISION "unknown")
 endif()
 
-add_library(granudiff_core STATIC
-  src/scene.cpp
-  src/placement.cpp
-  src/neighbour_list.cpp
-  src/simulation.cpp
-  src/observables/thermo.cpp
-  src/io/hdf5_file.cpp
-  src/io/run_writer.cpp
-  src/io/packing_file.cpp
-  src/prepare/fire.cpp
-  src/prepare/compress.cpp
-  src/prepare/jam.cpp
-  src/prepare/calibrate.cpp
-  models/make_model.cpp
-  integrators/verlet_kick.cpp
-  integrators/stochastic_heun.cpp
-  integrators/euler_maruyama.cpp
-  integrators/baoab.cpp
-  integrators/gjf.cpp
-  integrators/arkode_erk.cpp
-  integrators/stepper_registry.cpp
-)
+# Every source of the library, by folder: a new file pair needs no edit here.
+file(GLOB_RECURSE granudiff_sources CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/models/*.cpp ${CMAKE_SOURCE_DIR}/integrators/*.cpp)
+list(FILTER granudiff_sources EXCLUDE REGEX "/src/cli/")
+add_library(granudiff_core STATIC ${granudiff_sources})
 target_include_directories(granudiff_core PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
 target_compile_definitions(granudiff_core PUBLIC
   GRANUDIFF_VERSION="${PROJECT_VERSION}" GRANUDIFF_GIT_REVISION="${GRANUDIFF_GIT_REVISION}"
   SUNDIALS_VERSION_STRING="${SUNDIALS_VERSION}")
 target_link_libraries(granudiff_core PUBLIC
   Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5)
-# Only integrators/arkode_erk.cpp includes SUNDIALS headers.
+# Only integrators/arkode/ includes SUNDIALS headers.
 target_link_libraries(granudiff_core PRIVATE
   SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::nvecmanyvector)
 

@@ -2,8 +2,8 @@
 // The "B" half kick shared by the Verlet family (verlet, baoab, gjf):
 //   v += (h/2) F / m,   w += (h/2) tau / I.
 #include "models/model.hpp"
-#include "src/particles.hpp"
-#include "src/state.hpp"
+#include "src/core/particles.hpp"
+#include "src/core/state.hpp"
 
 namespace granudiff {
 

@@ -1,11 +1,11 @@
-#include "integrators/arkode_erk.hpp"
+#include "integrators/arkode/arkode_erk.hpp"
 #include "integrators/baoab.hpp"
 #include "integrators/euler_maruyama.hpp"
 #include "integrators/gjf.hpp"
 #include "integrators/stepper.hpp"
 #include "integrators/stochastic_heun.hpp"
 #include "integrators/verlet_kick.hpp"
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 
 #include <algorithm>
 #include <functional>

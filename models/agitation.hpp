@@ -10,8 +10,8 @@
 // The damping -m gamma v is integrated exactly over the step (factor exp(-gamma dt)), so a free
 // disk has the stationary <v^2> = Gamma dt / (m^2 (1 - exp(-2 gamma dt))), which tends to
 // Gamma / (2 gamma m^2) as dt -> 0, i.e. T = m <v^2> / 2 = Gamma / (4 m gamma).
-#include "src/particles.hpp"
-#include "src/rng.hpp"
+#include "src/core/particles.hpp"
+#include "src/core/rng.hpp"
 
 #include <Eigen/Core>
 #include <array>

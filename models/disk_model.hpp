@@ -2,10 +2,10 @@
 // The pair loop of the disk model, compiled once per combination of features that a scene can
 // turn on (friction, normal damping, periodicity), so the loop never branches on a feature the
 // scene turned off. Pair sources: a fixed single pair for two-disk scenes (no cell list), else a
-// Verlet list (src/neighbour_list.hpp).
+// Verlet list (models/neighbour_list.hpp).
 #include "models/contact_law.hpp"
 #include "models/model.hpp"
-#include "src/neighbour_list.hpp"
+#include "models/neighbour_list.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +26,17 @@ public:
       state.pairs = {{0, 1}};
       if constexpr (Law::has_history) state.history.assign(1, 0.0);
     }
+  }
+
+  void set_box(const Box& box) override {
+    box_ = box;
+    if (list_) list_->set_box(box);
+  }
+  void save(Archive& out) const override {
+    if (list_) list_->save(out);
+  }
+  void load(const Archive& in) override {
+    if (list_) list_->load(in);
   }
 
   bool has_history() const override { return Law::has_history; }

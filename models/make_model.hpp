@@ -2,7 +2,7 @@
 // Builds the model a scene asks for: the one DiskModel instantiation that carries exactly the
 // scene's features.
 #include "models/model.hpp"
-#include "src/scene.hpp"
+#include "src/scene/scene.hpp"
 
 #include <memory>
 

@@ -13,9 +13,10 @@
 //    (0 for pairs not touching); the stepper commits the history to the state once per accepted
 //    step (commit_history). h = 0 evaluates with the stored history, which is then projected.
 #include "models/agitation.hpp"
-#include "src/box.hpp"
-#include "src/particles.hpp"
-#include "src/state.hpp"
+#include "src/core/archive.hpp"
+#include "src/core/box.hpp"
+#include "src/core/particles.hpp"
+#include "src/core/state.hpp"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -59,6 +60,17 @@ public:
   virtual void event_functions(const State& /*state*/, std::vector<double>& out) const {
     out.clear();
   }
+
+  // Run parameters a protocol changes on the live model, without rebuilding it or the stepper:
+  // the kick strength (temperature calibration) and the box (compression; the pair list is
+  // rebuilt at the next refresh_pairs, histories carried over).
+  void set_kick_strength(double Gamma) { agitation_.value().Gamma = Gamma; }
+  virtual void set_box(const Box& box) = 0;
+  // What the model carries between steps besides the State (the neighbour list's reference
+  // positions and build count), for checkpoints: load() on a model built from the same scene
+  // restores it.
+  virtual void save(Archive& out) const = 0;
+  virtual void load(const Archive& in) = 0;
 
   const Particles& particles() const { return particles_; }
   const Box& box() const { return box_; }

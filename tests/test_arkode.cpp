@@ -1,8 +1,8 @@
 // The ARKODE stepper's own behaviour: contact times from root finding, the Coulomb cap as a
 // post-step projection, history erasure, counters (also as HDF5 attributes), the cost per step,
 // table validation, and the lie / strang kick splitting.
-#include "integrators/arkode_erk.hpp"
-#include "src/input_error.hpp"
+#include "integrators/arkode/arkode_erk.hpp"
+#include "src/core/errors.hpp"
 #include "src/io/run_writer.hpp"
 #include "tests/problems/two_disk.hpp"
 

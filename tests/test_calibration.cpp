@@ -1,4 +1,4 @@
-// Calibration of Gamma to a target temperature (src/prepare/calibrate.hpp), then production with
+// Calibration of Gamma to a target temperature (src/protocols/calibrate.hpp), then production with
 // Gamma frozen.
 //
 // References:
@@ -13,12 +13,12 @@
 //    choice of the production length. Gamma frozen: the production trajectory is bit for bit
 //    the one of a plain run with agitation.Gamma set to the calibrated value.
 //  - unreachable targets are errors, never endless runs.
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 #include "src/io/packing_file.hpp"
-#include "src/prepare/calibrate.hpp"
-#include "src/prepare/compress.hpp"
-#include "src/scene.hpp"
-#include "src/simulation.hpp"
+#include "src/protocols/calibrate.hpp"
+#include "src/protocols/compress.hpp"
+#include "src/scene/scene.hpp"
+#include "src/run/simulation.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -29,7 +29,7 @@
 //    bound, the scheme's order on smooth stretches capped at 5/2, since the error there need not
 //    be in its asymptotic regime.
 // Rows for steppers not registered in this build are predictions, asserted once they are.
-#include "integrators/arkode_erk.hpp"
+#include "integrators/arkode/arkode_erk.hpp"
 #include "tests/problems/steppers.hpp"
 #include "tests/problems/two_disk.hpp"
 

@@ -20,9 +20,9 @@
 // no model of the time correlation. A stepper whose free-disk map is not known (its row says
 // why) skips only the checks that need it, with a warning.
 #include "models/agitation.hpp"
-#include "src/rng.hpp"
-#include "src/scene.hpp"
-#include "src/simulation.hpp"
+#include "src/core/rng.hpp"
+#include "src/scene/scene.hpp"
+#include "src/run/simulation.hpp"
 #include "tests/problems/steppers.hpp"
 
 #include <catch2/catch.hpp>

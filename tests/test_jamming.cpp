@@ -14,8 +14,8 @@
 // N = 128; up to +- 0.35 at N = 256, where more rearrangements fall in the range), so the
 // assertion is on the mean, and each seed is only required to lie within 1.5 +- 0.4. A Hookean
 // law (b = 1) fails by 0.5.
-#include "src/prepare/compress.hpp"
-#include "src/scene.hpp"
+#include "src/protocols/compress.hpp"
+#include "src/scene/scene.hpp"
 
 #include <catch2/catch.hpp>
 

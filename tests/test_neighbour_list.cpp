@@ -1,11 +1,11 @@
-// The Verlet list (src/neighbour_list.hpp) against brute force.
+// The Verlet list (models/neighbour_list.hpp) against brute force.
 //
 // Reference everywhere: the O(N^2) search over all pairs i < j for centre distance
 // < R_i + R_j + skin (minimum image when periodic), sorted by (i, j). Exact equality of the
 // pair sets (both use the same separation and the same strict inequality).
-#include "src/neighbour_list.hpp"
-#include "src/scene.hpp"
-#include "src/simulation.hpp"
+#include "models/neighbour_list.hpp"
+#include "src/scene/scene.hpp"
+#include "src/run/simulation.hpp"
 #include "tests/problems/steppers.hpp"
 
 #include <catch2/catch.hpp>

@@ -2,8 +2,8 @@
 // looks whole after a failed run. Reference: the layout in src/io/run_writer.hpp and README
 // "Output"; the trajectory is checked against the state the run itself reached.
 #include "src/io/run_writer.hpp"
-#include "src/scene.hpp"
-#include "src/simulation.hpp"
+#include "src/scene/scene.hpp"
+#include "src/run/simulation.hpp"
 
 #include <catch2/catch.hpp>
 #include <filesystem>

@@ -1,4 +1,4 @@
-// Preparation by quasistatic compression (src/prepare/compress.hpp, fire.hpp) and the packing
+// Preparation by quasistatic compression (src/protocols/compress.hpp, fire.hpp) and the packing
 // file (src/io/packing_file.hpp) that a run starts from with initial.from.
 //
 // References:
@@ -11,11 +11,11 @@
 //    of order 1e-3.
 //  - determinism: placement and FIRE draw nothing but the placement stream keyed by run.seed,
 //    so the same seed must give the same packing bit for bit, and another seed another packing.
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 #include "src/io/packing_file.hpp"
-#include "src/prepare/compress.hpp"
-#include "src/scene.hpp"
-#include "src/simulation.hpp"
+#include "src/protocols/compress.hpp"
+#include "src/scene/scene.hpp"
+#include "src/run/simulation.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,11 +1,11 @@
-// Scene parsing and validation (src/scene.hpp), and what the built model pays for.
+// Scene parsing and validation (src/scene/scene.hpp), and what the built model pays for.
 //
-// Reference: the documented defaults and rules of src/scene.cpp / README "Scene keys"; every bad
+// Reference: the documented defaults and rules of src/scene/scene.cpp / README "Scene keys"; every bad
 // input must throw granudiff::InputError whose one-line message names the key, the value given
 // and what is allowed ("key = value: allowed"). Exact string checks (Contains).
-#include "src/input_error.hpp"
-#include "src/scene.hpp"
-#include "src/simulation.hpp"
+#include "src/core/errors.hpp"
+#include "src/scene/scene.hpp"
+#include "src/run/simulation.hpp"
 #include "tests/problems/steppers.hpp"
 
 #include <catch2/catch.hpp>
@@ -66,7 +66,7 @@ double resolved_number(const Scene& s, const char* path) {
 
 } // namespace
 
-// Reference: the defaults listed in src/scene.hpp (Scene member initialisers) and scene.cpp.
+// Reference: the defaults listed in src/scene/scene.hpp (Scene member initialisers) and scene.cpp.
 TEST_CASE("scene: defaults are filled in and recorded in Scene::resolved", "[scene]") {
   const Scene s = parse_scene(Text{}.str(), {});
   CHECK(s.n == 2);

@@ -1,9 +1,9 @@
 // Choosing a stepper: integrator.stepper selects the scheme and nothing else; unknown names are
 // clear errors; without agitation, BAOAB and G-JF are velocity Verlet.
 #include "integrators/stepper.hpp"
-#include "src/input_error.hpp"
-#include "src/scene.hpp"
-#include "src/simulation.hpp"
+#include "src/core/errors.hpp"
+#include "src/scene/scene.hpp"
+#include "src/run/simulation.hpp"
 #include "tests/problems/steppers.hpp"
 #include "tests/problems/two_disk.hpp"
 

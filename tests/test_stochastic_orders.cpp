@@ -23,7 +23,7 @@
 //    + 1e-9 instead. Every nonzero error must exceed 10 sigma (statistics well below the effect).
 #include "integrators/stepper.hpp"
 #include "models/agitation.hpp"
-#include "src/rng.hpp"
+#include "src/core/rng.hpp"
 #include "tests/problems/harmonic_trap.hpp"
 
 #include <catch2/catch.hpp>

@@ -5,14 +5,14 @@
 // Exit status: 0 success, 2 bad input (one line naming key, value and what is allowed; also a
 // compression or a temperature calibration that cannot succeed), 3 numerically unstable run,
 // 1 anything else.
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/io/run_writer.hpp"
-#include "src/prepare/calibrate.hpp"
-#include "src/prepare/compress.hpp"
-#include "src/prepare/jam.hpp"
-#include "src/scene.hpp"
-#include "src/simulation.hpp"
+#include "src/protocols/calibrate.hpp"
+#include "src/protocols/compress.hpp"
+#include "src/protocols/jam.hpp"
+#include "src/scene/scene.hpp"
+#include "src/run/simulation.hpp"
 
 #include <CLI/CLI.hpp>
 #include <chrono>

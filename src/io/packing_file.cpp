@@ -1,7 +1,7 @@
 #include "src/io/packing_file.hpp"
 
-#include "src/box.hpp"
-#include "src/input_error.hpp"
+#include "src/core/box.hpp"
+#include "src/core/errors.hpp"
 #include "src/io/hdf5_file.hpp"
 #include "src/io/run_writer.hpp"
 

@@ -14,7 +14,7 @@
 //     history  [P]     their tangential histories s (zeros in a frictionless preparation)
 //   /compression       the protocol's log, one entry per compression step: phi, pressure,
 //                      contact_number, energy, residual, relaxation_steps [K]
-#include "src/state.hpp"
+#include "src/core/state.hpp"
 
 #include <Eigen/Core>
 #include <string>

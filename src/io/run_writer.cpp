@@ -1,6 +1,6 @@
 #include "src/io/run_writer.hpp"
 
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 
 #include <Eigen/Core>
 #include <H5public.h>

@@ -9,7 +9,7 @@
 // The file is written as PATH.partial and renamed to PATH by finish(); a run that fails leaves
 // nothing behind (the destructor removes the partial file).
 #include "src/io/hdf5_file.hpp"
-#include "src/state.hpp"
+#include "src/core/state.hpp"
 
 #include <map>
 #include <optional>

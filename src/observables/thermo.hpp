@@ -6,7 +6,7 @@
 //       its kinetic and contact parts;
 //   z = 2 (touching pairs) / N, the mean contact number.
 #include "models/model.hpp"
-#include "src/state.hpp"
+#include "src/core/state.hpp"
 
 namespace granudiff {
 

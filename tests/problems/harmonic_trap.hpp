@@ -14,8 +14,8 @@
 // and its factorisation eta_v = cv u1, eta_x = cx1 u1 + cx2 u2 (u1, u2 independent N(0, 1)).
 // Driven by u1 = the stepper's own normalised Gaussian kick, it couples to the stepper's path.
 #include "models/model.hpp"
-#include "src/particles.hpp"
-#include "src/state.hpp"
+#include "src/core/particles.hpp"
+#include "src/core/state.hpp"
 
 #include <Eigen/Core>
 #include <cmath>
@@ -40,6 +40,9 @@ public:
   }
   bool has_history() const override { return false; }
   long neighbour_builds() const override { return 0; }
+  void set_box(const Box& box) override { box_ = box; }
+  void save(Archive&) const override {}
+  void load(const Archive&) override {}
 
   double k() const { return k_; }
 

@@ -32,9 +32,9 @@
 // steppers' documented values in test_free_disks): verlet Gamma h / (m^2 (1 - e^{-2g})); euler
 // Gamma / (gamma m^2 (2 - g)); heun (Gamma / (2 gamma m^2)) (2 - g) / (2 - g + g^2/2); baoab
 // and gjf exactly the continuum Gamma / (2 gamma m^2).
-#include "integrators/arkode_erk.hpp"
+#include "integrators/arkode/arkode_erk.hpp"
 #include "integrators/stepper.hpp"
-#include "src/scene.hpp"
+#include "src/scene/scene.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -3,8 +3,8 @@
 // stability checks, thermo sampling and output.
 #include "integrators/stepper.hpp"
 #include "models/model.hpp"
-#include "src/scene.hpp"
-#include "src/state.hpp"
+#include "src/scene/scene.hpp"
+#include "src/core/state.hpp"
 
 #include <functional>
 #include <memory>

@@ -2,7 +2,7 @@
 // The jamming point of the scene's packings (`granudiff jam`).
 //
 // For each of jam.seeds seeds (run.seed, run.seed + 1, ...): the preparation protocol of
-// src/prepare/compress.hpp (random placement in the initial box, affine steps of prepare.dphi,
+// src/protocols/compress.hpp (random placement in the initial box, affine steps of prepare.dphi,
 // FIRE to prepare.force_tolerance, no agitation) from the initial box upwards, recording after
 // every relaxation phi, the pressure P, the contact number z and the elastic energy per disk, until
 // P / Kn exceeds jam.pressure_stop or phi reaches jam.phi_max. phi_J of a seed is the first
@@ -19,8 +19,8 @@
 // Measured (N = 256, 5 seeds): thresholds 1e-8, 1e-7, 1e-6 give phi_J = 0.8190, 0.8192, 0.8194;
 // 1e-5 gives 0.8202 (some first jammed steps stay below it).
 #include "src/io/packing_file.hpp"
-#include "src/prepare/compress.hpp"
-#include "src/scene.hpp"
+#include "src/protocols/compress.hpp"
+#include "src/scene/scene.hpp"
 
 #include <cstdint>
 #include <functional>

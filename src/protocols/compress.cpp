@@ -1,9 +1,9 @@
-#include "src/prepare/compress.hpp"
+#include "src/protocols/compress.hpp"
 
 #include "models/make_model.hpp"
-#include "src/box.hpp"
-#include "src/input_error.hpp"
-#include "src/placement.hpp"
+#include "src/core/box.hpp"
+#include "src/core/errors.hpp"
+#include "src/protocols/placement.hpp"
 
 #include <algorithm>
 #include <cmath>

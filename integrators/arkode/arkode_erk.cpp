@@ -1,6 +1,6 @@
-#include "integrators/arkode_erk.hpp"
+#include "integrators/arkode/arkode_erk.hpp"
 
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_manyvector.h>

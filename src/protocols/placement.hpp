@@ -2,7 +2,7 @@
 // Random sequential placement of disks without overlap (the start of the seed's protocol).
 // Deterministic for a seed: candidate k of disk i is drawn from the placement stream with
 // counter (k, i). Large disks are placed first (they are the harder ones to fit).
-#include "src/box.hpp"
+#include "src/core/box.hpp"
 
 #include <Eigen/Core>
 #include <cstdint>

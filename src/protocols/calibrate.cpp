@@ -1,8 +1,8 @@
-#include "src/prepare/calibrate.hpp"
+#include "src/protocols/calibrate.hpp"
 
 #include "integrators/stepper.hpp"
 #include "models/make_model.hpp"
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -27,7 +27,7 @@
 // (h = 0, so the damping term vanishes and the histories are only projected); the relaxation
 // ends if that residual is still below, and continues from rest otherwise.
 #include "models/model.hpp"
-#include "src/state.hpp"
+#include "src/core/state.hpp"
 
 #include <cstdint>
 

@@ -1,6 +1,6 @@
-#include "src/prepare/fire.hpp"
+#include "src/protocols/fire.hpp"
 
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 
 #include <algorithm>
 #include <cmath>

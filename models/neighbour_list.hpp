@@ -4,8 +4,9 @@
 // the last build, so no contact can be missed in between. Histories survive every rebuild
 // (sorted merge on (i, j)) and every crossing of the periodic boundary (positions are unwrapped
 // and separations use the minimum image). Cost O(N) per build, no O(N^2) path.
-#include "src/box.hpp"
-#include "src/state.hpp"
+#include "src/core/archive.hpp"
+#include "src/core/box.hpp"
+#include "src/core/state.hpp"
 
 #include <Eigen/Core>
 #include <vector>
@@ -21,6 +22,20 @@ public:
   bool refresh(State& state, bool keep_history);
   void rebuild(State& state, bool keep_history);
   long builds() const { return builds_; }
+  // A new box (compression): the next refresh rebuilds the list.
+  void set_box(const Box& box) {
+    box_ = box;
+    reference_.resize(2, 0);
+  }
+  // The reference positions and the build count, for a checkpoint.
+  void save(Archive& out) const {
+    out.put_array("list_reference", reference_);
+    out.put_int("list_builds", builds_);
+  }
+  void load(const Archive& in) {
+    in.get_array("list_reference", reference_, 2);
+    builds_ = in.get_int("list_builds");
+  }
 
 private:
   std::vector<Pair> find_pairs(const Eigen::Array2Xd& position) const;

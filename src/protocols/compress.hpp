@@ -1,7 +1,7 @@
 #pragma once
 // Quasistatic compression, the seed's preparation protocol.
 //
-// Start: the scene's disks (random sequential placement, src/placement.hpp, unless
+// Start: the scene's disks (random sequential placement, src/protocols/placement.hpp, unless
 // initial.position is given) in the initial box (system.box, or the seed-shaped 57 : 102 box
 // of area fraction prepare.phi_initial), at rest, without agitation. Then, until the target:
 //   1. affine compression: phi <- min(phi + dphi, target), with dphi = prepare.dphi_coarse (0.01)
@@ -9,7 +9,7 @@
 //      frictional disks is about 0.77) and prepare.dphi (1e-3) above it; box and unwrapped
 //      positions are scaled by sqrt(phi_old / phi_new) about the origin (minimum-image separations
 //      scale the same way); contact histories are kept;
-//   2. relaxation to mechanical equilibrium by FIRE (src/prepare/fire.hpp) until the largest
+//   2. relaxation to mechanical equilibrium by FIRE (src/protocols/fire.hpp) until the largest
 //      net force and torque / R are below prepare.force_tolerance; a relaxation that needs more
 //      than prepare.max_relax_steps iterations is an InputError naming that key (exit 2).
 // Deterministic for a seed (placement and FIRE draw nothing else; one thread).
@@ -21,9 +21,9 @@
 //   delta / (R_i + R_j).
 #include "models/model.hpp"
 #include "src/io/packing_file.hpp"
-#include "src/prepare/fire.hpp"
-#include "src/scene.hpp"
-#include "src/state.hpp"
+#include "src/protocols/fire.hpp"
+#include "src/scene/scene.hpp"
+#include "src/core/state.hpp"
 
 #include <functional>
 #include <memory>

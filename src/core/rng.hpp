@@ -2,7 +2,7 @@
 // Counter-based noise (Random123 Philox4x32-10). Key = (64-bit seed split in two words) mixed
 // with the stream id; counter = (step low, step high, disk, stream). No state: the same
 // (seed, stream, step, disk) gives the same numbers on any thread count and after a restart.
-#include "src/rng_streams.hpp"
+#include "src/core/rng_streams.hpp"
 
 #include <Random123/philox.h>
 #include <array>

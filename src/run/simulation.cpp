@@ -1,11 +1,11 @@
-#include "src/simulation.hpp"
+#include "src/run/simulation.hpp"
 
 #include "models/make_model.hpp"
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/io/run_writer.hpp"
 #include "src/observables/thermo.hpp"
-#include "src/placement.hpp"
+#include "src/protocols/placement.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -24,7 +24,7 @@
 // of about tol / 3. Errors (InputError naming agitation.temperature, exit 2): Gamma above
 // agitation.Gamma_max (dissipation swallows the agitation), or no convergence within
 // agitation.calibration_max_steps. An unstable run throws UnstableRun (exit 3) as in a run.
-#include "src/simulation.hpp"
+#include "src/run/simulation.hpp"
 
 #include <cstdint>
 #include <functional>

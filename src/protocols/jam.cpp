@@ -1,6 +1,6 @@
-#include "src/prepare/jam.hpp"
+#include "src/protocols/jam.hpp"
 
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 #include "src/io/hdf5_file.hpp"
 #include "src/io/run_writer.hpp"
 

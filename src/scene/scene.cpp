@@ -1,7 +1,7 @@
-#include "src/scene.hpp"
+#include "src/scene/scene.hpp"
 
 #include "integrators/stepper.hpp"
-#include "src/input_error.hpp"
+#include "src/core/errors.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "src/neighbour_list.hpp"
+#include "models/neighbour_list.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -12,9 +12,11 @@
 
 #include <toml++/toml.h>
 
+#include "integrators/stepper_options.hpp"
+
 namespace granudiff {
 
-// Calibration of Gamma to a target temperature (agitation.temperature; src/prepare/calibrate.hpp).
+// Calibration of Gamma to a target temperature (agitation.temperature; src/protocols/calibrate.hpp).
 struct CalibrationParams {
   double temperature = 0;             // target T = m<v^2>/2, > 0
   double tolerance = 0.01;            // relative: |T - target| and 3 standard errors below this
@@ -32,7 +34,7 @@ struct AgitationParams {
   std::optional<CalibrationParams> calibration; // set by agitation.temperature
 };
 
-// Quasistatic compression ([prepare]; src/prepare/compress.hpp and fire.hpp).
+// Quasistatic compression ([prepare]; src/protocols/compress.hpp and fire.hpp).
 struct PrepareParams {
   double phi_initial = 0.4;  // area fraction of the default placement box
   double dphi = 1e-3;        // area-fraction increment of one affine step above phi_fine
@@ -43,7 +45,7 @@ struct PrepareParams {
   std::int64_t max_relax_steps = 200'000; // per relaxation; more is a compression that failed
 };
 
-// Jamming-point measurement ([jam]; src/prepare/jam.hpp).
+// Jamming-point measurement ([jam]; src/protocols/jam.hpp).
 struct JamParams {
   std::int64_t seeds = 5;           // packings, seeds run.seed, run.seed + 1, ...
   double pressure_threshold = 1e-6; // phi_J: first phi with P / Kn above this
@@ -53,19 +55,6 @@ struct JamParams {
 
 // What a scene is read for: the command decides which keys are required.
 enum class ScenePurpose { run, prepare, jam };
-
-// What a stepper is built from (the [integrator] section).
-struct StepperOptions {
-  std::string name = "verlet";
-  double dt = 5e-4;
-  // arkode only
-  // "lie" (the default: reproduces the defining free-disk AR(1), see integrators/arkode_erk.hpp)
-  // or "strang": how the kicks are split from the ERK steps
-  std::string splitting = "lie";
-  std::string table = "dormand-prince";
-  bool adaptive = false; // false: one fixed ERK step of dt per macro step
-  double rtol = 1e-8, atol = 1e-10;
-};
 
 struct Scene {
   // [system]

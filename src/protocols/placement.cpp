@@ -1,7 +1,7 @@
-#include "src/placement.hpp"
+#include "src/protocols/placement.hpp"
 
-#include "src/input_error.hpp"
-#include "src/rng.hpp"
+#include "src/core/errors.hpp"
+#include "src/core/rng.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,19 @@
+#pragma once
+// What a stepper is built from (the [integrator] section of a scene).
+#include <string>
+
+namespace granudiff {
+
+struct StepperOptions {
+  std::string name = "verlet";
+  double dt = 5e-4;
+  // arkode only
+  // "lie" (the default: reproduces the defining free-disk AR(1), see
+  // integrators/arkode/arkode_erk.hpp) or "strang": how the kicks are split from the ERK steps
+  std::string splitting = "lie";
+  std::string table = "dormand-prince";
+  bool adaptive = false; // false: one fixed ERK step of dt per macro step
+  double rtol = 1e-8, atol = 1e-10;
+};
+
+} // namespace granudiff
