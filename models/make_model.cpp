@@ -37,11 +37,11 @@ std::unique_ptr<Model> with_friction(const Scene& s, Parts parts, Damping dampin
 
 } // namespace
 
-std::unique_ptr<Model> make_model(const Scene& s) {
+std::unique_ptr<Model> make_model(const Scene& s, const Box& box, bool agitated) {
   Parts parts;
   parts.particles = Particles::binary(s.n, s.r_small, s.r_large, s.mass);
-  parts.box = Box{s.lx, s.ly, s.periodic};
-  if (s.agitation)
+  parts.box = box;
+  if (s.agitation && agitated)
     parts.agitation =
         Agitation{s.agitation->gamma, s.agitation->Gamma, s.seed,
                   s.agitation->noise == "gaussian" ? Noise::gaussian : Noise::uniform};

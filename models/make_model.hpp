@@ -8,6 +8,8 @@
 
 namespace granudiff {
 
-std::unique_ptr<Model> make_model(const Scene& scene);
+// The model of `scene` in `box` (the scene's own box, a packing's, or one a protocol changes);
+// with agitated = false, without background damping and kicks (relaxation is mechanical only).
+std::unique_ptr<Model> make_model(const Scene& scene, const Box& box, bool agitated = true);
 
 } // namespace granudiff

@@ -3,7 +3,7 @@
 // table validation, and the lie / strang kick splitting.
 #include "integrators/arkode/arkode_erk.hpp"
 #include "src/core/errors.hpp"
-#include "src/io/run_writer.hpp"
+#include "src/io/output_file.hpp"
 #include "tests/problems/two_disk.hpp"
 
 #include <catch2/catch.hpp>
@@ -147,7 +147,7 @@ TEST_CASE("Coulomb cap holds after every macro step and the history is 0 after s
 
 // Reference: exact bookkeeping. The counters exist and agree (force evaluations = ARKODE's
 // right-hand-side evaluations + projections; no error-test failures with a fixed step; at least
-// one ARKODE step per macro step), and the CLI path (RunWriter::write_counters) stores them as
+// one ARKODE step per macro step), and the CLI path (OutputFile::write_counters) stores them as
 // attributes of /collision and /integrator with the same values.
 TEST_CASE("counters: ARKODE's statistics and the contact times, also as HDF5 attributes",
           "[arkode][counters]") {
@@ -174,7 +174,7 @@ TEST_CASE("counters: ARKODE's statistics and the contact times, also as HDF5 att
 
   const std::string path = "test_arkode_counters.h5";
   {
-    granudiff::RunWriter writer(path);
+    granudiff::OutputFile writer(path, "run");
     writer.write_counters(k);
     writer.finish();
   }

@@ -17,8 +17,9 @@
 #include "src/io/packing_file.hpp"
 #include "src/protocols/calibrate.hpp"
 #include "src/protocols/compress.hpp"
-#include "src/scene/scene.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/run/simulation.hpp"
+#include "src/scene/scene.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -70,8 +71,7 @@ TEST_CASE("calibration: free disks reach the exact discrete Gamma", "[calibratio
   CHECK(r.Gamma_initial == Approx(4 * gamma * target));
   CHECK(r.rounds >= 3); // the guess is 9.4% off: one correction, then two confirming rounds
   CHECK(r.Gamma == Approx(exact).epsilon(tol));
-  CHECK(sim.scene.agitation->Gamma == r.Gamma);
-  CHECK(sim.model->agitation()->Gamma == r.Gamma);
+  CHECK(sim.model->agitation()->Gamma == r.Gamma); // installed on the live model
 }
 
 TEST_CASE("calibration: production of a collisional packing hits the target T with Gamma frozen",
@@ -93,27 +93,41 @@ TEST_CASE("calibration: production of a collisional packing hits the target T wi
   const Scene scene = parse_scene(base + "temperature = 1.5\ncalibration_tolerance = 0.02\n"
                                          "calibration_warmup = 20000\n",
                                   {}, "calibration test");
-  Simulation sim = build_simulation(scene);
-  const CalibrationResult r = calibrate_temperature(sim, {});
-  const State start = sim.state; // production starts here
-  const RunSummary production = run_simulation(sim, nullptr);
+  RunOptions options;
+  const RunResult run = run_scene(scene, options);
+  REQUIRE(run.calibration);
+  const CalibrationResult& r = *run.calibration;
+  const MeanError T = run.thermo.temperature;
   INFO("Gamma " << r.Gamma << " (guess " << r.Gamma_initial << "), equilibration "
-                << r.equilibration_steps << " steps, production T " << production.temperature
-                << " +- " << production.temperature_error);
+                << r.equilibration_steps << " steps, production T " << T.mean << " +- " << T.error);
   CHECK(r.Gamma > 1.5 * r.Gamma_initial); // collisions do dissipate
-  CHECK(std::abs(production.temperature - target) < 3 * production.temperature_error);
-  CHECK(production.temperature_error < 0.03 * target); // a measurement, not noise
+  CHECK(std::abs(T.mean - target) < 3 * T.error);
+  CHECK(T.error < 0.03 * target); // a measurement, not noise
+  CHECK(run.Gamma == r.Gamma);    // production ran at the frozen Gamma
+  CHECK(!run.temperature_outside_tolerance);
+  CHECK(run.first_step == r.equilibration_steps);
 
-  // Gamma frozen: a plain run with agitation.Gamma = the calibrated value from the same state
-  // is the same trajectory, bit for bit.
+  // Gamma frozen: from the state where the calibration ended, a plain simulation with
+  // agitation.Gamma = the calibrated value (model and stepper rebuilt, their state carried over)
+  // follows the calibrated run's production bit for bit.
+  Simulation sim = build_simulation(scene);
+  const CalibrationResult again = calibrate_temperature(sim, {});
+  REQUIRE(again.Gamma == r.Gamma); // deterministic
   std::ostringstream g;
   g.precision(17);
   g << r.Gamma;
-  Simulation plain = build_simulation(parse_scene(base + "Gamma = " + g.str() + "\n", {}, "plain"));
-  REQUIRE(plain.scene.agitation->Gamma == r.Gamma);
-  plain.state = start;
-  plain.model->refresh_pairs(plain.state);
-  run_simulation(plain, nullptr);
+  const Scene plain_scene = parse_scene(base + "Gamma = " + g.str() + "\n", {}, "plain");
+  Simulation plain = restore_simulation(plain_scene, sim.model->box(), sim.state);
+  Archive model, stepper;
+  sim.model->save(model);
+  sim.stepper->save(stepper);
+  plain.model->load(model);
+  plain.stepper->load(stepper);
+  REQUIRE(plain.model->agitation()->Gamma == r.Gamma);
+  for (int k = 0; k < 2000; ++k) {
+    sim.stepper->step(sim.state, *sim.model);
+    plain.stepper->step(plain.state, *plain.model);
+  }
   CHECK((plain.state.position == sim.state.position).all());
   CHECK((plain.state.velocity == sim.state.velocity).all());
   fs::remove_all(dir);

@@ -1,9 +1,10 @@
 // The HDF5 run file: layout, every resolved scene key, unwrapped trajectories, and no file that
-// looks whole after a failed run. Reference: the layout in src/io/run_writer.hpp and README
-// "Output"; the trajectory is checked against the state the run itself reached.
-#include "src/io/run_writer.hpp"
+// looks whole after a failed run. Reference: the layout in src/io/output_file.hpp,
+// src/run/run_scene.cpp and README "Output"; the trajectory is checked against the state the run
+// itself reached, the final state against the last frame.
+#include "src/io/output_file.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
-#include "src/run/simulation.hpp"
 
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -67,15 +68,30 @@ TEST_CASE("run file: every resolved key and the unwrapped F x N x 2 trajectory -
   const fs::path dir = scratch_dir("layout");
   const std::string path = (dir / "run.h5").string();
   const Scene scene = parse_scene(kScene, {}, "output test");
-  Simulation sim = build_simulation(scene);
-  {
-    RunWriter writer(path);
-    writer.write_parameters(scene.resolved);
-    run_simulation(sim, &writer);
-    CHECK(fs::exists(path + ".partial"));
-    CHECK_FALSE(fs::exists(path));
-    writer.finish();
-  }
+  RunOptions options;
+  options.out = path;
+  // An observer that checks, mid-run, that only the partial file exists.
+  struct Spy final : Observer {
+    std::string path;
+    bool partial = false, whole = true;
+    std::string name() const override { return "spy"; }
+    bool wants(std::int64_t step) const override { return step == 500; }
+    void observe(const Sample&) override {
+      partial = fs::exists(path + ".partial");
+      whole = fs::exists(path);
+    }
+    void save(Archive&) const override {}
+    void load(const Archive&) override {}
+    void write(const io::Group&) const override {}
+  };
+  auto spy = std::make_unique<Spy>();
+  spy->path = path;
+  const Spy* seen = spy.get();
+  options.extra_observers.push_back(std::move(spy));
+  const RunResult result = run_scene(scene, options);
+  const Simulation& sim = result.sim;
+  CHECK(seen->partial);
+  CHECK_FALSE(seen->whole);
   REQUIRE(fs::exists(path));
   CHECK_FALSE(fs::exists(path + ".partial"));
 
@@ -114,6 +130,13 @@ TEST_CASE("run file: every resolved key and the unwrapped F x N x 2 trajectory -
   CHECK(pos[10 * 6 + 0] == sim.state.position(0, 0));
   CHECK(pos[10 * 6 + 0] == Approx(7.5).epsilon(1e-12));
   CHECK(pos[10 * 6 + 5] == sim.state.position(1, 2)); // [frame 10][disk 2][y]
+  // The final state is always in the file, whatever trajectory_every.
+  CHECK(shape_of(file, "/final/position") == std::vector<hsize_t>{3, 2});
+  const auto last = read_all(file, "/final/position", 6);
+  for (int k = 0; k < 6; ++k)
+    CHECK(last[k] == pos[10 * 6 + k]);
+  // The thermo series: one sample every run.check_every = 100 steps after the first.
+  CHECK(shape_of(file, "/thermo/temperature") == std::vector<hsize_t>{10});
   H5Fclose(file);
   fs::remove_all(dir);
 }
@@ -122,7 +145,7 @@ TEST_CASE("run file: a writer destroyed before finish() leaves no file behind", 
   const fs::path dir = scratch_dir("failed");
   const std::string path = (dir / "run.h5").string();
   try {
-    RunWriter writer(path);
+    OutputFile writer(path, "run");
     writer.write_parameters(parse_scene(kScene, {}, "output test").resolved);
     throw std::runtime_error("simulated failure mid-run");
   } catch (const std::runtime_error&) {

@@ -14,8 +14,8 @@
 #include "src/core/errors.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/protocols/compress.hpp"
-#include "src/scene/scene.hpp"
 #include "src/run/simulation.hpp"
+#include "src/scene/scene.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -117,8 +117,8 @@ TEST_CASE("packing file: a run starts from the packing's box, positions and hist
   const std::string run =
       "[system]\nn = 64\nphi = 0.86\n[initial]\nfrom = \"" + file + "\"\n[run]\nsteps = 0\n";
   const Simulation sim = build_simulation(parse_scene(run, {}, "run test"));
-  CHECK(sim.scene.lx == p.record.lx);
-  CHECK(sim.scene.ly == p.record.ly);
+  CHECK(sim.model->box().lx == p.record.lx);
+  CHECK(sim.model->box().ly == p.record.ly);
   CHECK((sim.state.position == p.record.position).all());
   // Every stored contact is listed with its history.
   std::size_t found = 0;

@@ -6,13 +6,14 @@
 // compression or a temperature calibration that cannot succeed), 3 numerically unstable run,
 // 1 anything else.
 #include "src/core/errors.hpp"
+#include "src/io/jam_file.hpp"
+#include "src/io/output_file.hpp"
 #include "src/io/packing_file.hpp"
-#include "src/io/run_writer.hpp"
-#include "src/protocols/calibrate.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/protocols/jam.hpp"
+#include "src/run/run_scene.hpp"
+#include "src/run/signals.hpp"
 #include "src/scene/scene.hpp"
-#include "src/run/simulation.hpp"
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -27,79 +28,58 @@ using namespace granudiff;
 
 namespace {
 
-void print_summary(const Simulation& sim, const RunSummary& r,
-                   const std::optional<CalibrationResult>& cal) {
-  const Scene& s = sim.scene;
-  std::printf("granudiff: %d disks, %lld steps of dt = %g with %s\n", s.n, (long long)s.steps,
-              s.integrator.dt, s.integrator.name.c_str());
-  if (std::isfinite(r.temperature_error))
+void print_summary(const Scene& s, const RunResult& r) {
+  const ThermoSummary& t = r.thermo;
+  std::printf("granudiff: %d disks, %lld steps of dt = %g with %s (steps %lld to %lld)\n", s.n,
+              (long long)s.steps, s.integrator.dt, s.integrator.name.c_str(),
+              (long long)r.first_step, (long long)r.last_step);
+  if (std::isfinite(t.temperature.error))
     std::printf("  temperature T = m<v^2>/2     %.5g +- %.2g (second half, block error)\n",
-                r.temperature, r.temperature_error);
+                t.temperature.mean, t.temperature.error);
   else
-    std::printf(
-        "  temperature T = m<v^2>/2     %.5g (too few samples for an error: see run.check_every)\n",
-        r.temperature);
-  if (cal) {
+    std::printf("  temperature T = m<v^2>/2     %.5g (too few samples for an error: see "
+                "run.check_every)\n",
+                t.temperature.mean);
+  if (r.calibration) {
+    const CalibrationResult& c = *r.calibration;
     std::printf("  calibrated Gamma (frozen)    %.6g (free-disk guess %.6g; target T = %g)\n",
-                cal->Gamma, cal->Gamma_initial, cal->temperature_target);
+                c.Gamma, c.Gamma_initial, c.temperature_target);
     std::printf("  equilibration                %lld steps (t = %.4g) in %d rounds\n",
-                (long long)cal->equilibration_steps, cal->equilibration_time, cal->rounds);
+                (long long)c.equilibration_steps, c.equilibration_time, c.rounds);
+    if (r.temperature_outside_tolerance)
+      std::printf("  warning: the production T misses the target %g by more than "
+                  "agitation.calibration_tolerance = %g\n",
+                  c.temperature_target, s.agitation->calibration->tolerance);
+  } else if (r.Gamma_source != "scene") {
+    std::printf("  Gamma                        %.6g (calibrated in %s)\n", r.Gamma,
+                r.Gamma_source.c_str());
   }
-  std::printf("  pressure (kinetic + contact) %.5g (contact part %.5g)\n", r.pressure,
-              r.pressure_contact);
-  std::printf("  mean contact number z        %.4g\n", r.contact_number);
-  std::printf("  wall time                    %.3g s\n", r.wall_seconds);
-  std::printf("  particle-steps per second    %.3g\n", r.particle_steps_per_second);
+  std::printf("  pressure (kinetic + contact) %.5g +- %.2g, P / Kn %.4g (contact part %.5g)\n",
+              t.pressure.mean, t.pressure.error, t.pressure.mean / s.kn, t.pressure_contact.mean);
+  std::printf("  mean contact number z        %.4g\n", t.contact_number.mean);
+  const StageSeconds& w = r.seconds;
+  std::printf("  wall time                    %.3g s (prepare %.3g, calibration %.3g, "
+              "equilibration %.3g, production %.3g)%s\n",
+              w.total(), w.prepare, w.calibration, w.equilibration, w.production,
+              r.resumed_at >= 0 ? ", over the interrupted and the resumed run" : "");
+  std::printf("  particle-steps per second    %.3g (production)\n", r.particle_steps_per_second);
   std::printf("  neighbour-list builds        %ld\n", r.neighbour_builds);
 }
 
 int run(const std::string& scene_path, const std::vector<std::string>& sets,
-        const std::string& out_path) {
+        const std::string& out_path, bool resume, bool quiet) {
   const Scene scene = load_scene(scene_path, sets);
-  Simulation sim = build_simulation(scene);
-  std::unique_ptr<RunWriter> writer;
-  if (!out_path.empty()) {
-    writer = std::make_unique<RunWriter>(out_path);
-    writer->write_parameters(sim.scene.resolved);
-  }
-  std::optional<CalibrationResult> cal;
-  if (scene.agitation && scene.agitation->calibration) {
-    std::printf("granudiff: calibrating Gamma to T = %g (tolerance %g)\n",
-                scene.agitation->calibration->temperature, scene.agitation->calibration->tolerance);
-    cal = calibrate_temperature(sim, [](const std::string& line) {
-      std::printf("%s\n", line.c_str());
-      std::fflush(stdout);
-    });
-  }
-  const RunSummary r = run_simulation(sim, writer.get());
-  if (writer) {
-    writer->write_summary({{"temperature", r.temperature},
-                           {"temperature_error", r.temperature_error},
-                           {"pressure", r.pressure},
-                           {"pressure_contact", r.pressure_contact},
-                           {"contact_number", r.contact_number},
-                           {"wall_seconds", r.wall_seconds},
-                           {"particle_steps_per_second", r.particle_steps_per_second},
-                           {"neighbour_builds", double(r.neighbour_builds)},
-                           {"force_evaluations", double(r.force_evaluations)},
-                           {"final_time", sim.state.time}});
-    writer->write_counters(sim.stepper->counters());
-    if (cal)
-      writer->write_counters(
-          {{"calibration/temperature_target", cal->temperature_target},
-           {"calibration/Gamma", cal->Gamma},
-           {"calibration/Gamma_initial", cal->Gamma_initial},
-           {"calibration/temperature", r.temperature},
-           {"calibration/temperature_error", r.temperature_error},
-           {"calibration/equilibration_temperature", cal->temperature},
-           {"calibration/equilibration_temperature_error", cal->temperature_error},
-           {"calibration/equilibration_steps", double(cal->equilibration_steps)},
-           {"calibration/equilibration_time", cal->equilibration_time},
-           {"calibration/rounds", double(cal->rounds)}});
-    writer->finish();
-  }
-  print_summary(sim, r, cal);
-  if (writer) std::printf("  wrote %s\n", out_path.c_str());
+  RunOptions options;
+  options.out = out_path;
+  options.resume = resume;
+  options.progress = !quiet;
+  options.log = [](const std::string& line) {
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  };
+  const RunResult r = run_scene(scene, options);
+  print_summary(scene, r);
+  if (!out_path.empty()) std::printf("  wrote %s\n", out_path.c_str());
   return 0;
 }
 
@@ -118,8 +98,10 @@ int prepare(const std::string& scene_path, const std::vector<std::string>& sets,
   const std::string key = preparation_key(scene.resolved);
   if (reuse && std::filesystem::exists(out_path)) {
     try {
-      if (read_packing(out_path, "--out").preparation_key == key) {
-        std::printf("granudiff prepare: %s is up to date (same preparation parameters)\n",
+      const PackingRecord old = read_packing(out_path, "--out");
+      if (old.preparation_key == key && old.granudiff_version == granudiff_version()) {
+        std::printf("granudiff prepare: %s is up to date (same preparation parameters and "
+                    "granudiff version)\n",
                     out_path.c_str());
         return 0;
       }
@@ -127,7 +109,7 @@ int prepare(const std::string& scene_path, const std::vector<std::string>& sets,
       // not a packing of ours: prepare it again
     }
   }
-  { RunWriter probe(out_path); } // a bad --out fails now, not after the compression
+  check_output_path(out_path); // a bad --out fails now, not after the compression
   std::printf("granudiff prepare: %d disks, box %.4g x %.4g (phi %.4f) -> phi %.4f in steps of "
               "%g, seed %llu\n",
               scene.n, scene.lx, scene.ly, scene.disk_area() / (scene.lx * scene.ly), *scene.phi,
@@ -146,7 +128,8 @@ int prepare(const std::string& scene_path, const std::vector<std::string>& sets,
   write_packing(out_path, p.record, p.log, scene.resolved);
   const PackingRecord& r = p.record;
   std::printf("granudiff prepare: phi %.6f, box %.6g x %.6g\n", r.phi, r.lx, r.ly);
-  std::printf("  pressure (contact)           %.5g\n", r.pressure);
+  std::printf("  pressure (contact)           %.5g (P / Kn %.4g)\n", r.pressure,
+              r.pressure / scene.kn);
   std::printf("  mean contact number z        %.4g\n", r.contact_number);
   std::printf("  elastic energy per disk      %.4g\n", r.energy);
   std::printf("  force residual               %.3g (tolerance %g)\n", r.force_residual,
@@ -162,9 +145,7 @@ int prepare(const std::string& scene_path, const std::vector<std::string>& sets,
 int jam(const std::string& scene_path, const std::vector<std::string>& sets,
         const std::string& out_path) {
   const Scene scene = load_scene(scene_path, sets, ScenePurpose::jam);
-  if (!out_path.empty()) {
-    RunWriter probe(out_path);
-  } // a bad --out fails now
+  check_output_path(out_path); // a bad --out fails now
   const JamParams& j = scene.jam;
   std::printf("granudiff jam: %d disks, mu = %g, from phi %.4f in steps of %g, %lld seed%s from "
               "%llu; phi_J: P / Kn > %g\n",
@@ -203,6 +184,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", sets, "override a scene key: section.key=VALUE (TOML value)")
       ->allow_extra_args(false);
   run_cmd->add_option("--out", out_path, "HDF5 output file");
+  bool resume = false, quiet = false;
+  run_cmd->add_flag(
+      "--resume", resume,
+      "continue from the checkpoint beside --out (RUN.checkpoint.h5) if there is one");
+  run_cmd->add_flag("--quiet", quiet, "no progress lines on stderr");
   bool reuse = false;
   CLI::App* prepare_cmd =
       app.add_subcommand("prepare", "place disks at random and compress them to system.phi");
@@ -225,12 +211,15 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*run_cmd) return run(scene_path, sets, out_path);
+    if (*run_cmd) return run(scene_path, sets, out_path, resume, quiet);
     if (*prepare_cmd) return prepare(scene_path, sets, out_path, reuse);
     if (*jam_cmd) return jam(scene_path, sets, out_path);
   } catch (const InputError& e) {
     std::fprintf(stderr, "granudiff: error: %s\n", e.what());
     return 2;
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "granudiff: %s\n", e.what());
+    return 128 + e.signal;
   } catch (const UnstableRun& e) {
     std::fprintf(stderr, "granudiff: %s\n", e.what());
     return 3;

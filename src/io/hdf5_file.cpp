@@ -36,6 +36,41 @@ Handle open_file_readonly(const std::string& path) {
   return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "H5Fopen");
 }
 
+Handle open_file_readwrite(const std::string& path) {
+  return Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "H5Fopen");
+}
+
+void flush(hid_t file) {
+  check(H5Fflush(file, H5F_SCOPE_GLOBAL), "H5Fflush");
+}
+
+Handle open_or_create_group(hid_t parent, const std::string& name) {
+  return exists(parent, name) ? open_group(parent, name) : create_group(parent, name);
+}
+
+std::vector<std::string> members(hid_t group) {
+  hsize_t count = 0;
+  H5G_info_t info;
+  check(H5Gget_info(group, &info), "H5Gget_info");
+  count = info.nlinks;
+  std::vector<std::string> out;
+  for (hsize_t k = 0; k < count; ++k) {
+    const ssize_t size =
+        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (size < 0) throw std::runtime_error("HDF5 error in H5Lget_name_by_idx");
+    std::string name(static_cast<std::size_t>(size) + 1, '\0');
+    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size(),
+                       H5P_DEFAULT);
+    name.resize(static_cast<std::size_t>(size));
+    out.push_back(name);
+  }
+  return out;
+}
+
+void delete_link(hid_t parent, const std::string& name) {
+  check(H5Ldelete(parent, name.c_str(), H5P_DEFAULT), "H5Ldelete");
+}
+
 Handle create_group(hid_t parent, const std::string& name) {
   return Handle(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                 "H5Gcreate2");
@@ -163,6 +198,17 @@ std::string read_string_attribute(hid_t object, const std::string& name) {
 
 GrowingDataset::GrowingDataset(hid_t parent, const std::string& name, std::vector<hsize_t> record)
     : record_(std::move(record)) {
+  if (exists(parent, name)) {
+    dataset_ = Handle(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "H5Dopen2");
+    Handle space(H5Dget_space(dataset_.get()), H5Sclose, "H5Dget_space");
+    std::vector<hsize_t> dims(record_.size() + 1);
+    if (H5Sget_simple_extent_ndims(space.get()) != static_cast<int>(dims.size()))
+      throw std::runtime_error("HDF5 dataset " + name + " has the wrong rank to append to");
+    check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr),
+          "H5Sget_simple_extent_dims");
+    count_ = dims[0];
+    return;
+  }
   std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{1};
   hsize_t record_size = 1;
   for (hsize_t d : record_)

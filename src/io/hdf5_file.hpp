@@ -28,10 +28,18 @@ void check(herr_t status, const char* what);
 
 Handle create_file(const std::string& path);
 Handle open_file_readonly(const std::string& path);
+Handle open_file_readwrite(const std::string& path);
+// Flushes every buffer of the file to disk: the file on disk is then a complete HDF5 file.
+void flush(hid_t file);
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name);
 // Whether a link `name` (a group or dataset) exists directly under parent.
 bool exists(hid_t parent, const std::string& name);
+// The group `name` under parent, created if it does not exist.
+Handle open_or_create_group(hid_t parent, const std::string& name);
+// Names of the links directly under a group, in name order.
+std::vector<std::string> members(hid_t group);
+void delete_link(hid_t parent, const std::string& name);
 
 // Attributes on any object.
 void write_attribute(hid_t object, const std::string& name, double value);
@@ -64,6 +72,8 @@ std::string read_string_attribute(hid_t object, const std::string& name);
 // A double dataset that grows along its first axis, one record of shape `record` at a time.
 class GrowingDataset {
 public:
+  // Opens the dataset `name` when it exists (a resumed run goes on appending to it), else creates
+  // it empty.
   GrowingDataset(hid_t parent, const std::string& name, std::vector<hsize_t> record);
   void append(const double* data);
   hsize_t size() const { return count_; }

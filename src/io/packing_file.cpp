@@ -3,18 +3,12 @@
 #include "src/core/box.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/hdf5_file.hpp"
-#include "src/io/run_writer.hpp"
+#include "src/io/output_file.hpp"
 
 #include <filesystem>
 #include <sstream>
 
 namespace granudiff {
-
-namespace {
-void write_vector(hid_t group, const std::string& name, const std::vector<double>& v) {
-  h5::write_dataset(group, name, {v.size()}, v.data());
-}
-} // namespace
 
 namespace {
 // A TOML value exactly (doubles to 17 digits).
@@ -37,6 +31,10 @@ void put(std::ostringstream& out, const toml::node& node) {
   }
 }
 } // namespace
+
+std::string granudiff_version() {
+  return std::string(GRANUDIFF_VERSION) + " (" + GRANUDIFF_GIT_REVISION + ")";
+}
 
 std::string preparation_key(const toml::table& resolved) {
   std::ostringstream out;
@@ -61,50 +59,113 @@ std::string preparation_key(const toml::table& resolved) {
   return out.str();
 }
 
-void write_packing(const std::string& path, const PackingRecord& p, const CompressionLog& log,
-                   const toml::table& resolved) {
-  RunWriter writer(path);
-  writer.write_parameters(resolved);
-  const hid_t file = writer.file();
-  h5::write_attribute(file, "kind", std::string("packing"));
-  {
-    h5::Handle g = h5::create_group(file, "packing");
-    const hid_t id = g.get();
-    h5::write_attribute(id, "n", static_cast<long long>(p.position.cols()));
-    h5::write_attribute(id, "box", std::vector<double>{p.lx, p.ly});
-    h5::write_attribute(id, "phi", p.phi);
-    h5::write_attribute(id, "pressure", p.pressure);
-    h5::write_attribute(id, "contact_number", p.contact_number);
-    h5::write_attribute(id, "energy", p.energy);
-    h5::write_attribute(id, "force_residual", p.force_residual);
-    h5::write_attribute(id, "max_overlap", p.max_overlap);
-    h5::write_attribute(id, "seed", p.seed);
-    h5::write_attribute(id, "compression_steps", p.compression_steps);
-    h5::write_attribute(id, "relaxation_steps", p.relaxation_steps);
-    h5::write_attribute(id, "preparation_key", p.preparation_key);
-    const hsize_t n = p.position.cols(), np = p.pairs.size();
-    h5::write_dataset(id, "position", {n, 2}, p.position.data());
-    h5::write_dataset(id, "radius", {n}, p.radius.data());
-    std::vector<long long> pairs;
-    pairs.reserve(2 * np);
-    for (const Pair& q : p.pairs)
-      pairs.push_back(q.i), pairs.push_back(q.j);
-    h5::write_dataset(id, "pairs", {np, 2}, pairs.data());
-    h5::write_dataset(id, "history", {np}, p.history.data());
+void write_packing_group(const io::Group& g, const PackingRecord& p) {
+  const hid_t id = g.id();
+  h5::write_attribute(id, "n", static_cast<long long>(p.position.cols()));
+  h5::write_attribute(id, "box", std::vector<double>{p.lx, p.ly});
+  h5::write_attribute(id, "phi", p.phi);
+  h5::write_attribute(id, "pressure", p.pressure);
+  h5::write_attribute(id, "contact_number", p.contact_number);
+  h5::write_attribute(id, "energy", p.energy);
+  h5::write_attribute(id, "force_residual", p.force_residual);
+  h5::write_attribute(id, "max_overlap", p.max_overlap);
+  h5::write_attribute(id, "seed", p.seed);
+  h5::write_attribute(id, "compression_steps", p.compression_steps);
+  h5::write_attribute(id, "relaxation_steps", p.relaxation_steps);
+  h5::write_attribute(id, "preparation_key", p.preparation_key);
+  const hsize_t n = p.position.cols(), np = p.pairs.size();
+  h5::write_dataset(id, "position", {n, 2}, p.position.data());
+  h5::write_dataset(id, "radius", {n}, p.radius.data());
+  std::vector<long long> pairs;
+  pairs.reserve(2 * np);
+  for (const Pair& q : p.pairs)
+    pairs.push_back(q.i), pairs.push_back(q.j);
+  h5::write_dataset(id, "pairs", {np, 2}, pairs.data());
+  h5::write_dataset(id, "history", {np}, p.history.data());
+  if (p.velocity.size()) {
+    h5::write_dataset(id, "velocity", {n, 2}, p.velocity.data());
+    h5::write_dataset(id, "omega", {n}, p.omega.data());
+    h5::write_attribute(id, "time", p.time);
+    h5::write_attribute(id, "step", p.step);
   }
-  {
-    h5::Handle g = h5::create_group(file, "compression");
-    write_vector(g.get(), "phi", log.phi);
-    write_vector(g.get(), "pressure", log.pressure);
-    write_vector(g.get(), "contact_number", log.contact_number);
-    write_vector(g.get(), "energy", log.energy);
-    write_vector(g.get(), "residual", log.residual);
-    write_vector(g.get(), "relaxation_steps", log.relaxation_steps);
-  }
-  writer.finish();
 }
 
-PackingRecord read_packing(const std::string& path, const std::string& key) {
+void write_compression_log(const io::Group& g, const CompressionLog& log) {
+  g.dataset("phi", log.phi);
+  g.dataset("pressure", log.pressure);
+  g.dataset("contact_number", log.contact_number);
+  g.dataset("energy", log.energy);
+  g.dataset("residual", log.residual);
+  g.dataset("relaxation_steps", log.relaxation_steps);
+}
+
+void write_packing(const std::string& path, const PackingRecord& p, const CompressionLog& log,
+                   const toml::table& resolved) {
+  OutputFile out(path, "packing");
+  out.write_parameters(resolved);
+  write_packing_group(out.group("packing"), p);
+  write_compression_log(out.group("compression"), log);
+  out.finish();
+}
+
+namespace {
+PackingRecord read_group(hid_t id) {
+  PackingRecord p;
+  const long long n = h5::read_int_attribute(id, "n");
+  const auto position = h5::read_doubles(id, "position");
+  {
+    hid_t attr = H5Aopen(id, "box", H5P_DEFAULT);
+    if (attr < 0) throw std::runtime_error("no box");
+    double b[2] = {0, 0};
+    hid_t space = H5Aget_space(attr);
+    const bool two = H5Sget_simple_extent_npoints(space) == 2;
+    H5Sclose(space);
+    const herr_t ok = two ? H5Aread(attr, H5T_NATIVE_DOUBLE, b) : -1;
+    H5Aclose(attr);
+    if (ok < 0) throw std::runtime_error("bad box");
+    p.lx = b[0];
+    p.ly = b[1];
+  }
+  if (position.shape != std::vector<hsize_t>{hsize_t(n), 2}) throw std::runtime_error("position");
+  p.position = Eigen::Map<const Eigen::Array2Xd>(position.data.data(), 2, n);
+  const auto radius = h5::read_doubles(id, "radius");
+  if (radius.shape != std::vector<hsize_t>{hsize_t(n)}) throw std::runtime_error("radius");
+  p.radius = Eigen::Map<const Eigen::ArrayXd>(radius.data.data(), n);
+  const auto pairs = h5::read_ints(id, "pairs");
+  const auto history = h5::read_doubles(id, "history");
+  const hsize_t np = history.data.size();
+  if (pairs.data.size() != 2 * np) throw std::runtime_error("pairs");
+  for (hsize_t k = 0; k < np; ++k) {
+    const long long i = pairs.data[2 * k], j = pairs.data[2 * k + 1];
+    const bool sorted =
+        k == 0 || p.pairs.back().i < i || (p.pairs.back().i == i && p.pairs.back().j < j);
+    if (!(i >= 0 && i < j && j < n && sorted)) throw std::runtime_error("pair indices");
+    p.pairs.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
+  }
+  p.history = history.data;
+  p.phi = h5::read_double_attribute(id, "phi");
+  p.pressure = h5::read_double_attribute(id, "pressure");
+  p.contact_number = h5::read_double_attribute(id, "contact_number");
+  p.energy = h5::read_double_attribute(id, "energy");
+  p.force_residual = h5::read_double_attribute(id, "force_residual");
+  p.max_overlap = h5::read_double_attribute(id, "max_overlap");
+  p.seed = h5::read_int_attribute(id, "seed");
+  p.compression_steps = h5::read_int_attribute(id, "compression_steps");
+  p.relaxation_steps = h5::read_int_attribute(id, "relaxation_steps");
+  p.preparation_key = h5::read_string_attribute(id, "preparation_key");
+  if (h5::exists(id, "velocity")) {
+    const auto v = h5::read_doubles(id, "velocity");
+    const auto w = h5::read_doubles(id, "omega");
+    if (v.shape != position.shape || w.shape != radius.shape) throw std::runtime_error("velocity");
+    p.velocity = Eigen::Map<const Eigen::Array2Xd>(v.data.data(), 2, n);
+    p.omega = Eigen::Map<const Eigen::ArrayXd>(w.data.data(), n);
+    p.time = h5::read_double_attribute(id, "time");
+    p.step = h5::read_int_attribute(id, "step");
+  }
+  return p;
+}
+
+PackingRecord read_file(const std::string& path, const std::string& key, std::string* kind) {
   const std::string shown = "\"" + path + "\"";
   if (!std::filesystem::is_regular_file(path))
     throw InputError(key, shown, "no such file (make one with granudiff prepare)");
@@ -113,59 +174,35 @@ PackingRecord read_packing(const std::string& path, const std::string& key) {
   try {
     if (H5Fis_hdf5(path.c_str()) <= 0) throw std::runtime_error("not HDF5");
     h5::Handle file = h5::open_file_readonly(path);
-    if (!h5::exists(file.get(), "packing")) throw std::runtime_error("no /packing group");
-    h5::Handle g = h5::open_group(file.get(), "packing");
-    const hid_t id = g.get();
-    const long long n = h5::read_int_attribute(id, "n");
-    const auto position = h5::read_doubles(id, "position");
-    {
-      hid_t attr = H5Aopen(id, "box", H5P_DEFAULT);
-      if (attr < 0) throw std::runtime_error("no box");
-      double b[2] = {0, 0};
-      hid_t space = H5Aget_space(attr);
-      const bool two = H5Sget_simple_extent_npoints(space) == 2;
-      H5Sclose(space);
-      const herr_t ok = two ? H5Aread(attr, H5T_NATIVE_DOUBLE, b) : -1;
-      H5Aclose(attr);
-      if (ok < 0) throw std::runtime_error("bad box");
-      p.lx = b[0];
-      p.ly = b[1];
-    }
-    if (position.shape != std::vector<hsize_t>{hsize_t(n), 2}) throw std::runtime_error("position");
-    p.position = Eigen::Map<const Eigen::Array2Xd>(position.data.data(), 2, n);
-    const auto radius = h5::read_doubles(id, "radius");
-    if (radius.shape != std::vector<hsize_t>{hsize_t(n)}) throw std::runtime_error("radius");
-    p.radius = Eigen::Map<const Eigen::ArrayXd>(radius.data.data(), n);
-    const auto pairs = h5::read_ints(id, "pairs");
-    const auto history = h5::read_doubles(id, "history");
-    const hsize_t np = history.data.size();
-    if (pairs.data.size() != 2 * np) throw std::runtime_error("pairs");
-    for (hsize_t k = 0; k < np; ++k) {
-      const long long i = pairs.data[2 * k], j = pairs.data[2 * k + 1];
-      const bool sorted =
-          k == 0 || p.pairs.back().i < i || (p.pairs.back().i == i && p.pairs.back().j < j);
-      if (!(i >= 0 && i < j && j < n && sorted)) throw std::runtime_error("pair indices");
-      p.pairs.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
-    }
-    p.history = history.data;
-    p.phi = h5::read_double_attribute(id, "phi");
-    p.pressure = h5::read_double_attribute(id, "pressure");
-    p.contact_number = h5::read_double_attribute(id, "contact_number");
-    p.energy = h5::read_double_attribute(id, "energy");
-    p.force_residual = h5::read_double_attribute(id, "force_residual");
-    p.max_overlap = h5::read_double_attribute(id, "max_overlap");
-    p.seed = h5::read_int_attribute(id, "seed");
-    p.compression_steps = h5::read_int_attribute(id, "compression_steps");
-    p.relaxation_steps = h5::read_int_attribute(id, "relaxation_steps");
-    p.preparation_key = h5::read_string_attribute(id, "preparation_key");
+    std::string group = "packing";
+    if (kind && !h5::exists(file.get(), "packing") && h5::exists(file.get(), "final"))
+      group = "final";
+    if (!h5::exists(file.get(), group))
+      throw std::runtime_error(kind ? "no /packing or /final group" : "no /packing group");
+    if (kind) *kind = group == "final" ? "run" : "packing";
+    h5::Handle g = h5::open_group(file.get(), group);
+    p = read_group(g.get());
+    p.granudiff_version = h5::read_string_attribute(file.get(), "granudiff_version") + " (" +
+                          h5::read_string_attribute(file.get(), "git_revision") + ")";
   } catch (const std::runtime_error& e) {
     throw InputError(key, shown,
-                     std::string("is not a packing file written by granudiff prepare (") +
+                     std::string(kind ? "is not a packing (granudiff prepare) nor a run file "
+                                        "with a final state ("
+                                      : "is not a packing file written by granudiff prepare (") +
                          e.what() + ")");
   }
   if (!(p.lx > 0 && p.ly > 0) || !p.position.allFinite() || !(p.radius > 0).all())
     throw InputError(key, shown, "is not a valid packing (box, positions or radii)");
   return p;
+}
+} // namespace
+
+PackingRecord read_packing(const std::string& path, const std::string& key) {
+  return read_file(path, key, nullptr);
+}
+
+PackingRecord read_start(const std::string& path, std::string& kind, const std::string& key) {
+  return read_file(path, key, &kind);
 }
 
 } // namespace granudiff

@@ -15,6 +15,7 @@
 //   /compression       the protocol's log, one entry per compression step: phi, pressure,
 //                      contact_number, energy, residual, relaxation_steps [K]
 #include "src/core/state.hpp"
+#include "src/io/group.hpp"
 
 #include <Eigen/Core>
 #include <string>
@@ -24,7 +25,7 @@
 namespace granudiff {
 
 struct PackingRecord {
-  Eigen::Array2Xd position;
+  Eigen::Array2Xd position; // folded into the box (a packing); unwrapped (a run's final state)
   Eigen::ArrayXd radius;
   double lx = 0, ly = 0;
   std::vector<Pair> pairs;
@@ -34,6 +35,12 @@ struct PackingRecord {
   // The preparation parameters as one string (system, contact, prepare keys and run.seed), so
   // that a cached packing can be recognised (granudiff prepare --reuse).
   std::string preparation_key;
+  std::string granudiff_version; // of the program that wrote the file (read only)
+  // A run's final state (/final of a run file) also has these; a packing is at rest at t = 0.
+  Eigen::Array2Xd velocity; // empty: zeros
+  Eigen::ArrayXd omega;
+  double time = 0;
+  long long step = 0;
 };
 
 struct CompressionLog {
@@ -43,9 +50,22 @@ struct CompressionLog {
 // Writes PATH (through PATH.partial, renamed when complete).
 void write_packing(const std::string& path, const PackingRecord& packing, const CompressionLog& log,
                    const toml::table& resolved);
+// The groups of a packing file, also written into run files: /packing (or a run's /final, with
+// velocity, omega, time and step) and the compression log (/compression, or a run's
+// /preparation when it prepared its packing in-process).
+void write_packing_group(const io::Group& group, const PackingRecord& packing);
+void write_compression_log(const io::Group& group, const CompressionLog& log);
 
 // Reads a packing; a missing or malformed file is an InputError naming `key` (initial.from).
 PackingRecord read_packing(const std::string& path, const std::string& key = "initial.from");
+// Reads what a run can start from (initial.from): a packing (/packing), a run file (its final
+// state /final) or a checkpoint (the state it holds). `kind` is set to "packing", "run" or
+// "checkpoint".
+PackingRecord read_start(const std::string& path, std::string& kind,
+                         const std::string& key = "initial.from");
+
+// This program's version and git revision, as packing files record them ("0.1.0 (abc1234)").
+std::string granudiff_version();
 
 // The preparation key of a resolved scene: every system, contact and prepare key and run.seed,
 // as "key=value;" in key order.

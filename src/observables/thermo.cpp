@@ -1,5 +1,8 @@
 #include "src/observables/thermo.hpp"
 
+#include "src/observables/elastic_energy.hpp"
+#include "src/scene/scene.hpp"
+
 namespace granudiff {
 
 ThermoSample measure_thermo(const State& state, const Model& model, const Forces& forces) {
@@ -8,6 +11,93 @@ ThermoSample measure_thermo(const State& state, const Model& model, const Forces
   const double mv2 = (state.velocity.colwise().squaredNorm() * p.mass.transpose()).sum();
   const double area = model.box().lx * model.box().ly;
   return {0.5 * mv2 / n, mv2 / (2 * area), forces.virial / (2 * area), 2.0 * forces.contacts / n};
+}
+
+bool ThermoObserver::wants(std::int64_t step) const {
+  return step > first_ && (step % every_ == 0 || step == last_);
+}
+
+void ThermoObserver::begin(const ObserverInfo& info, const io::Group*) {
+  first_ = info.first_step;
+  last_ = info.last_step;
+  kn_ = info.scene.kn;
+  kt_ = info.scene.frictional() ? info.scene.kt : 0.0;
+}
+
+void ThermoObserver::observe(const Sample& s) {
+  const ThermoSample t = measure_thermo(s.state, s.model, *s.forces);
+  const Particles& p = s.model.particles();
+  const double n = s.state.size();
+  const double spin = (s.state.omega.square() * p.mass * p.radius.square()).sum() / 4; // I w^2/2
+  step_.push_back(double(s.state.step));
+  time_.push_back(s.state.time);
+  temperature_.push_back(t.temperature);
+  p_kinetic_.push_back(t.pressure_kinetic);
+  p_contact_.push_back(t.pressure_contact);
+  z_.push_back(t.contact_number);
+  kinetic_.push_back(t.temperature + spin / n);
+  elastic_.push_back(elastic_energy(s.state, s.model, kn_, kt_) / n);
+}
+
+ThermoSummary ThermoObserver::summary() const {
+  // The second half of production: samples after its midpoint.
+  const double middle = first_ + 0.5 * double(last_ - first_);
+  std::vector<double> t, pk, pc, z, p;
+  for (std::size_t k = 0; k < step_.size(); ++k) {
+    if (step_[k] <= middle) continue;
+    t.push_back(temperature_[k]);
+    pk.push_back(p_kinetic_[k]);
+    pc.push_back(p_contact_[k]);
+    z.push_back(z_[k]);
+    p.push_back(p_kinetic_[k] + p_contact_[k]);
+  }
+  ThermoSummary out;
+  out.temperature = block_mean(t);
+  out.pressure = block_mean(p);
+  out.pressure_contact = block_mean(pc);
+  out.contact_number = block_mean(z);
+  out.samples = t.size();
+  return out;
+}
+
+void ThermoObserver::save(Archive& out) const {
+  out.put_reals("step", step_);
+  out.put_reals("time", time_);
+  out.put_reals("temperature", temperature_);
+  out.put_reals("pressure_kinetic", p_kinetic_);
+  out.put_reals("pressure_contact", p_contact_);
+  out.put_reals("contact_number", z_);
+  out.put_reals("kinetic_energy", kinetic_);
+  out.put_reals("elastic_energy", elastic_);
+}
+
+void ThermoObserver::load(const Archive& in) {
+  step_ = in.get_reals("step");
+  time_ = in.get_reals("time");
+  temperature_ = in.get_reals("temperature");
+  p_kinetic_ = in.get_reals("pressure_kinetic");
+  p_contact_ = in.get_reals("pressure_contact");
+  z_ = in.get_reals("contact_number");
+  kinetic_ = in.get_reals("kinetic_energy");
+  elastic_ = in.get_reals("elastic_energy");
+}
+
+void ThermoObserver::write(const io::Group& g) const {
+  std::vector<double> pressure(step_.size()), reduced(step_.size());
+  for (std::size_t k = 0; k < step_.size(); ++k) {
+    pressure[k] = p_kinetic_[k] + p_contact_[k];
+    reduced[k] = pressure[k] / kn_;
+  }
+  std::vector<long long> steps(step_.begin(), step_.end());
+  g.dataset("step", steps);
+  g.dataset("time", time_);
+  g.dataset("temperature", temperature_);
+  g.dataset("pressure", pressure);
+  g.dataset("pressure_over_kn", reduced);
+  g.dataset("pressure_contact", p_contact_);
+  g.dataset("contact_number", z_);
+  g.dataset("kinetic_energy", kinetic_);
+  g.dataset("elastic_energy", elastic_);
 }
 
 } // namespace granudiff

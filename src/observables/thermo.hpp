@@ -1,12 +1,19 @@
 #pragma once
-// Instantaneous thermodynamic readings of a state (read-only observers).
-//   T = m <v^2> / 2 per disk, translational velocities only (the seed's definition; in 2D this is
-//       the kinetic energy per disk);
-//   P = (sum_i m_i v_i^2 + sum_contacts r_ij . F_ij) / (2 A), the 2D virial pressure, reported as
-//       its kinetic and contact parts;
-//   z = 2 (touching pairs) / N, the mean contact number.
-#include "models/model.hpp"
-#include "src/core/state.hpp"
+// Thermo observer (group /thermo): a time series of instantaneous readings every
+// run.check_every steps of production, and the summary over its second half.
+//   T = m <v^2> / 2 per disk, translational velocities only (the seed's definition; in 2D the
+//       translational kinetic energy per disk);
+//   P = (sum_i m_i v_i^2 + sum_contacts r_ij . F_ij) / (2 A), the 2D virial pressure, as its
+//       kinetic and contact parts (absolute units; /thermo also has pressure / Kn);
+//   z = 2 (touching pairs) / N, the mean contact number (rattlers included);
+//   kinetic energy per disk (translation and spin), elastic energy per disk
+//   (src/observables/elastic_energy.hpp).
+// The contact part of P uses the step's own force evaluation (Stepper::end_forces), whose
+// damping part is taken at the velocities that evaluation saw (each stepper's header says which).
+// Summary: mean over the samples of the second half of production (steps after
+// first + (last - first) / 2), standard error from 10 block averages (src/core/block_stats.hpp).
+#include "src/core/block_stats.hpp"
+#include "src/observables/observer.hpp"
 
 namespace granudiff {
 
@@ -18,5 +25,32 @@ struct ThermoSample {
 };
 
 ThermoSample measure_thermo(const State& state, const Model& model, const Forces& forces);
+
+struct ThermoSummary {
+  MeanError temperature, pressure, pressure_contact, contact_number;
+  std::size_t samples = 0;
+};
+
+class ThermoObserver final : public Observer {
+public:
+  explicit ThermoObserver(std::int64_t every) : every_(every) {}
+  std::string name() const override { return "thermo"; }
+  bool wants(std::int64_t step) const override;
+  bool needs_forces() const override { return true; }
+  void begin(const ObserverInfo& info, const io::Group* group) override;
+  void observe(const Sample& sample) override;
+  void save(Archive& out) const override;
+  void load(const Archive& in) override;
+  void write(const io::Group& group) const override;
+
+  ThermoSummary summary() const;
+
+private:
+  std::int64_t every_;
+  std::int64_t first_ = 0, last_ = 0;
+  double kn_ = 1, kt_ = 0;
+  // One entry per sample.
+  std::vector<double> step_, time_, temperature_, p_kinetic_, p_contact_, z_, kinetic_, elastic_;
+};
 
 } // namespace granudiff

@@ -3,6 +3,7 @@
 #include "models/make_model.hpp"
 #include "src/core/box.hpp"
 #include "src/core/errors.hpp"
+#include "src/observables/elastic_energy.hpp"
 #include "src/protocols/placement.hpp"
 
 #include <algorithm>
@@ -12,10 +13,6 @@
 namespace granudiff {
 
 namespace {
-std::unique_ptr<Model> unagitated_model(Scene scene) {
-  scene.agitation.reset(); // relaxation is mechanical only: no damping of the background, no kicks
-  return make_model(scene);
-}
 
 std::string show(double v) {
   std::ostringstream s;
@@ -26,8 +23,9 @@ std::string show(double v) {
 } // namespace
 
 Packing::Packing(const Scene& scene)
-    : scene_(scene), model_(unagitated_model(scene)), lx0_(scene.lx), ly0_(scene.ly),
-      phi0_(scene.disk_area() / (scene.lx * scene.ly)) {
+    // Relaxation is mechanical only: no background damping, no kicks.
+    : scene_(scene), model_(make_model(scene, Box{scene.lx, scene.ly, true}, false)),
+      lx0_(scene.lx), ly0_(scene.ly), phi0_(scene.disk_area() / (scene.lx * scene.ly)) {
   state_.position = scene.placement == "random"
                         ? place_randomly(model_->particles().radius, model_->box(), scene.seed)
                         : scene.position;
@@ -37,17 +35,15 @@ Packing::Packing(const Scene& scene)
 }
 
 double Packing::phi() const {
-  return scene_.disk_area() / (scene_.lx * scene_.ly);
+  return scene_.disk_area() / (box().lx * box().ly);
 }
 
 void Packing::scale_to(double phi) {
   // The box of area fraction phi, computed from the initial one so that no rounding drifts.
   const double lx = lx0_ * std::sqrt(phi0_ / phi);
-  state_.position *= lx / scene_.lx;
-  scene_.lx = lx;
-  scene_.ly = ly0_ * std::sqrt(phi0_ / phi);
-  model_ = unagitated_model(scene_); // a model of the new box; its list is built on refresh
-  model_->refresh_pairs(state_);     // carries every history over
+  state_.position *= lx / box().lx;
+  model_->set_box(Box{lx, ly0_ * std::sqrt(phi0_ / phi), true}); // the list is rebuilt on refresh
+  model_->refresh_pairs(state_);                                 // carries every history over
 }
 
 FireResult Packing::relax() {
@@ -74,28 +70,15 @@ PackingMeasures Packing::measure() const {
   Forces f;
   model_->evaluate(state_, 0.0, f);
   PackingMeasures m;
-  const double area = scene_.lx * scene_.ly;
+  const double area = box().lx * box().ly;
   const double n = state_.size();
   m.phi = phi();
   m.pressure = f.virial / (2 * area);
   m.contact_number = 2.0 * f.contacts / n;
   m.residual = force_residual(f, *model_);
   m.max_overlap = f.max_overlap;
-  const auto& x = state_.position;
-  const auto& r = model_->particles().radius;
-  const Box& box = model_->box();
-  const bool history = model_->has_history() && state_.history.size() == state_.pairs.size();
-  double energy = 0;
-  for (std::size_t k = 0; k < state_.pairs.size(); ++k) {
-    const Pair& p = state_.pairs[k];
-    double dx = x(0, p.i) - x(0, p.j), dy = x(1, p.i) - x(1, p.j);
-    minimum_image<true>(box, dx, dy);
-    const double delta = r[p.i] + r[p.j] - std::sqrt(dx * dx + dy * dy);
-    if (delta <= 0) continue;
-    energy += 0.4 * scene_.kn * delta * delta * std::sqrt(delta);
-    if (history)
-      energy += 0.5 * scene_.kt * std::sqrt(delta) * state_.history[k] * state_.history[k];
-  }
+  const double energy =
+      elastic_energy(state_, *model_, scene_.kn, scene_.frictional() ? scene_.kt : 0.0);
   m.energy = energy / n;
   return m;
 }
@@ -104,8 +87,8 @@ PackingRecord Packing::record() const {
   PackingRecord p;
   const PackingMeasures m = measure();
   const int n = state_.size();
-  p.lx = scene_.lx;
-  p.ly = scene_.ly;
+  p.lx = box().lx;
+  p.ly = box().ly;
   p.position.resize(2, n);
   for (int i = 0; i < n; ++i) {
     p.position(0, i) = wrap(state_.position(0, i), p.lx);

@@ -20,10 +20,10 @@
 //   (1/2) Kt delta^{1/2} s^2], residual max_i max(|F_i|, |tau_i| / R_i), and the largest overlap
 //   delta / (R_i + R_j).
 #include "models/model.hpp"
+#include "src/core/state.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/protocols/fire.hpp"
 #include "src/scene/scene.hpp"
-#include "src/core/state.hpp"
 
 #include <functional>
 #include <memory>
@@ -42,7 +42,8 @@ struct CompressionStep {
 
 class Packing {
 public:
-  // Places the scene's disks in its box (scene.lx, scene.ly); no relaxation yet.
+  // Places the scene's disks in its box (scene.lx, scene.ly); no relaxation yet. The scene must
+  // outlive the packing.
   explicit Packing(const Scene& scene);
 
   double phi() const;
@@ -52,7 +53,8 @@ public:
   FireResult relax();
   PackingMeasures measure() const;
 
-  const Scene& scene() const { return scene_; } // with the current box
+  const Scene& scene() const { return scene_; }
+  const Box& box() const { return model_->box(); }
   const State& state() const { return state_; }
   const Model& model() const { return *model_; }
 
@@ -61,7 +63,7 @@ public:
   PackingRecord record() const;
 
 private:
-  Scene scene_;
+  const Scene& scene_;
   State state_;
   std::unique_ptr<Model> model_;
   double lx0_, ly0_, phi0_; // the initial box: every box is computed from it (no drift)

@@ -2,7 +2,6 @@
 
 #include "src/core/errors.hpp"
 #include "src/io/hdf5_file.hpp"
-#include "src/io/run_writer.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -67,45 +66,6 @@ measure_jamming(const Scene& scene,
   out.phi_J_error = out.phi_J_std / std::sqrt(n);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
-}
-
-void write_jam(const std::string& path, const JamResult& r, const Scene& scene) {
-  RunWriter writer(path);
-  writer.write_parameters(scene.resolved);
-  h5::write_attribute(writer.file(), "kind", std::string("jam"));
-  {
-    h5::Handle g = h5::create_group(writer.file(), "jam");
-    const hid_t id = g.get();
-    h5::write_attribute(id, "phi_J", r.phi_J_mean);
-    h5::write_attribute(id, "phi_J_std", r.phi_J_std);
-    h5::write_attribute(id, "phi_J_error", r.phi_J_error);
-    h5::write_attribute(id, "seeds", static_cast<long long>(r.curves.size()));
-    h5::write_attribute(id, "pressure_threshold", scene.jam.pressure_threshold);
-    h5::write_attribute(id, "pressure_stop", scene.jam.pressure_stop);
-    h5::write_attribute(id, "dphi", scene.prepare.dphi);
-    h5::write_attribute(id, "wall_seconds", r.seconds);
-    std::vector<double> phi_J, z_J;
-    std::vector<long long> seeds;
-    for (const JamCurve& c : r.curves)
-      phi_J.push_back(c.phi_J), z_J.push_back(c.z_J), seeds.push_back((long long)c.seed);
-    const hsize_t k = r.curves.size();
-    h5::write_dataset(id, "phi_J", {k}, phi_J.data());
-    h5::write_dataset(id, "z_J", {k}, z_J.data());
-    h5::write_dataset(id, "seed", {k}, seeds.data());
-    for (const JamCurve& c : r.curves) {
-      h5::Handle s = h5::create_group(id, "seed_" + std::to_string(c.seed));
-      const auto put = [&](const char* name, const std::vector<double>& v) {
-        h5::write_dataset(s.get(), name, {v.size()}, v.data());
-      };
-      put("phi", c.log.phi);
-      put("pressure", c.log.pressure);
-      put("contact_number", c.log.contact_number);
-      put("energy", c.log.energy);
-      put("residual", c.log.residual);
-      put("relaxation_steps", c.log.relaxation_steps);
-    }
-  }
-  writer.finish();
 }
 
 } // namespace granudiff

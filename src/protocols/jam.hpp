@@ -50,6 +50,5 @@ measure_jamming(const Scene& scene,
 // /jam: attributes phi_J (mean), phi_J_std, phi_J_error, seeds, pressure_threshold,
 // pressure_stop, dphi; datasets phi_J [k], z_J [k], seed [k]; one group /jam/seed_<s> per seed
 // with phi, pressure (P / Kn), contact_number, energy, residual, relaxation_steps.
-void write_jam(const std::string& path, const JamResult& result, const Scene& scene);
 
 } // namespace granudiff

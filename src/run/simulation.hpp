@@ -1,17 +1,15 @@
 #pragma once
-// A run assembled from a scene: state, model and stepper, plus the run loop with its
-// stability checks, thermo sampling and output.
+// A run assembled from a scene: state, model and stepper. The scene is read, never changed: what
+// the start brings (a packing's box) lives in the model and the state.
 #include "integrators/stepper.hpp"
 #include "models/model.hpp"
-#include "src/scene/scene.hpp"
 #include "src/core/state.hpp"
+#include "src/io/packing_file.hpp"
+#include "src/scene/scene.hpp"
 
-#include <functional>
 #include <memory>
 
 namespace granudiff {
-
-class RunWriter;
 
 struct Simulation {
   Scene scene;
@@ -20,30 +18,18 @@ struct Simulation {
   std::unique_ptr<Stepper> stepper;
 };
 
-// Builds the state (explicit or random placement, or a packing file with initial.from: its box,
-// positions and contact histories), the model and the stepper; rejects overlapping initial
-// disks (except in a packing) and a packing whose N, radii or phi differ from the scene's with
-// InputError.
-Simulation build_simulation(const Scene& scene);
+// Builds the state from explicit or random placement, or from `start` (a packing, a run's final
+// state or a checkpoint's state: box, positions, velocities, spins, contact histories, time and
+// step), then the model and the stepper. Rejects overlapping initial disks (except when starting
+// from a file) and a start whose N, radii or phi differ from the scene's, with InputError.
+// With start == nullptr and scene.from set, the file is read here.
+Simulation build_simulation(const Scene& scene, const PackingRecord* start = nullptr);
+
+// The same from a state saved in a checkpoint, exactly: no list refresh, no checks.
+Simulation restore_simulation(const Scene& scene, const Box& box, State state);
 
 // Throws UnstableRun (naming `step`) for non-finite positions, velocities or spins, or an overlap
 // above 20% of R_i + R_j met by any force evaluation since the last check.
 void check_stable(const Simulation& sim, std::int64_t step);
-
-struct RunSummary {
-  double temperature = 0, temperature_error = 0; // mean over the second half, block error
-  double pressure = 0, pressure_contact = 0;
-  double contact_number = 0;
-  double wall_seconds = 0;
-  double particle_steps_per_second = 0;
-  long neighbour_builds = 0;
-  long force_evaluations = 0;
-};
-
-// Advances scene.steps steps. Every run.check_every steps it checks for non-finite values and
-// for overlaps above 20% of R_i + R_j met by any force evaluation since the last check, throwing
-// UnstableRun with the step and the cause.
-// Thermo is sampled at those checks over the second half of the run. `writer` may be null.
-RunSummary run_simulation(Simulation& sim, RunWriter* writer);
 
 } // namespace granudiff

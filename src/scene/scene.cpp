@@ -61,6 +61,9 @@ const std::vector<std::string> kKeys = {
     "jam.pressure_threshold",
     "jam.pressure_stop",
     "jam.phi_max",
+    "run.checkpoint_every",
+    "run.equilibrate",
+    "agitation.Gamma_from",
 };
 
 // A value as the user wrote it, on one line: floats in their shortest round-trip form
@@ -511,6 +514,11 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
   s.trajectory_every = in.integer("run.trajectory_every", 0);
   require(s.trajectory_every >= 0, "run.trajectory_every", double(s.trajectory_every),
           "must be >= 0 (0: no trajectory)");
+  s.checkpoint_every = in.integer("run.checkpoint_every", 0);
+  require(s.checkpoint_every >= 0, "run.checkpoint_every", double(s.checkpoint_every),
+          "must be >= 0 (0: no checkpoints)");
+  s.equilibrate = in.integer("run.equilibrate", 0);
+  require(s.equilibrate >= 0, "run.equilibrate", double(s.equilibrate), "must be >= 0");
   s.check_every = in.integer("run.check_every", 100);
   require(s.check_every >= 1, "run.check_every", double(s.check_every), "must be >= 1");
   if (s.agitation && s.agitation->calibration && s.agitation->calibration->block < s.check_every)

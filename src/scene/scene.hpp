@@ -16,7 +16,8 @@
 
 namespace granudiff {
 
-// Calibration of Gamma to a target temperature (agitation.temperature; src/protocols/calibrate.hpp).
+// Calibration of Gamma to a target temperature (agitation.temperature;
+// src/protocols/calibrate.hpp).
 struct CalibrationParams {
   double temperature = 0;             // target T = m<v^2>/2, > 0
   double tolerance = 0.01;            // relative: |T - target| and 3 standard errors below this
@@ -32,6 +33,7 @@ struct AgitationParams {
                                  // (with a calibration: the free-disk guess 4 m gamma T)
   std::string noise = "uniform"; // distribution of R: "uniform" or "gaussian"
   std::optional<CalibrationParams> calibration; // set by agitation.temperature
+  std::string Gamma_from; // agitation.Gamma_from: the calibrated Gamma of this run file; "" if none
 };
 
 // Quasistatic compression ([prepare]; src/protocols/compress.hpp and fire.hpp).
@@ -82,6 +84,8 @@ struct Scene {
   bool has_seed = false;
   std::int64_t trajectory_every = 0;
   std::int64_t check_every = 100;
+  std::int64_t checkpoint_every = 0; // run.checkpoint_every: 0 = no checkpoints
+  std::int64_t equilibrate = 0;      // run.equilibrate: unmeasured steps before production
   // [prepare], [jam]
   PrepareParams prepare;
   JamParams jam;

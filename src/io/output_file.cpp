@@ -1,4 +1,4 @@
-#include "src/io/run_writer.hpp"
+#include "src/io/output_file.hpp"
 
 #include "src/core/errors.hpp"
 
@@ -10,7 +10,7 @@
 namespace granudiff {
 
 namespace {
-constexpr long long kSchemaVersion = 1;
+constexpr long long kSchemaVersion = 2;
 
 std::string library_versions() {
   unsigned major, minor, release;
@@ -49,26 +49,52 @@ void write_value(hid_t group, const std::string& key, const toml::node& node) {
 }
 } // namespace
 
-RunWriter::RunWriter(std::string path) : path_(std::move(path)), partial_(path_ + ".partial") {
-  const auto dir = std::filesystem::path(path_).parent_path();
-  if (!dir.empty() && !std::filesystem::is_directory(dir))
-    throw InputError("--out", path_, "its directory does not exist");
+void check_output_path(const std::string& path, const std::string& key) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return;
+  if (fs::is_directory(path)) throw InputError(key, path, "is a directory: name a file");
+  const auto dir = fs::path(path).parent_path();
+  if (!dir.empty() && !fs::is_directory(dir))
+    throw InputError(key, path, "its directory does not exist");
+}
+
+OutputFile::OutputFile(std::string path, const std::string& kind)
+    : path_(std::move(path)), partial_(path_ + ".partial") {
+  check_output_path(path_);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are reported by h5::check
   file_ = h5::create_file(partial_);
   h5::write_attribute(file_.get(), "schema_version", kSchemaVersion);
   h5::write_attribute(file_.get(), "granudiff_version", std::string(GRANUDIFF_VERSION));
   h5::write_attribute(file_.get(), "git_revision", std::string(GRANUDIFF_GIT_REVISION));
   h5::write_attribute(file_.get(), "library_versions", library_versions());
+  h5::write_attribute(file_.get(), "kind", kind);
 }
 
-RunWriter::~RunWriter() {
-  if (finished_) return;
-  time_.reset(), position_.reset(), velocity_.reset(), omega_.reset();
+OutputFile OutputFile::resume(std::string path, const std::string& checkpoint) {
+  check_output_path(path);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  OutputFile out;
+  out.path_ = std::move(path);
+  out.partial_ = out.path_ + ".partial";
+  std::filesystem::copy_file(checkpoint, out.partial_,
+                             std::filesystem::copy_options::overwrite_existing);
+  out.file_ = h5::open_file_readwrite(out.partial_);
+  h5::delete_link(out.file_.get(), "checkpoint");
+  return out;
+}
+
+OutputFile::~OutputFile() {
+  if (finished_ || partial_.empty()) return;
+  discard();
+}
+
+void OutputFile::discard() {
   file_.reset();
   std::remove(partial_.c_str());
+  finished_ = true;
 }
 
-void RunWriter::write_parameters(const toml::table& resolved) {
+void OutputFile::write_parameters(const toml::table& resolved) {
   h5::Handle group = h5::create_group(file_.get(), "parameters");
   for (auto&& [section, node] : resolved)
     if (const toml::table* t = node.as_table())
@@ -76,43 +102,27 @@ void RunWriter::write_parameters(const toml::table& resolved) {
         write_value(group.get(), std::string(section.str()) + "." + std::string(name.str()), value);
 }
 
-void RunWriter::append_frame(const State& state) {
-  const hsize_t n = static_cast<hsize_t>(state.size());
-  if (!time_) {
-    h5::Handle group = h5::create_group(file_.get(), "trajectory");
-    time_.emplace(group.get(), "time", std::vector<hsize_t>{});
-    position_.emplace(group.get(), "position", std::vector<hsize_t>{n, 2});
-    velocity_.emplace(group.get(), "velocity", std::vector<hsize_t>{n, 2});
-    omega_.emplace(group.get(), "omega", std::vector<hsize_t>{n});
-  }
-  // Eigen's column-major 2 x N layout is exactly the row-major [N, 2] record.
-  time_->append(&state.time);
-  position_->append(state.position.data());
-  velocity_->append(state.velocity.data());
-  omega_->append(state.omega.data());
+io::Group OutputFile::root() const {
+  return io::Group(h5::open_group(file_.get(), "/"));
 }
 
-void RunWriter::write_summary(const std::map<std::string, double>& values) {
-  h5::Handle group = h5::create_group(file_.get(), "summary");
-  for (const auto& [k, v] : values)
-    h5::write_attribute(group.get(), k, v);
+io::Group OutputFile::group(const std::string& name) const {
+  return io::Group(h5::open_or_create_group(file_.get(), name));
 }
 
-void RunWriter::write_counters(const std::map<std::string, double>& values) {
+void OutputFile::write_counters(const std::map<std::string, double>& values) {
   for (const auto& [key, v] : values) {
     const auto slash = key.find('/');
-    const std::string group_name = key.substr(0, slash), name = key.substr(slash + 1);
-    h5::Handle group = H5Lexists(file_.get(), group_name.c_str(), H5P_DEFAULT) > 0
-                           ? h5::Handle(H5Gopen2(file_.get(), group_name.c_str(), H5P_DEFAULT),
-                                        H5Gclose, "H5Gopen2")
-                           : h5::create_group(file_.get(), group_name);
-    h5::write_attribute(group.get(), name, v);
+    group(key.substr(0, slash)).attribute(key.substr(slash + 1), v);
   }
 }
 
-void RunWriter::finish() {
-  time_.reset(), position_.reset(), velocity_.reset(), omega_.reset();
-  h5::check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "H5Fflush");
+void OutputFile::flush() {
+  h5::flush(file_.get());
+}
+
+void OutputFile::finish() {
+  flush();
   file_.reset();
   std::filesystem::rename(partial_, path_);
   finished_ = true;

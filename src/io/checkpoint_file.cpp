@@ -1,0 +1,137 @@
+#include "src/io/checkpoint_file.hpp"
+
+#include "src/core/errors.hpp"
+#include "src/io/hdf5_file.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <fcntl.h>
+#include <filesystem>
+#include <unistd.h>
+
+namespace granudiff {
+
+namespace {
+constexpr long long kVersion = 1;
+const char* const kKind = "granudiff checkpoint";
+
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ull;
+  void add(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < n; ++k)
+      h = (h ^ p[k]) * 1099511628211ull;
+  }
+  void add(const std::string& s) {
+    add(s.data(), s.size());
+    add("\0", 1);
+  }
+};
+
+std::string checksum(const CheckpointContent& c) {
+  Fnv f;
+  f.add(c.scene);
+  for (const auto& [part, a] : c.parts) {
+    f.add(part);
+    for (const auto& [name, v] : a.reals) {
+      f.add(name);
+      f.add(v.data(), v.size() * sizeof(double));
+    }
+    for (const auto& [name, v] : a.integers) {
+      f.add(name);
+      f.add(v.data(), v.size() * sizeof(std::int64_t));
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  return hex;
+}
+
+void sync_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw std::runtime_error("cannot open " + path + " to sync it");
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error("fsync of " + path + " failed");
+}
+} // namespace
+
+std::string checkpoint_path(const std::string& output_path) {
+  const std::string ext = ".h5";
+  std::string stem = output_path;
+  if (stem.size() > ext.size() && stem.compare(stem.size() - ext.size(), ext.size(), ext) == 0)
+    stem.resize(stem.size() - ext.size());
+  return stem + ".checkpoint.h5";
+}
+
+void write_checkpoint(const std::string& path, OutputFile& output, const CheckpointContent& c) {
+  const std::string tmp = path + ".tmp";
+  output.flush();
+  std::filesystem::copy_file(output.partial_path(), tmp,
+                             std::filesystem::copy_options::overwrite_existing);
+  {
+    h5::Handle file = h5::open_file_readwrite(tmp);
+    h5::Handle root = h5::create_group(file.get(), "checkpoint");
+    h5::write_attribute(root.get(), "kind", std::string(kKind));
+    h5::write_attribute(root.get(), "checkpoint_version", kVersion);
+    h5::write_attribute(root.get(), "scene", c.scene);
+    h5::write_attribute(root.get(), "checksum", checksum(c));
+    for (const auto& [part, a] : c.parts) {
+      h5::Handle g = h5::create_group(root.get(), part);
+      for (const auto& [name, v] : a.reals)
+        h5::write_dataset(g.get(), name, {v.size()}, v.data());
+      for (const auto& [name, v] : a.integers) {
+        const std::vector<long long> w(v.begin(), v.end());
+        h5::write_dataset(g.get(), name, {w.size()}, w.data());
+      }
+    }
+    h5::flush(file.get());
+  }
+  sync_file(tmp);
+  std::filesystem::rename(tmp, path);
+}
+
+CheckpointContent read_checkpoint(const std::string& path) {
+  const auto refuse = [&](const std::string& why) { return InputError("--resume", path, why); };
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw refuse("is not an HDF5 file (truncated or foreign)");
+  CheckpointContent c;
+  std::string stored;
+  try {
+    h5::Handle file = h5::open_file_readonly(path);
+    if (!h5::exists(file.get(), "checkpoint"))
+      throw refuse("holds no /checkpoint group: not a granudiff checkpoint");
+    h5::Handle root = h5::open_group(file.get(), "checkpoint");
+    if (h5::read_string_attribute(root.get(), "kind") != kKind)
+      throw refuse("is not a granudiff checkpoint");
+    const long long version = h5::read_int_attribute(root.get(), "checkpoint_version");
+    if (version != kVersion)
+      throw refuse("has checkpoint_version " + std::to_string(version) + "; this granudiff reads " +
+                   std::to_string(kVersion));
+    c.scene = h5::read_string_attribute(root.get(), "scene");
+    stored = h5::read_string_attribute(root.get(), "checksum");
+    for (const std::string& part : h5::members(root.get())) {
+      h5::Handle g = h5::open_group(root.get(), part);
+      Archive& a = c.parts[part];
+      for (const std::string& name : h5::members(g.get())) {
+        h5::Handle set(H5Dopen2(g.get(), name.c_str(), H5P_DEFAULT), H5Dclose, "H5Dopen2");
+        h5::Handle type(H5Dget_type(set.get()), H5Tclose, "H5Dget_type");
+        if (H5Tget_class(type.get()) == H5T_INTEGER) {
+          const auto v = h5::read_ints(g.get(), name).data;
+          a.integers[name].assign(v.begin(), v.end());
+        } else {
+          a.reals[name] = h5::read_doubles(g.get(), name).data;
+        }
+      }
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw refuse(std::string("cannot be read as a checkpoint (") + e.what() + ")");
+  }
+  if (checksum(c) != stored)
+    throw refuse("fails its checksum (corrupted): delete it to start again");
+  return c;
+}
+
+} // namespace granudiff

@@ -1,0 +1,35 @@
+#pragma once
+// The checkpoint file RUN.checkpoint.h5 beside a run's output RUN.h5.
+//
+// Layout: a copy of the run's partial output as it stood (so a resumed run appends to exactly
+// what the interrupted one had written), plus the group /checkpoint:
+//   attributes  kind = "granudiff checkpoint", checkpoint_version (1), scene (the resolved scene
+//               as TOML text), checksum (FNV-1a 64 of the scene text and of every array below,
+//               names and bytes, in name order, as 16 hex digits)
+//   /checkpoint/<part>/<name>  one group per saved part (state, model, stepper, run,
+//               calibration, observer.<name>), one dataset per Archive entry (float64 or int64)
+// Written atomically: PATH.tmp is written, synced to disk and renamed over PATH, so the previous
+// checkpoint stays valid until the new one is complete.
+#include "src/core/archive.hpp"
+#include "src/io/output_file.hpp"
+
+#include <map>
+#include <string>
+
+namespace granudiff {
+
+struct CheckpointContent {
+  std::string scene; // resolved scene, TOML
+  std::map<std::string, Archive> parts;
+};
+
+// The checkpoint path of an output path: RUN.h5 -> RUN.checkpoint.h5 (RUN -> RUN.checkpoint.h5).
+std::string checkpoint_path(const std::string& output_path);
+
+void write_checkpoint(const std::string& path, OutputFile& output, const CheckpointContent& c);
+
+// Reads and verifies a checkpoint. InputError naming --resume (exit 2) for a file that is not
+// HDF5 or truncated, has no /checkpoint group, another version, or a checksum that does not match.
+CheckpointContent read_checkpoint(const std::string& path);
+
+} // namespace granudiff

@@ -1,0 +1,20 @@
+#include "src/observables/registry.hpp"
+
+#include "src/observables/collision_times.hpp"
+#include "src/observables/thermo.hpp"
+#include "src/observables/trajectory.hpp"
+
+namespace granudiff {
+
+// One line per observer.
+std::vector<std::unique_ptr<Observer>> make_observers(const Scene& s) {
+  std::vector<std::unique_ptr<Observer>> out;
+  out.push_back(std::make_unique<ThermoObserver>(s.check_every));
+  if (s.trajectory_every > 0)
+    out.push_back(std::make_unique<TrajectoryObserver>(s.trajectory_every));
+  if (s.n == 2)
+    out.push_back(std::make_unique<CollisionObserver>()); // steppers locate events there
+  return out;
+}
+
+} // namespace granudiff

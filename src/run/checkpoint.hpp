@@ -1,0 +1,23 @@
+#pragma once
+// What a checkpoint holds of a run, as Archives (src/io/checkpoint_file.hpp writes them): the
+// State, and the check that a checkpoint belongs to the scene being resumed.
+#include "src/core/archive.hpp"
+#include "src/core/state.hpp"
+
+#include <string>
+#include <toml++/toml.h>
+
+namespace granudiff {
+
+Archive save_state(const State& state);
+State load_state(const Archive& archive);
+
+// The resolved scene as TOML text (what a checkpoint records).
+std::string scene_text(const toml::table& resolved);
+
+// InputError naming --resume and the first key whose value differs, when the checkpoint's scene
+// text is not that of `resolved`.
+void require_same_scene(const std::string& checkpoint_scene, const toml::table& resolved,
+                        const std::string& checkpoint_path);
+
+} // namespace granudiff

@@ -1,0 +1,438 @@
+#include "src/run/run_scene.hpp"
+
+#include "src/core/errors.hpp"
+#include "src/io/checkpoint_file.hpp"
+#include "src/io/output_file.hpp"
+#include "src/io/packing_file.hpp"
+#include "src/io/run_file.hpp"
+#include "src/observables/elastic_energy.hpp"
+#include "src/observables/registry.hpp"
+#include "src/protocols/compress.hpp"
+#include "src/run/checkpoint.hpp"
+#include "src/run/progress.hpp"
+#include "src/run/signals.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <signal.h>
+
+namespace granudiff {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+enum Stage : std::int64_t { calibrate = 0, equilibrate = 1, production = 2 };
+
+std::string fmt(const char* format, double a, double b = 0, double c = 0) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, format, a, b, c);
+  return buffer;
+}
+
+class Runner {
+public:
+  Runner(const Scene& scene, RunOptions& options)
+      : scene_(scene), o_(options), progress_(options.progress, scene.n) {}
+
+  RunResult run();
+  // The calibration stage alone (calibrate_temperature).
+  CalibrationResult calibrate_only(Simulation& sim);
+
+private:
+  void log(const std::string& line) const {
+    if (o_.log) o_.log(line);
+  }
+  void start_fresh();
+  void resume(const CheckpointContent& c);
+  void enter(Stage stage);
+  void begin_observers(bool fresh);
+  void step_once();
+  void observe();
+  void save_checkpoint();
+  void stop_for_signal(int signal);
+  void close_stage_clock();
+  RunResult finish();
+
+  const Scene& scene_;
+  RunOptions& o_;
+  Simulation sim_;
+  std::optional<OutputFile> out_;
+  std::string checkpoint_;
+  std::optional<Calibration> cal_;
+  std::vector<std::unique_ptr<Observer>> observers_;
+  std::vector<ContactEvent> events_;
+  std::vector<double> mass_;
+  Progress progress_;
+  Stage stage_ = calibrate;
+  std::int64_t stage_last_ = 0, first_ = 0, last_ = 0;
+  StageSeconds seconds_;
+  Clock::time_point stage_clock_ = Clock::now();
+  std::int64_t resumed_at_ = -1;
+  bool prepared_ = false;
+  std::string Gamma_source_ = "scene";
+};
+
+// ---- start -------------------------------------------------------------------------------------
+
+void Runner::start_fresh() {
+  if (!o_.out.empty()) {
+    out_.emplace(o_.out, "run");
+    out_->write_parameters(scene_.resolved);
+  }
+  if (scene_.phi && scene_.from.empty()) {
+    // The packing, by the protocol and with the bits of `granudiff prepare`.
+    log(fmt("granudiff: preparing the packing in-process: %.0f disks to phi %.4f", scene_.n,
+            *scene_.phi));
+    progress_.stage("prepare", 0, 0);
+    const PreparedPacking p = prepare_packing(scene_, [&](const CompressionStep& s) {
+      progress_.update(s.index, 0, 0, s.measures.pressure);
+    });
+    progress_.end_stage();
+    if (out_) {
+      write_packing_group(out_->group("preparation"), p.record);
+      write_compression_log(out_->group("preparation").group("compression"), p.log);
+    }
+    sim_ = build_simulation(scene_, &p.record);
+    prepared_ = true;
+  } else {
+    sim_ = build_simulation(scene_);
+  }
+  seconds_.prepare = std::chrono::duration<double>(Clock::now() - stage_clock_).count();
+  stage_clock_ = Clock::now();
+  const auto& ag = scene_.agitation;
+  if (ag && !ag->Gamma_from.empty()) {
+    sim_.model->set_kick_strength(read_calibrated_Gamma(ag->Gamma_from, "agitation.Gamma_from"));
+    Gamma_source_ = ag->Gamma_from;
+  }
+  if (ag && ag->calibration) {
+    const CalibrationParams& c = *ag->calibration;
+    cal_.emplace(c, ag->gamma, scene_.mass, scene_.integrator.dt, scene_.check_every);
+    sim_.model->set_kick_strength(cal_->Gamma());
+    Gamma_source_ = "calibrated";
+    log(fmt("granudiff: calibrating Gamma to T = %g (tolerance %g)", c.temperature, c.tolerance));
+    enter(calibrate);
+  } else {
+    enter(equilibrate);
+  }
+}
+
+void Runner::resume(const CheckpointContent& c) {
+  const Archive& run = c.parts.at("run");
+  const auto& box = run.get_reals("box");
+  sim_ = restore_simulation(scene_, Box{box.at(0), box.at(1), scene_.periodic},
+                            load_state(c.parts.at("state")));
+  sim_.model->load(c.parts.at("model"));
+  sim_.stepper->load(c.parts.at("stepper"));
+  if (sim_.model->agitation()) sim_.model->set_kick_strength(run.get_real("Gamma"));
+  const auto& t = run.get_reals("seconds");
+  seconds_ = {t.at(0), t.at(1), t.at(2), t.at(3)};
+  const auto& s = run.get_ints("stage");
+  stage_ = static_cast<Stage>(s.at(0));
+  stage_last_ = s.at(1), first_ = s.at(2), last_ = s.at(3), prepared_ = s.at(4) != 0;
+  Gamma_source_ = scene_.agitation && scene_.agitation->calibration ? "calibrated"
+                  : scene_.agitation && !scene_.agitation->Gamma_from.empty()
+                      ? scene_.agitation->Gamma_from
+                      : "scene";
+  if (scene_.agitation && scene_.agitation->calibration) {
+    const auto& ag = *scene_.agitation;
+    cal_.emplace(*ag.calibration, ag.gamma, scene_.mass, scene_.integrator.dt, scene_.check_every);
+    cal_->load(c.parts.at("calibration"));
+  }
+  out_.emplace(OutputFile::resume(o_.out, checkpoint_));
+  resumed_at_ = sim_.state.step;
+  if (stage_ == production) {
+    observers_ = make_observers(scene_);
+    for (auto& extra : o_.extra_observers)
+      observers_.push_back(std::move(extra));
+    for (auto& ob : observers_)
+      ob->load(c.parts.at("observer." + ob->name()));
+    begin_observers(false);
+  }
+  log("granudiff: resumed from " + checkpoint_ + " at step " + std::to_string(resumed_at_));
+}
+
+// ---- stages ------------------------------------------------------------------------------------
+
+void Runner::close_stage_clock() {
+  const double dt = std::chrono::duration<double>(Clock::now() - stage_clock_).count();
+  stage_clock_ = Clock::now();
+  double& slot = stage_ == calibrate     ? seconds_.calibration
+                 : stage_ == equilibrate ? seconds_.equilibration
+                                         : seconds_.production;
+  slot += dt;
+}
+
+void Runner::enter(Stage stage) {
+  stage_ = stage;
+  const std::int64_t now = sim_.state.step;
+  if (stage == calibrate) {
+    stage_last_ = -1; // open-ended
+    progress_.stage("calibrate", now, 0);
+  } else if (stage == equilibrate) {
+    stage_last_ = now + scene_.equilibrate;
+    if (scene_.equilibrate > 0) progress_.stage("equilibrate", now, scene_.equilibrate);
+  } else {
+    first_ = now;
+    last_ = stage_last_ = now + scene_.steps;
+    progress_.stage("production", now, scene_.steps);
+    observers_ = make_observers(scene_);
+    for (auto& extra : o_.extra_observers)
+      observers_.push_back(std::move(extra));
+    begin_observers(true);
+  }
+}
+
+void Runner::begin_observers(bool fresh) {
+  const ObserverInfo info{scene_, *sim_.model, first_, last_};
+  for (auto& ob : observers_) {
+    if (!out_) {
+      ob->begin(info, nullptr);
+      continue;
+    }
+    const io::Group group = out_->group(ob->name());
+    ob->begin(info, &group);
+  }
+  if (fresh) observe(); // the first state of production
+}
+
+void Runner::observe() {
+  const std::int64_t s = sim_.state.step;
+  const Forces* forces = nullptr;
+  for (auto& ob : observers_) {
+    if (!ob->wants(s)) continue;
+    if (ob->needs_forces() && !forces) forces = &sim_.stepper->end_forces(sim_.state, *sim_.model);
+    ob->observe(Sample{sim_.state, *sim_.model, forces, events_});
+  }
+}
+
+void Runner::step_once() {
+  sim_.stepper->step(sim_.state, *sim_.model);
+  events_ = sim_.stepper->take_events();
+  const std::int64_t s = sim_.state.step;
+  bool check = s % scene_.check_every == 0 || s == stage_last_;
+  if (stage_ == calibrate) {
+    if (cal_->after_step(sim_.state, mass_, o_.log))
+      check = true; // the end of the stage
+    else
+      sim_.model->set_kick_strength(cal_->Gamma());
+  }
+  if (check) check_stable(sim_, s);
+  if (stage_ == production) observe();
+  if (out_ && scene_.checkpoint_every > 0 && s % scene_.checkpoint_every == 0) save_checkpoint();
+  if (const int signal = pending_signal()) stop_for_signal(signal);
+  if (check) {
+    const double T =
+        0.5 *
+        (sim_.state.velocity.colwise().squaredNorm() * sim_.model->particles().mass.transpose())
+            .sum() /
+        sim_.state.size();
+    progress_.update(s, sim_.state.time, T, NAN);
+  }
+}
+
+void Runner::save_checkpoint() {
+  close_stage_clock();
+  CheckpointContent c;
+  c.scene = scene_text(scene_.resolved);
+  c.parts["state"] = save_state(sim_.state);
+  sim_.model->save(c.parts["model"]);
+  sim_.stepper->save(c.parts["stepper"]);
+  Archive& run = c.parts["run"];
+  run.put_reals("box", {sim_.model->box().lx, sim_.model->box().ly});
+  run.put_real("Gamma", sim_.model->agitation() ? sim_.model->agitation()->Gamma : 0.0);
+  run.put_reals("seconds", {seconds_.prepare, seconds_.calibration, seconds_.equilibration,
+                            seconds_.production});
+  run.put_ints("stage", {stage_, stage_last_, first_, last_, prepared_});
+  if (cal_) cal_->save(c.parts["calibration"]);
+  if (stage_ == production)
+    for (const auto& ob : observers_)
+      ob->save(c.parts["observer." + ob->name()]);
+  write_checkpoint(checkpoint_, *out_, c);
+}
+
+void Runner::stop_for_signal(int signal) {
+  progress_.end_stage();
+  const std::string name = signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal";
+  const std::string at = "interrupted by " + name + " at step " + std::to_string(sim_.state.step);
+  if (!out_) throw Interrupted(signal, at + " (no --out, so no checkpoint: nothing to resume)");
+  save_checkpoint();
+  out_->discard(); // the checkpoint holds everything written so far
+  throw Interrupted(signal, at + "; checkpoint " + checkpoint_ +
+                                " written; continue with the same command and --resume");
+}
+
+RunResult Runner::run() {
+  for (int i = 0; i < scene_.n; ++i)
+    mass_.push_back(scene_.mass);
+  if (!o_.out.empty()) {
+    check_output_path(o_.out);
+    checkpoint_ = checkpoint_path(o_.out);
+  }
+  if (o_.resume && o_.out.empty())
+    throw InputError("--resume", "(given)", "needs --out RUN.h5: the checkpoint sits beside it");
+  const SignalGuard guard;
+  if (o_.resume && std::filesystem::exists(checkpoint_)) {
+    const CheckpointContent c = read_checkpoint(checkpoint_);
+    require_same_scene(c.scene, scene_.resolved, checkpoint_);
+    resume(c);
+  } else {
+    if (o_.resume) log("granudiff: no checkpoint " + checkpoint_ + ": starting from the beginning");
+    start_fresh();
+  }
+  while (true) {
+    const std::int64_t s = sim_.state.step;
+    if (stage_ == calibrate && cal_->done()) {
+      close_stage_clock();
+      progress_.end_stage();
+      sim_.model->set_kick_strength(cal_->result().Gamma);
+      enter(equilibrate);
+    } else if (stage_ == equilibrate && s >= stage_last_) {
+      close_stage_clock();
+      progress_.end_stage();
+      enter(production);
+    } else if (stage_ == production && s >= last_) {
+      close_stage_clock();
+      progress_.end_stage();
+      return finish();
+    } else {
+      step_once();
+    }
+  }
+}
+
+// ---- the end -----------------------------------------------------------------------------------
+
+RunResult Runner::finish() {
+  RunResult r;
+  const ThermoObserver* thermo = nullptr;
+  for (const auto& ob : observers_)
+    if (auto* t = dynamic_cast<const ThermoObserver*>(ob.get())) thermo = t;
+  if (thermo) r.thermo = thermo->summary();
+  if (cal_) {
+    r.calibration = cal_->result();
+    const CalibrationParams& c = *scene_.agitation->calibration;
+    r.temperature_outside_tolerance =
+        std::abs(r.thermo.temperature.mean / c.temperature - 1) > c.tolerance;
+  }
+  r.Gamma = sim_.model->agitation() ? sim_.model->agitation()->Gamma : 0.0;
+  r.Gamma_source = Gamma_source_;
+  r.seconds = seconds_;
+  r.particle_steps_per_second =
+      seconds_.production > 0 ? double(scene_.n) * scene_.steps / seconds_.production : 0;
+  r.neighbour_builds = sim_.model->neighbour_builds();
+  r.force_evaluations = sim_.stepper->force_evaluations();
+  r.first_step = first_;
+  r.last_step = last_;
+  r.resumed_at = resumed_at_;
+  r.prepared = prepared_;
+
+  if (out_) {
+    for (const auto& ob : observers_)
+      ob->write(out_->group(ob->name()));
+    const io::Group summary = out_->group("summary");
+    summary.attribute("temperature", r.thermo.temperature.mean);
+    summary.attribute("temperature_error", r.thermo.temperature.error);
+    summary.attribute("pressure", r.thermo.pressure.mean);
+    summary.attribute("pressure_error", r.thermo.pressure.error);
+    summary.attribute("pressure_contact", r.thermo.pressure_contact.mean);
+    summary.attribute("pressure_over_kn", r.thermo.pressure.mean / scene_.kn);
+    summary.attribute("contact_number", r.thermo.contact_number.mean);
+    summary.attribute("neighbour_builds", double(r.neighbour_builds));
+    summary.attribute("force_evaluations", double(r.force_evaluations));
+    summary.attribute("final_time", sim_.state.time);
+    const io::Group run = out_->group("run");
+    run.attribute("box", std::vector<double>{sim_.model->box().lx, sim_.model->box().ly});
+    run.attribute("Gamma", r.Gamma);
+    run.attribute("Gamma_source", r.Gamma_source);
+    run.attribute("first_step", (long long)first_);
+    run.attribute("last_step", (long long)last_);
+    run.attribute("prepared_in_process", (long long)prepared_);
+    const io::Group timing = out_->group("timing");
+    timing.attribute("wall_seconds", seconds_.total());
+    timing.attribute("prepare_seconds", seconds_.prepare);
+    timing.attribute("calibration_seconds", seconds_.calibration);
+    timing.attribute("equilibration_seconds", seconds_.equilibration);
+    timing.attribute("production_seconds", seconds_.production);
+    timing.attribute("particle_steps_per_second", r.particle_steps_per_second);
+    out_->write_counters(sim_.stepper->counters());
+    if (r.calibration) {
+      const CalibrationResult& c = *r.calibration;
+      const io::Group g = out_->group("calibration");
+      g.attribute("temperature_target", c.temperature_target);
+      g.attribute("Gamma", c.Gamma);
+      g.attribute("Gamma_initial", c.Gamma_initial);
+      g.attribute("temperature", r.thermo.temperature.mean);
+      g.attribute("temperature_error", r.thermo.temperature.error);
+      g.attribute("temperature_within_tolerance", (long long)!r.temperature_outside_tolerance);
+      g.attribute("equilibration_temperature", c.temperature);
+      g.attribute("equilibration_temperature_error", c.temperature_error);
+      g.attribute("equilibration_steps", double(c.equilibration_steps));
+      g.attribute("equilibration_time", c.equilibration_time);
+      g.attribute("rounds", double(c.rounds));
+    }
+    // The final state, so that a later run can start from this file (initial.from).
+    PackingRecord f;
+    const State& s = sim_.state;
+    f.position = s.position;
+    f.velocity = s.velocity;
+    f.omega = s.omega;
+    f.time = s.time;
+    f.step = s.step;
+    f.radius = sim_.model->particles().radius;
+    f.lx = sim_.model->box().lx;
+    f.ly = sim_.model->box().ly;
+    f.pairs = s.pairs;
+    f.history =
+        s.history.size() == s.pairs.size() ? s.history : std::vector<double>(s.pairs.size(), 0.0);
+    f.phi = scene_.disk_area() / (f.lx * f.ly);
+    f.pressure = r.thermo.pressure.mean;
+    f.contact_number = r.thermo.contact_number.mean;
+    f.energy =
+        elastic_energy(s, *sim_.model, scene_.kn, scene_.frictional() ? scene_.kt : 0.0) / scene_.n;
+    f.force_residual = NAN;
+    f.max_overlap = NAN;
+    f.seed = static_cast<long long>(scene_.seed);
+    write_packing_group(out_->group("final"), f);
+    out_->finish();
+    std::error_code ignored;
+    std::filesystem::remove(checkpoint_, ignored); // the run is complete
+  }
+  r.sim = std::move(sim_);
+  return r;
+}
+
+CalibrationResult Runner::calibrate_only(Simulation& sim) {
+  const Scene& sc = sim.scene;
+  const auto& ag = *sc.agitation;
+  for (int i = 0; i < sc.n; ++i)
+    mass_.push_back(sc.mass);
+  Calibration cal(*ag.calibration, ag.gamma, sc.mass, sc.integrator.dt, sc.check_every);
+  sim.model->set_kick_strength(cal.Gamma());
+  while (true) {
+    sim.stepper->step(sim.state, *sim.model);
+    const bool done = cal.after_step(sim.state, mass_, o_.log);
+    if (done || sim.state.step % sc.check_every == 0) check_stable(sim, sim.state.step);
+    if (done) break;
+    sim.model->set_kick_strength(cal.Gamma());
+  }
+  sim.model->set_kick_strength(cal.result().Gamma);
+  return cal.result();
+}
+
+} // namespace
+
+RunResult run_scene(const Scene& scene, RunOptions& options) {
+  return Runner(scene, options).run();
+}
+
+CalibrationResult calibrate_temperature(Simulation& sim,
+                                        const std::function<void(const std::string&)>& log) {
+  RunOptions options;
+  options.log = log;
+  return Runner(sim.scene, options).calibrate_only(sim);
+}
+
+} // namespace granudiff

@@ -1,0 +1,67 @@
+#pragma once
+// The library entry of a run: run_scene(scene, options) -> result. The CLI, the tests and the
+// sweep call it. A run is a sequence of stages on one absolute step clock (State::step):
+//   prepare      when the scene gives system.phi and no initial.from: the packing is prepared
+//                in-process by the protocol of `granudiff prepare` (same bits), recorded in
+//                /preparation; not checkpointed (it is deterministic: a resume redoes nothing
+//                of it, the checkpoint holds the state it led to);
+//   calibrate    with agitation.temperature: Gamma is calibrated (src/protocols/calibrate.hpp);
+//   equilibrate  run.equilibrate steps at the production Gamma, unmeasured;
+//   production   run.steps steps, seen by the observers (src/observables/registry.cpp).
+// Every run.check_every absolute steps, and at the end of each stage, the state is checked for
+// stability (UnstableRun). With an output file and run.checkpoint_every = k, a checkpoint
+// (src/io/checkpoint_file.hpp) is written after every absolute step that is a multiple of k;
+// SIGINT and SIGTERM write one and stop (Interrupted). options.resume continues from the
+// checkpoint beside the output file: the output then equals, dataset for dataset, that of the
+// uninterrupted run (the group /timing, wall-clock figures, aside).
+#include "src/observables/observer.hpp"
+#include "src/observables/thermo.hpp"
+#include "src/protocols/calibrate.hpp"
+#include "src/run/simulation.hpp"
+#include "src/scene/scene.hpp"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace granudiff {
+
+struct RunOptions {
+  std::string out;                             // output file ("" for none: no checkpoints either)
+  bool resume = false;                         // continue from checkpoint_path(out) when it exists
+  bool progress = false;                       // progress lines on stderr (src/run/progress.hpp)
+  std::function<void(const std::string&)> log; // stage messages (the CLI prints them)
+  // Observers added after the scene's own (tests); they see production like the others.
+  std::vector<std::unique_ptr<Observer>> extra_observers;
+};
+
+struct StageSeconds {
+  double prepare = 0, calibration = 0, equilibration = 0, production = 0;
+  double total() const { return prepare + calibration + equilibration + production; }
+};
+
+struct RunResult {
+  ThermoSummary thermo; // production, second half
+  std::optional<CalibrationResult> calibration;
+  bool temperature_outside_tolerance = false; // calibrated, and production T misses the target
+  double Gamma = 0;                           // the kick strength of production (0: none)
+  std::string Gamma_source;                   // "scene", "calibrated", or the Gamma_from file
+  StageSeconds seconds;
+  double particle_steps_per_second = 0; // production
+  long neighbour_builds = 0, force_evaluations = 0;
+  std::int64_t first_step = 0, last_step = 0; // production on the absolute step clock
+  std::int64_t resumed_at = -1;               // step of the checkpoint resumed from; -1: none
+  bool prepared = false;                      // the packing was prepared in-process
+  Simulation sim;                             // as the run left it
+};
+
+RunResult run_scene(const Scene& scene, RunOptions& options);
+
+// The calibration stage alone on a built simulation (no file, no checkpoints): leaves the model
+// at the calibrated Gamma and the state where the calibration ended.
+CalibrationResult calibrate_temperature(Simulation& sim,
+                                        const std::function<void(const std::string&)>& log);
+
+} // namespace granudiff
