@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <unistd.h>
 
 namespace granudiff {
@@ -28,23 +30,40 @@ struct Fnv {
   }
 };
 
-std::string checksum(const CheckpointContent& c) {
-  Fnv f;
-  f.add(c.scene);
-  for (const auto& [part, a] : c.parts) {
-    f.add(part);
-    for (const auto& [name, v] : a.reals) {
-      f.add(name);
-      f.add(v.data(), v.size() * sizeof(double));
-    }
-    for (const auto& [name, v] : a.integers) {
-      f.add(name);
-      f.add(v.data(), v.size() * sizeof(std::int64_t));
-    }
-  }
+// The trailer appended after the HDF5 data (HDF5 ignores bytes beyond its end of allocation):
+// "\ngranudiff-fnv1a64 " and 16 hex digits of the FNV-1a hash of every byte before it.
+const std::string kTrailer = "\ngranudiff-fnv1a64 ";
+constexpr std::size_t kTrailerSize = 19 + 16;
+
+std::string hex_of(std::uint64_t h) {
   char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void append_trailer(const std::string& path) {
+  Fnv f;
+  const std::string bytes = read_bytes(path);
+  f.add(bytes.data(), bytes.size());
+  std::ofstream out(path, std::ios::binary | std::ios::app);
+  out << kTrailer << hex_of(f.h);
+  if (!out) throw std::runtime_error("cannot append the checksum to " + path);
+}
+
+// Whether the file ends with the trailer of its own bytes.
+bool trailer_matches(const std::string& path) {
+  const std::string bytes = read_bytes(path);
+  if (bytes.size() < kTrailerSize) return false;
+  const std::size_t body = bytes.size() - kTrailerSize;
+  if (bytes.compare(body, kTrailer.size(), kTrailer) != 0) return false;
+  Fnv f;
+  f.add(bytes.data(), body);
+  return bytes.compare(body + kTrailer.size(), 16, hex_of(f.h)) == 0;
 }
 
 void sync_file(const std::string& path) {
@@ -75,7 +94,6 @@ void write_checkpoint(const std::string& path, OutputFile& output, const Checkpo
     h5::write_attribute(root.get(), "kind", std::string(kKind));
     h5::write_attribute(root.get(), "checkpoint_version", kVersion);
     h5::write_attribute(root.get(), "scene", c.scene);
-    h5::write_attribute(root.get(), "checksum", checksum(c));
     for (const auto& [part, a] : c.parts) {
       h5::Handle g = h5::create_group(root.get(), part);
       for (const auto& [name, v] : a.reals)
@@ -87,6 +105,7 @@ void write_checkpoint(const std::string& path, OutputFile& output, const Checkpo
     }
     h5::flush(file.get());
   }
+  append_trailer(tmp);
   sync_file(tmp);
   std::filesystem::rename(tmp, path);
 }
@@ -94,9 +113,11 @@ void write_checkpoint(const std::string& path, OutputFile& output, const Checkpo
 CheckpointContent read_checkpoint(const std::string& path) {
   const auto refuse = [&](const std::string& why) { return InputError("--resume", path, why); };
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw refuse("is not an HDF5 file (truncated or foreign)");
+  if (!trailer_matches(path))
+    throw refuse("fails its checksum: truncated, corrupted or not a granudiff checkpoint "
+                 "(delete it to start again)");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw refuse("is not an HDF5 file");
   CheckpointContent c;
-  std::string stored;
   try {
     h5::Handle file = h5::open_file_readonly(path);
     if (!h5::exists(file.get(), "checkpoint"))
@@ -109,7 +130,6 @@ CheckpointContent read_checkpoint(const std::string& path) {
       throw refuse("has checkpoint_version " + std::to_string(version) + "; this granudiff reads " +
                    std::to_string(kVersion));
     c.scene = h5::read_string_attribute(root.get(), "scene");
-    stored = h5::read_string_attribute(root.get(), "checksum");
     for (const std::string& part : h5::members(root.get())) {
       h5::Handle g = h5::open_group(root.get(), part);
       Archive& a = c.parts[part];
@@ -129,8 +149,6 @@ CheckpointContent read_checkpoint(const std::string& path) {
   } catch (const std::exception& e) {
     throw refuse(std::string("cannot be read as a checkpoint (") + e.what() + ")");
   }
-  if (checksum(c) != stored)
-    throw refuse("fails its checksum (corrupted): delete it to start again");
   return c;
 }
 

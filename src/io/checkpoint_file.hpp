@@ -4,12 +4,13 @@
 // Layout: a copy of the run's partial output as it stood (so a resumed run appends to exactly
 // what the interrupted one had written), plus the group /checkpoint:
 //   attributes  kind = "granudiff checkpoint", checkpoint_version (1), scene (the resolved scene
-//               as TOML text), checksum (FNV-1a 64 of the scene text and of every array below,
-//               names and bytes, in name order, as 16 hex digits)
+//               as TOML text)
 //   /checkpoint/<part>/<name>  one group per saved part (state, model, stepper, run,
 //               calibration, observer.<name>), one dataset per Archive entry (float64 or int64)
-// Written atomically: PATH.tmp is written, synced to disk and renamed over PATH, so the previous
-// checkpoint stays valid until the new one is complete.
+// and, after the HDF5 data, a trailer "\ngranudiff-fnv1a64 " + 16 hex digits: the FNV-1a 64 hash
+// of every byte before it (HDF5 ignores bytes past its end of allocation). Any truncation or
+// changed byte fails it. Written atomically: PATH.tmp is written, hashed, synced to disk and
+// renamed over PATH, so the previous checkpoint stays valid until the new one is complete.
 #include "src/core/archive.hpp"
 #include "src/io/output_file.hpp"
 
@@ -28,8 +29,9 @@ std::string checkpoint_path(const std::string& output_path);
 
 void write_checkpoint(const std::string& path, OutputFile& output, const CheckpointContent& c);
 
-// Reads and verifies a checkpoint. InputError naming --resume (exit 2) for a file that is not
-// HDF5 or truncated, has no /checkpoint group, another version, or a checksum that does not match.
+// Reads and verifies a checkpoint. InputError naming --resume (exit 2) for a file whose trailer
+// is missing or does not match (truncated, corrupted, foreign), that has no /checkpoint group,
+// or another checkpoint_version.
 CheckpointContent read_checkpoint(const std::string& path);
 
 } // namespace granudiff

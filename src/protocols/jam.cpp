@@ -1,7 +1,7 @@
 #include "src/protocols/jam.hpp"
 
+#include "src/core/block_stats.hpp"
 #include "src/core/errors.hpp"
-#include "src/io/hdf5_file.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -56,14 +56,14 @@ measure_jamming(const Scene& scene,
     }
     out.curves.push_back(std::move(curve));
   }
-  const double n = out.curves.size();
+  std::vector<double> phi_J;
   for (const JamCurve& c : out.curves)
-    out.phi_J_mean += c.phi_J / n;
-  double var = 0;
-  for (const JamCurve& c : out.curves)
-    var += (c.phi_J - out.phi_J_mean) * (c.phi_J - out.phi_J_mean);
-  out.phi_J_std = n > 1 ? std::sqrt(var / (n - 1)) : 0.0;
-  out.phi_J_error = out.phi_J_std / std::sqrt(n);
+    phi_J.push_back(c.phi_J);
+  const MeanError m = mean_error(phi_J);
+  const double n = phi_J.size();
+  out.phi_J_mean = m.mean;
+  out.phi_J_error = n > 1 ? m.error : 0.0;
+  out.phi_J_std = out.phi_J_error * std::sqrt(n); // the spread of single packings
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

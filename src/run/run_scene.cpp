@@ -223,6 +223,7 @@ void Runner::step_once() {
   if (stage_ == production) observe();
   if (out_ && scene_.checkpoint_every > 0 && s % scene_.checkpoint_every == 0) save_checkpoint();
   if (const int signal = pending_signal()) stop_for_signal(signal);
+  if (s == o_.interrupt_at) stop_for_signal(SIGTERM);
   if (check) {
     const double T =
         0.5 *

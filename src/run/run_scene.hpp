@@ -33,6 +33,8 @@ struct RunOptions {
   bool resume = false;                         // continue from checkpoint_path(out) when it exists
   bool progress = false;                       // progress lines on stderr (src/run/progress.hpp)
   std::function<void(const std::string&)> log; // stage messages (the CLI prints them)
+  // For tests: behave as if SIGTERM had arrived during this absolute step (-1: never).
+  std::int64_t interrupt_at = -1;
   // Observers added after the scene's own (tests); they see production like the others.
   std::vector<std::unique_ptr<Observer>> extra_observers;
 };

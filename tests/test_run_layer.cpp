@@ -1,0 +1,167 @@
+// The run layer (src/run/run_scene.hpp): observers on the absolute step clock, checkpoint and
+// resume. Reference: the uninterrupted run of the same scene and seed, compared bit for bit
+// (positions, velocities, spins, histories, observer data); no tolerance.
+#include "integrators/stepper.hpp"
+#include "src/core/errors.hpp"
+#include "src/io/checkpoint_file.hpp"
+#include "src/run/run_scene.hpp"
+#include "src/run/signals.hpp"
+#include "src/scene/scene.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+using namespace granudiff;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / ("granudiff_test_run_layer_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// An agitated frictional liquid: contacts, list rebuilds and histories within a few thousand steps.
+std::string liquid(const std::string& stepper, const std::string& extra = "") {
+  return "[system]\nn = 120\nbox = [17.0, 17.0]\n[agitation]\ngamma = 1.0\nGamma = 8.0\n"
+         "[initial]\nplacement = \"random\"\n[integrator]\nstepper = \"" +
+         stepper +
+         "\"\n[run]\nsteps = 3000\nseed = 11\ncheck_every = 50\ncheckpoint_every = 700\n" +
+         "trajectory_every = 400\n" + extra;
+}
+
+// Records every step it is called at; its record is its checkpointed accumulator.
+struct Counter final : Observer {
+  std::vector<std::int64_t> seen;
+  std::vector<std::int64_t>* sink = nullptr; // where the record goes at the end
+  std::string name() const override { return "counter"; }
+  bool wants(std::int64_t step) const override { return step % 70 == 0; }
+  void observe(const Sample& s) override { seen.push_back(s.state.step); }
+  void save(Archive& out) const override { out.put_ints("seen", seen); }
+  void load(const Archive& in) override { seen = in.get_ints("seen"); }
+  void write(const io::Group&) const override {
+    if (sink) *sink = seen;
+  }
+};
+
+RunResult run(const Scene& scene, const std::string& out, std::vector<std::int64_t>* seen,
+              bool resume = false, std::int64_t interrupt_at = -1) {
+  RunOptions o;
+  o.out = out;
+  o.resume = resume;
+  o.interrupt_at = interrupt_at;
+  auto counter = std::make_unique<Counter>();
+  counter->sink = seen;
+  o.extra_observers.push_back(std::move(counter));
+  return run_scene(scene, o);
+}
+
+void require_same_state(const State& a, const State& b) {
+  CHECK(a.step == b.step);
+  CHECK(a.time == b.time);
+  CHECK((a.position == b.position).all());
+  CHECK((a.velocity == b.velocity).all());
+  CHECK((a.omega == b.omega).all());
+  CHECK(a.history == b.history);
+  CHECK(a.pairs.size() == b.pairs.size());
+}
+
+} // namespace
+
+TEST_CASE("run layer: a run interrupted by SIGTERM and resumed equals the uninterrupted run, bit "
+          "for bit, with every stepper",
+          "[run]") {
+  const std::string stepper = GENERATE(from_range(stepper_names()));
+  DYNAMIC_SECTION("stepper " << stepper) {
+    const fs::path dir = scratch("resume_" + stepper);
+    const Scene scene = parse_scene(liquid(stepper), {}, "run layer test");
+    std::vector<std::int64_t> straight_seen, resumed_seen;
+    const RunResult straight = run(scene, (dir / "a.h5").string(), &straight_seen);
+
+    const std::string out = (dir / "b.h5").string();
+    CHECK_THROWS_AS(run(scene, out, nullptr, false, 1234), Interrupted);
+    CHECK(fs::exists(checkpoint_path(out)));
+    CHECK_FALSE(fs::exists(out + ".partial")); // the checkpoint holds it all
+    CHECK_FALSE(fs::exists(out));
+    const RunResult resumed = run(scene, out, &resumed_seen, true);
+    CHECK(resumed.resumed_at == 1234);
+    require_same_state(straight.sim.state, resumed.sim.state);
+    CHECK(straight.force_evaluations == resumed.force_evaluations);
+    CHECK(straight.neighbour_builds == resumed.neighbour_builds);
+    CHECK(straight.thermo.temperature.mean == resumed.thermo.temperature.mean);
+    CHECK(straight.thermo.pressure.mean == resumed.thermo.pressure.mean);
+    // The observer ran on the absolute schedule across the resume: steps 0, 70, 140, ...
+    REQUIRE(straight_seen.size() == 3000 / 70 + 1);
+    for (std::size_t k = 0; k < straight_seen.size(); ++k)
+      CHECK(straight_seen[k] == std::int64_t(70 * k));
+    CHECK(resumed_seen == straight_seen);
+    CHECK_FALSE(fs::exists(checkpoint_path(out))); // removed once the run is complete
+    fs::remove_all(dir);
+  }
+}
+
+TEST_CASE("run layer: a calibrated run interrupted during its calibration resumes inside it",
+          "[run]") {
+  const fs::path dir = scratch("calibration");
+  const Scene scene = parse_scene(
+      "[system]\nn = 100\nbox = [16.0, 16.0]\n[agitation]\ngamma = 1.0\ntemperature = 1.0\n"
+      "calibration_block = 500\ncalibration_warmup = 2000\ncalibration_tolerance = 0.05\n"
+      "[initial]\nplacement = \"random\"\n[run]\nsteps = 2000\nseed = 3\n",
+      {}, "run layer test");
+  const RunResult straight = run(scene, (dir / "a.h5").string(), nullptr);
+  REQUIRE(straight.calibration);
+  const std::int64_t middle = straight.calibration->equilibration_steps / 2;
+  const std::string out = (dir / "b.h5").string();
+  CHECK_THROWS_AS(run(scene, out, nullptr, false, middle), Interrupted);
+  const RunResult resumed = run(scene, out, nullptr, true);
+  CHECK(resumed.resumed_at == middle);
+  REQUIRE(resumed.calibration);
+  CHECK(resumed.calibration->Gamma == straight.calibration->Gamma);
+  CHECK(resumed.calibration->rounds == straight.calibration->rounds);
+  CHECK(resumed.calibration->equilibration_steps == straight.calibration->equilibration_steps);
+  require_same_state(straight.sim.state, resumed.sim.state);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("run layer: a checkpoint of another scene, a corrupted and a truncated one are refused "
+          "naming --resume, the output untouched",
+          "[run]") {
+  const fs::path dir = scratch("refuse");
+  const Scene scene = parse_scene(liquid("heun"), {}, "run layer test");
+  const std::string out = (dir / "b.h5").string(), checkpoint = checkpoint_path(out);
+  CHECK_THROWS_AS(run(scene, out, nullptr, false, 1500), Interrupted);
+  REQUIRE(fs::exists(checkpoint));
+  const auto refused = [&](const Scene& s) -> std::string {
+    try {
+      run(s, out, nullptr, true);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  using Catch::Matchers::Contains;
+  CHECK_THAT(refused(parse_scene(liquid("heun"), {"run.seed=12"}, "other")),
+             Contains("--resume") && Contains("run.seed is 11 there and 12 here"));
+  // One changed byte in the middle of the file.
+  const fs::path good = dir / "good.h5";
+  fs::copy_file(checkpoint, good);
+  {
+    std::fstream f(checkpoint, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(checkpoint) / 2));
+    f.put('\x5a');
+  }
+  CHECK_THAT(refused(scene), Contains("--resume") && Contains("fails its checksum"));
+  // Truncated.
+  fs::copy_file(good, checkpoint, fs::copy_options::overwrite_existing);
+  fs::resize_file(checkpoint, fs::file_size(good) - 100);
+  CHECK_THAT(refused(scene), Contains("--resume") && Contains("truncated"));
+  CHECK_FALSE(fs::exists(out));
+  CHECK_FALSE(fs::exists(out + ".partial"));
+  fs::remove_all(dir);
+}
