@@ -4,6 +4,8 @@
 #include "integrators/stepper.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/checkpoint_file.hpp"
+#include "src/io/packing_file.hpp"
+#include "src/protocols/compress.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/run/signals.hpp"
 #include "src/scene/scene.hpp"
@@ -163,5 +165,30 @@ TEST_CASE("run layer: a checkpoint of another scene, a corrupted and a truncated
   CHECK_THAT(refused(scene), Contains("--resume") && Contains("truncated"));
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(out + ".partial"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("run layer: a scene at system.phi without initial.from prepares its packing in-process, "
+          "with the bits of prepare then run from the packing file",
+          "[run]") {
+  const fs::path dir = scratch("in_process");
+  const std::string scene = "[system]\nn = 64\nphi = 0.8\n[agitation]\ngamma = 1.0\nGamma = 20.0\n"
+                            "[run]\nsteps = 1000\nseed = 5\n";
+  // prepare, then a run from the file
+  const Scene prep = parse_scene(scene, {}, "prepare", ScenePurpose::prepare);
+  const PreparedPacking p = prepare_packing(prep, {});
+  const std::string file = (dir / "p.h5").string();
+  write_packing(file, p.record, p.log, prep.resolved);
+  RunOptions from_file;
+  const RunResult a =
+      run_scene(parse_scene(scene + "[initial]\nfrom = \"" + file + "\"\n", {}, "run"), from_file);
+  // the scene as written
+  RunOptions as_written;
+  const RunResult b = run_scene(parse_scene(scene, {}, "run"), as_written);
+  CHECK(b.prepared);
+  CHECK_FALSE(a.prepared);
+  require_same_state(a.sim.state, b.sim.state);
+  CHECK(a.sim.model->box().lx == b.sim.model->box().lx);
+  CHECK(a.thermo.pressure.mean == b.thermo.pressure.mean);
   fs::remove_all(dir);
 }

@@ -110,8 +110,19 @@ void write_checkpoint(const std::string& path, OutputFile& output, const Checkpo
   std::filesystem::rename(tmp, path);
 }
 
-CheckpointContent read_checkpoint(const std::string& path) {
-  const auto refuse = [&](const std::string& why) { return InputError("--resume", path, why); };
+bool is_checkpoint_file(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (!std::filesystem::is_regular_file(path) || H5Fis_hdf5(path.c_str()) <= 0) return false;
+  try {
+    h5::Handle file = h5::open_file_readonly(path);
+    return h5::exists(file.get(), "checkpoint");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+CheckpointContent read_checkpoint(const std::string& path, const std::string& key) {
+  const auto refuse = [&](const std::string& why) { return InputError(key, path, why); };
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (!trailer_matches(path))
     throw refuse("fails its checksum: truncated, corrupted or not a granudiff checkpoint "

@@ -32,6 +32,9 @@ void write_checkpoint(const std::string& path, OutputFile& output, const Checkpo
 // Reads and verifies a checkpoint. InputError naming --resume (exit 2) for a file whose trailer
 // is missing or does not match (truncated, corrupted, foreign), that has no /checkpoint group,
 // or another checkpoint_version.
-CheckpointContent read_checkpoint(const std::string& path);
+CheckpointContent read_checkpoint(const std::string& path, const std::string& key = "--resume");
+
+// Whether `path` is an HDF5 file with a /checkpoint group (no verification).
+bool is_checkpoint_file(const std::string& path);
 
 } // namespace granudiff

@@ -2,8 +2,10 @@
 
 #include "models/make_model.hpp"
 #include "src/core/errors.hpp"
+#include "src/io/checkpoint_file.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/protocols/placement.hpp"
+#include "src/run/checkpoint.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -38,6 +40,30 @@ void reject_overlaps(const Simulation& sim) {
   }
 }
 
+// initial.from: a packing, a run file (its final state) or a checkpoint (the state it holds).
+PackingRecord read_start_file(const Scene& scene) {
+  if (!is_checkpoint_file(scene.from)) {
+    std::string kind;
+    return read_start(scene.from, kind);
+  }
+  const CheckpointContent c = read_checkpoint(scene.from, "initial.from");
+  const State s = load_state(c.parts.at("state"));
+  const auto& box = c.parts.at("run").get_reals("box");
+  PackingRecord p;
+  p.position = s.position;
+  p.velocity = s.velocity;
+  p.omega = s.omega;
+  p.time = s.time;
+  p.step = s.step;
+  p.pairs = s.pairs;
+  p.history = s.history.size() == s.pairs.size() ? s.history : std::vector<double>(s.pairs.size());
+  p.lx = box.at(0);
+  p.ly = box.at(1);
+  p.radius = Particles::binary(scene.n, scene.r_small, scene.r_large, scene.mass).radius;
+  p.phi = scene.disk_area() / (p.lx * p.ly);
+  return p;
+}
+
 // A start file must match the scene: N, radii, periodicity and (when given) phi.
 void check_start(const Scene& sc, const PackingRecord& p) {
   const std::string file = "\"" + sc.from + "\"";
@@ -65,8 +91,7 @@ Simulation build_simulation(const Scene& scene, const PackingRecord* start) {
   State& s = sim.state;
   PackingRecord read;
   if (!start && !scene.from.empty()) {
-    std::string kind;
-    read = read_start(scene.from, kind);
+    read = read_start_file(scene);
     start = &read;
   }
   Box box{scene.lx, scene.ly, scene.periodic};
