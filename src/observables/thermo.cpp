@@ -60,26 +60,33 @@ ThermoSummary ThermoObserver::summary() const {
   return out;
 }
 
+std::vector<std::pair<const char*, std::vector<double>*>> ThermoObserver::series() {
+  return {{"time", &time_},
+          {"temperature", &temperature_},
+          {"pressure_kinetic", &p_kinetic_},
+          {"pressure_contact", &p_contact_},
+          {"contact_number", &z_},
+          {"kinetic_energy", &kinetic_},
+          {"elastic_energy", &elastic_}};
+}
+
+std::vector<std::pair<const char*, const std::vector<double>*>> ThermoObserver::series() const {
+  std::vector<std::pair<const char*, const std::vector<double>*>> out;
+  for (const auto& [name, v] : const_cast<ThermoObserver*>(this)->series())
+    out.emplace_back(name, v);
+  return out;
+}
+
 void ThermoObserver::save(Archive& out) const {
   out.put_reals("step", step_);
-  out.put_reals("time", time_);
-  out.put_reals("temperature", temperature_);
-  out.put_reals("pressure_kinetic", p_kinetic_);
-  out.put_reals("pressure_contact", p_contact_);
-  out.put_reals("contact_number", z_);
-  out.put_reals("kinetic_energy", kinetic_);
-  out.put_reals("elastic_energy", elastic_);
+  for (const auto& [name, v] : series())
+    out.put_reals(name, *v);
 }
 
 void ThermoObserver::load(const Archive& in) {
   step_ = in.get_reals("step");
-  time_ = in.get_reals("time");
-  temperature_ = in.get_reals("temperature");
-  p_kinetic_ = in.get_reals("pressure_kinetic");
-  p_contact_ = in.get_reals("pressure_contact");
-  z_ = in.get_reals("contact_number");
-  kinetic_ = in.get_reals("kinetic_energy");
-  elastic_ = in.get_reals("elastic_energy");
+  for (const auto& [name, v] : series())
+    *v = in.get_reals(name);
 }
 
 void ThermoObserver::write(const io::Group& g) const {
@@ -88,16 +95,11 @@ void ThermoObserver::write(const io::Group& g) const {
     pressure[k] = p_kinetic_[k] + p_contact_[k];
     reduced[k] = pressure[k] / kn_;
   }
-  std::vector<long long> steps(step_.begin(), step_.end());
-  g.dataset("step", steps);
-  g.dataset("time", time_);
-  g.dataset("temperature", temperature_);
+  g.dataset("step", std::vector<long long>(step_.begin(), step_.end()));
+  for (const auto& [name, v] : series())
+    if (std::string(name) != "pressure_kinetic") g.dataset(name, *v);
   g.dataset("pressure", pressure);
   g.dataset("pressure_over_kn", reduced);
-  g.dataset("pressure_contact", p_contact_);
-  g.dataset("contact_number", z_);
-  g.dataset("kinetic_energy", kinetic_);
-  g.dataset("elastic_energy", elastic_);
 }
 
 } // namespace granudiff

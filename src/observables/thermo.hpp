@@ -51,6 +51,9 @@ private:
   double kn_ = 1, kt_ = 0;
   // One entry per sample.
   std::vector<double> step_, time_, temperature_, p_kinetic_, p_contact_, z_, kinetic_, elastic_;
+  // The series with their names in archives and in /thermo, for save, load and write.
+  std::vector<std::pair<const char*, std::vector<double>*>> series();
+  std::vector<std::pair<const char*, const std::vector<double>*>> series() const;
 };
 
 } // namespace granudiff
