@@ -1,8 +1,11 @@
 #pragma once
-// What a stepper is built from (the [integrator] section of a scene).
+// What a stepper is built from (the [integrator] section of a scene), and its reader. The keys
+// are declared in stepper_options.cpp.
 #include <string>
 
 namespace granudiff {
+
+class Reader;
 
 struct StepperOptions {
   std::string name = "verlet";
@@ -15,5 +18,11 @@ struct StepperOptions {
   bool adaptive = false; // false: one fixed ERK step of dt per macro step
   double rtol = 1e-8, atol = 1e-10;
 };
+
+// Reads [integrator] (defaults recorded for every stepper) and validates it through the stepper
+// registry: stepper, table and splitting names; dt, rtol, atol > 0; and the ARKODE options
+// (splitting, table, adaptive, rtol, atol), when given explicitly, only with stepper "arkode".
+// InputError naming the key otherwise.
+StepperOptions read_stepper_options(Reader& in);
 
 } // namespace granudiff

@@ -1,16 +1,18 @@
 // Scene parsing and validation (src/scene/scene.hpp), and what the built model pays for.
 //
-// Reference: the documented defaults and rules of src/scene/scene.cpp / README "Scene keys"; every bad
-// input must throw granudiff::InputError whose one-line message names the key, the value given
+// Reference: the documented defaults and rules of src/scene/scene.cpp / README "Scene keys"; every
+// bad input must throw granudiff::InputError whose one-line message names the key, the value given
 // and what is allowed ("key = value: allowed"). Exact string checks (Contains).
 #include "src/core/errors.hpp"
-#include "src/scene/scene.hpp"
 #include "src/run/simulation.hpp"
+#include "src/scene/reader.hpp"
+#include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -41,9 +43,10 @@ struct Text {
 };
 
 // The InputError message of parsing `text` with `sets`, or a marker when nothing was thrown.
-std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+std::string error_of(const std::string& text, const SceneEdits& edits = {},
+                     ScenePurpose purpose = ScenePurpose::run) {
   try {
-    parse_scene(text, sets, "test.toml");
+    parse_scene(text, edits, "test.toml", purpose);
   } catch (const InputError& e) {
     const std::string m = e.what();
     CHECK(m.find('\n') == std::string::npos); // one line
@@ -51,8 +54,8 @@ std::string error_of(const std::string& text, const std::vector<std::string>& se
   }
   return "(no error thrown)";
 }
-std::string error_of(const Text& t, const std::vector<std::string>& sets = {}) {
-  return error_of(t.str(), sets);
+std::string error_of(const Text& t, const SceneEdits& edits = {}) {
+  return error_of(t.str(), edits);
 }
 
 double resolved_number(const Scene& s, const char* path) {
@@ -368,18 +371,27 @@ TEST_CASE("scene: messages echo a float value as written", "[scene]") {
   CHECK_THAT(error_of(Text{}, {"system.box=[0.3]"}), Contains("system.box = [ 0.3 ]:"));
 }
 
-// Reference: the minimum image is unique only if every listed pair is closer than half a side,
-// i.e. the side exceeds 2 (2 max(R) + skin) whichever of radii[0], radii[1] is larger.
-TEST_CASE("scene: the periodic side check uses the largest radius", "[scene]") {
+// Reference: the model's convention (README "The model"): disks 0 .. N/2-1 have radius
+// system.radii[0], the others radii[1], and radii[0] is the small one; equal radii are allowed.
+// The minimum image is unique only if every listed pair is closer than half a side, i.e. the
+// side exceeds 2 (2 R_large + skin).
+TEST_CASE("scene: system.radii must be [small, large] - the periodic side uses the large radius",
+          "[scene]") {
   Text t;
   t.system = "n = 4\nbox = [4.0, 40.0]\nperiodic = true\nradii = [1.5, 0.5]\n";
   t.initial = "position = [[2.0, 5.0], [2.0, 15.0], [2.0, 25.0], [2.0, 30.0]]\n";
-  // Disks 0 and 1 have R = 1.5: at x = 0.5 and 2.5 they would overlap through both images, which
-  // the minimum image counts once. 2 (2 * 1.5 + 0.3) = 6.6 > 4 must be rejected.
-  CHECK_THAT(error_of(t), Contains("system.box") && Contains("too small"));
-  // The same box with the radii in the usual order is rejected.
+  CHECK_THAT(error_of(t), Contains("system.radii = [ 1.5, 0.5 ]:") &&
+                              Contains("must be [small, large]") &&
+                              Contains("the first half of the disks is small"));
+  CHECK_THAT(error_of(Text{}, {"system.radii=[0.7, 0.5]"}),
+             Contains("system.radii") && Contains("[small, large]"));
+  // 2 (2 * 1.5 + 0.3) = 6.6 > 4 must be rejected.
   t.system = "n = 4\nbox = [4.0, 40.0]\nperiodic = true\nradii = [0.5, 1.5]\n";
-  CHECK_THAT(error_of(t), Contains("system.box") && Contains("too small"));
+  CHECK_THAT(error_of(t), Contains("system.box") && Contains("too small") && Contains("6.6"));
+  // Equal radii: a monodisperse scene.
+  const Scene s = parse_scene(Text{}.str(), {"system.radii=[0.6, 0.6]"});
+  CHECK(s.r_small == 0.6);
+  CHECK(s.r_large == 0.6);
 }
 
 // Reference: overlapping initial disks (centre distance < R_i + R_j, minimum image when
@@ -431,7 +443,8 @@ TEST_CASE("scene: the model pays only for what the scene uses", "[scene]") {
         sim.stepper->step(sim.state, *sim.model);
       return sim;
     };
-    SECTION("frictionless (mu = 0, or kt = 0) keeps no history, even in contact") {
+    DYNAMIC_SECTION("frictionless (mu = 0, or kt = 0) keeps no history, even in contact - "
+                    << stepper) {
       for (const std::string set : {"contact.mu=0", "contact.kt=0"}) {
         CAPTURE(set);
         const Simulation sim = run({set}, 6000); // in contact from step 5000 to 6700
@@ -444,12 +457,13 @@ TEST_CASE("scene: the model pays only for what the scene uses", "[scene]") {
         CHECK(f.slip_rate.empty());
       }
     }
-    SECTION("frictional keeps one history per listed pair") {
+    DYNAMIC_SECTION("frictional keeps one history per listed pair - " << stepper) {
       const Simulation sim = run({}, 10);
       CHECK(sim.model->has_history());
       CHECK(sim.state.history.size() == sim.state.pairs.size());
     }
-    SECTION("two disks: one fixed pair and no neighbour list; three disks: a list") {
+    DYNAMIC_SECTION("two disks: one fixed pair and no neighbour list; three disks: a list - "
+                    << stepper) {
       const Simulation two = run({}, 100);
       CHECK(two.model->neighbour_builds() == 0);
       REQUIRE(two.state.pairs.size() == 1);
@@ -467,4 +481,239 @@ TEST_CASE("scene: the model pays only for what the scene uses", "[scene]") {
       CHECK(three.model->neighbour_builds() >= 1);
     }
   }
+}
+
+// Reference: README "Scene keys": an integer key takes an integral float (1e5, 200000.0) as that
+// integer, recorded as an integer; a non-integral or out-of-range float is refused naming the key.
+TEST_CASE("scene: integer keys accept integral floats and refuse others", "[scene]") {
+  const Scene s = parse_scene(Text{}.str(), {"run.steps=1e5", "run.check_every=200.0",
+                                             "system.n=2.0", "run.checkpoint_every=5e3"});
+  CHECK(s.steps == 100000);
+  CHECK(s.check_every == 200);
+  CHECK(s.n == 2);
+  CHECK(s.checkpoint_every == 5000);
+  CHECK(toml::at_path(s.resolved, "run.steps").value_exact<std::int64_t>() == 100000);
+  CHECK_FALSE(toml::at_path(s.resolved, "run.steps").value_exact<double>());
+  for (const std::string bad : {"run.steps=1.5", "run.steps=100000.5", "run.seed=1e300",
+                                "run.steps=inf", "run.steps=nan"}) {
+    CAPTURE(bad);
+    const std::string key = bad.substr(0, bad.find('='));
+    CHECK_THAT(error_of(Text{}, {bad}), Contains(key + " = ") && Contains("must be an integer"));
+  }
+  CHECK_THAT(error_of(Text{}, {"run.steps=-1e2"}),
+             Contains("run.steps = -100") && Contains(">= 0"));
+}
+
+// Reference: README "Scene keys": --unset removes a key (or a section) after the file, in
+// command-line order with --set; a --set never replaces the other key of an exclusive pair.
+TEST_CASE("scene: --unset removes a key before validation, in order with --set", "[scene]") {
+  Text calibrated;
+  calibrated.agitation = "temperature = 1.5\ncalibration_tolerance = 0.05\n";
+  calibrated.run += "seed = 1\n";
+  REQUIRE(parse_scene(calibrated.str(), {}).agitation->calibration);
+
+  SECTION("a calibrated scene at a fixed Gamma: the calibration keys go with temperature") {
+    const Scene s = parse_scene(
+        calibrated.str(), SceneEdits{}.unset("agitation.temperature").set("agitation.Gamma=23.33"));
+    REQUIRE(s.agitation);
+    CHECK_FALSE(s.agitation->calibration);
+    CHECK(s.agitation->Gamma == 23.33);
+    CHECK_FALSE(toml::at_path(s.resolved, "agitation.temperature"));
+    CHECK_FALSE(toml::at_path(s.resolved, "agitation.calibration_tolerance"));
+    // Given again after the --unset, a calibration key is refused as ever.
+    CHECK_THAT(error_of(calibrated, SceneEdits{}
+                                        .unset("agitation.temperature")
+                                        .set("agitation.Gamma=23.33")
+                                        .set("agitation.calibration_block=100")),
+               Contains("agitation.calibration_block") &&
+                   Contains("only with agitation.temperature"));
+  }
+  SECTION("a set does not replace the other of an exclusive pair: the message says --unset") {
+    CHECK_THAT(error_of(calibrated, {"agitation.Gamma=23.33"}),
+               Contains("agitation.temperature = 1.5:") && Contains("exactly one") &&
+                   Contains("agitation.Gamma = 23.33") &&
+                   Contains("--unset agitation.temperature") &&
+                   Contains("--unset agitation.Gamma"));
+  }
+  SECTION("edits apply in order") {
+    CHECK(parse_scene(Text{}.str(), SceneEdits{}.set("contact.mu=0.3").unset("contact.mu")).mu ==
+          0.1);
+    CHECK(parse_scene(Text{}.str(), SceneEdits{}.unset("contact.mu").set("contact.mu=0.3")).mu ==
+          0.3);
+  }
+  SECTION("a whole section; an absent key is nothing to do") {
+    const Scene s = parse_scene(calibrated.str(), SceneEdits{}.unset("agitation"));
+    CHECK_FALSE(s.agitation);
+    CHECK(parse_scene(Text{}.str(), SceneEdits{}.unset("contact.kt")).kt == 2e5);
+  }
+  SECTION("an unset required key is missing") {
+    CHECK_THAT(error_of(Text{}, SceneEdits{}.unset("run.steps")),
+               Contains("run.steps = (missing)"));
+  }
+  SECTION("unknown or malformed keys are errors naming --unset") {
+    CHECK_THAT(error_of(Text{}, SceneEdits{}.unset("agitation.temprature")),
+               Contains("--unset = agitation.temprature:") && Contains("unknown key") &&
+                   Contains("temperature"));
+    CHECK_THAT(error_of(Text{}, SceneEdits{}.unset("walls")),
+               Contains("--unset = walls:") && Contains("unknown section"));
+    for (const std::string bad : {"contact.mu=0.3", ".mu", "contact.", "contact.mu.x", ""}) {
+      CAPTURE(bad);
+      CHECK_THAT(error_of(Text{}, SceneEdits{}.unset(bad)),
+                 Contains("--unset") && Contains("must be section.key"));
+    }
+  }
+}
+
+// Reference: README "Scene keys" and "Steppers": splitting, table, adaptive, rtol and atol are
+// ARKODE's; given explicitly with another stepper they are an error naming the key; their
+// defaults are recorded for every stepper.
+TEST_CASE("scene: ARKODE options are refused with another stepper", "[scene]") {
+  const std::vector<std::string> options = {"integrator.adaptive=true", "integrator.rtol=1e-6",
+                                            "integrator.atol=1e-9", "integrator.table=verner",
+                                            "integrator.splitting=strang"};
+  for (const auto& stepper : granudiff::test::steppers_under_test()) {
+    CAPTURE(stepper);
+    for (const auto& option : options) {
+      CAPTURE(option);
+      const std::vector<std::string> sets = {"integrator.stepper=" + stepper, option};
+      if (stepper == "arkode") {
+        CHECK_NOTHROW(parse_scene(Text{}.str(), sets));
+      } else {
+        CHECK_THAT(error_of(Text{}, sets),
+                   Contains(option.substr(0, option.find('=')) + " = ") &&
+                       Contains("applies to integrator.stepper = \"arkode\" only"));
+      }
+    }
+    const Scene s = parse_scene(Text{}.str(), {"integrator.stepper=" + stepper});
+    CHECK(toml::at_path(s.resolved, "integrator.table").value<std::string>() == "dormand-prince");
+    CHECK(toml::at_path(s.resolved, "integrator.adaptive").value<bool>() == false);
+    CHECK(resolved_number(s, "integrator.rtol") == 1e-8);
+  }
+  // A bad value is reported as such first (the valid names are listed), whatever the stepper.
+  CHECK_THAT(error_of(Text{}, {"integrator.table=rk4"}),
+             Contains("integrator.table") && Contains("must be one of"));
+}
+
+// Reference: the resolution of the same scene for `prepare` (seed-shaped box at
+// prepare.phi_initial, random placement, [prepare] keys): a run at system.phi without
+// initial.from resolves the same, bit for bit, so that the run layer prepares the same packing.
+TEST_CASE("scene: a run at system.phi without initial.from resolves prepare's initial box",
+          "[scene]") {
+  const std::string text = "[system]\nn = 64\nphi = 0.8\n[prepare]\nphi_initial = 0.35\n"
+                           "[run]\nsteps = 10\nseed = 3\n";
+  const Scene r = parse_scene(text, {}, "t", ScenePurpose::run);
+  const Scene p = parse_scene(text, {}, "t", ScenePurpose::prepare);
+  CHECK(r.lx == p.lx);
+  CHECK(r.ly == p.ly);
+  CHECK(r.disk_area() / (r.lx * r.ly) == Approx(0.35).epsilon(1e-12));
+  CHECK(r.placement == "random");
+  CHECK(r.from.empty());
+  CHECK(r.prepare.phi_initial == 0.35);
+  CHECK(r.prepare.dphi == p.prepare.dphi);
+  CHECK(r.prepare.max_relax_steps == p.prepare.max_relax_steps);
+  for (const char* section : {"system", "prepare", "contact"}) {
+    CAPTURE(section);
+    CHECK(*r.resolved[section].as_table() == *p.resolved[section].as_table());
+  }
+  CHECK(toml::at_path(r.resolved, "initial.placement").value<std::string>() == "random");
+  // Without a [prepare] section its defaults are read and recorded all the same.
+  const Scene d = parse_scene("[system]\nn = 64\nphi = 0.8\n[run]\nsteps = 10\nseed = 3\n", {});
+  CHECK(resolved_number(d, "prepare.phi_initial") == 0.4);
+  CHECK(d.disk_area() / (d.lx * d.ly) == Approx(0.4).epsilon(1e-12));
+  // The rules of prepare hold: a periodic box, phi at least that of the initial box, a seed.
+  CHECK_THAT(error_of(text, {"system.periodic=false"}),
+             Contains("system.periodic = false") && Contains("periodic box"));
+  CHECK_THAT(error_of(text, {"system.phi=0.3"}),
+             Contains("system.phi = 0.3") && Contains("initial box"));
+  CHECK_THAT(error_of(text, SceneEdits{}.unset("run.seed")), Contains("run.seed = (missing)"));
+  // A run without system.phi still needs a box.
+  CHECK_THAT(error_of(text, SceneEdits{}.unset("system.phi")),
+             Contains("system.box = (missing)") && Contains("system.phi"));
+}
+
+// Reference: README "Scene keys" for agitation.Gamma_from, run.checkpoint_every and
+// run.equilibrate (parsing and validation; the run layer uses them).
+TEST_CASE("scene: agitation.Gamma_from - run.checkpoint_every - run.equilibrate", "[scene]") {
+  Text t;
+  t.agitation = "Gamma_from = \"calibrated.h5\"\n";
+  t.run += "seed = 1\n";
+  const Scene s = parse_scene(t.str(), {});
+  REQUIRE(s.agitation);
+  CHECK(s.agitation->Gamma_from == "calibrated.h5");
+  CHECK(std::isnan(s.agitation->Gamma));
+  CHECK_FALSE(s.agitation->calibration);
+  CHECK(s.checkpoint_every == 0);
+  CHECK(s.equilibrate == 0);
+  CHECK(resolved_number(s, "run.checkpoint_every") == 0);
+  CHECK(resolved_number(s, "run.equilibrate") == 0);
+
+  CHECK_THAT(error_of(t, {"agitation.Gamma=2"}),
+             Contains("agitation.Gamma_from = \"calibrated.h5\"") && Contains("exactly one") &&
+                 Contains("agitation.Gamma = 2") && Contains("--unset"));
+  CHECK_THAT(error_of(t, {"agitation.temperature=1.5"}), Contains("agitation.temperature = 1.5") &&
+                                                             Contains("exactly one") &&
+                                                             Contains("agitation.Gamma_from"));
+  CHECK_THAT(error_of(t, {"agitation.calibration_block=100"}),
+             Contains("agitation.calibration_block") &&
+                 Contains("only with agitation.temperature"));
+  CHECK_THAT(error_of(t, {"agitation.Gamma_from=\"\""}),
+             Contains("agitation.Gamma_from") && Contains("run file"));
+  CHECK_THAT(error_of(t, {"agitation.Gamma_from=3"}),
+             Contains("agitation.Gamma_from = 3") && Contains("must be a string"));
+
+  const Scene r = parse_scene(Text{}.str(), {"run.checkpoint_every=1000", "run.equilibrate=2e4"});
+  CHECK(r.checkpoint_every == 1000);
+  CHECK(r.equilibrate == 20000);
+  CHECK_THAT(error_of(Text{}, {"run.checkpoint_every=-1"}),
+             Contains("run.checkpoint_every = -1") && Contains(">= 0"));
+  CHECK_THAT(error_of(Text{}, {"run.equilibrate=-5"}),
+             Contains("run.equilibrate = -5") && Contains(">= 0"));
+  CHECK_THAT(error_of(Text{}, {"run.equilibrate=0.5"}),
+             Contains("run.equilibrate") && Contains("must be an integer"));
+}
+
+// Reference: src/scene/reader.hpp: each key is declared once, with a default and a description,
+// in a section of the scene; the unknown-key check accepts exactly the declared keys, and
+// `granudiff keys` (describe_scene_keys) lists every one, conditional keys included.
+TEST_CASE("scene: every key is declared once and listed by granudiff keys", "[scene]") {
+  const auto keys = scene_keys();
+  REQUIRE(keys.size() >= 50);
+  const std::string listing = describe_scene_keys();
+  std::vector<std::string> seen;
+  for (const KeyInfo& k : declared_keys()) {
+    CAPTURE(k.name);
+    CHECK(std::count(keys.begin(), keys.end(), k.name) == 1);
+    CHECK(std::find(seen.begin(), seen.end(), k.name) == seen.end()); // declared once
+    seen.push_back(k.name);
+    CHECK_FALSE(k.description.empty());
+    CHECK_FALSE(k.default_text.empty());
+    const auto& sections = scene_sections();
+    CHECK(std::any_of(sections.begin(), sections.end(),
+                      [&](const auto& s) { return s.first == k.section(); }));
+    // Listed under its section heading.
+    const auto heading = listing.find("\n[" + k.section() + "]");
+    const auto next = listing.find("\n[", heading + 1);
+    REQUIRE(heading != std::string::npos);
+    const auto at = listing.find("\n  " + k.key() + " ", heading);
+    CHECK(at != std::string::npos);
+    CHECK(at < next);
+    // Known to the unknown-key check (a bad value may be refused, but not as unknown).
+    CHECK_THAT(error_of(Text{}, {k.name + "=\"?\""}), !Contains("unknown key"));
+  }
+  for (const std::string conditional :
+       {"agitation.calibration_block", "agitation.Gamma_max", "agitation.Gamma_from",
+        "integrator.rtol", "prepare.max_relax_steps", "jam.phi_max", "run.checkpoint_every",
+        "run.equilibrate"}) {
+    CAPTURE(conditional);
+    CHECK(std::count(keys.begin(), keys.end(), conditional) == 1);
+  }
+  // Defaults as one writes them: the line of a key shows its default after the name.
+  auto line_of = [&](const std::string& key) {
+    const auto at = listing.find("\n  " + key + " ");
+    return at == std::string::npos ? std::string()
+                                   : listing.substr(at + 1, listing.find('\n', at + 1) - at - 1);
+  };
+  CHECK_THAT(line_of("calibration_block"), Contains(" 2000 "));
+  CHECK_THAT(line_of("dt"), Contains(" 5e-4 "));
+  CHECK_THAT(line_of("kn"), Contains(" 2e5 "));
 }

@@ -1,92 +1,111 @@
 #include "src/scene/scene.hpp"
 
-#include "integrators/stepper.hpp"
 #include "src/core/errors.hpp"
+#include "src/scene/reader.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace granudiff {
 
 namespace {
 
-const std::vector<std::string> kKeys = {
-    "system.n",
-    "system.radii",
-    "system.mass",
-    "system.box",
-    "system.periodic",
-    "contact.kn",
-    "contact.kt",
-    "contact.mu",
-    "contact.gamma_n",
-    "agitation.gamma",
-    "agitation.Gamma",
-    "initial.position",
-    "initial.placement",
-    "initial.velocity",
-    "initial.omega",
-    "integrator.stepper",
-    "integrator.dt",
-    "neighbours.skin",
-    "run.steps",
-    "run.seed",
-    "run.trajectory_every",
-    "run.check_every",
-    "agitation.noise",
-    "integrator.splitting",
-    "integrator.table",
-    "integrator.adaptive",
-    "integrator.rtol",
-    "integrator.atol",
-    "system.phi",
-    "agitation.temperature",
-    "agitation.calibration_tolerance",
-    "agitation.calibration_block",
-    "agitation.calibration_warmup",
-    "agitation.calibration_max_steps",
-    "agitation.Gamma_max",
-    "initial.from",
-    "prepare.phi_initial",
-    "prepare.dphi",
-    "prepare.dphi_coarse",
-    "prepare.phi_fine",
-    "prepare.force_tolerance",
-    "prepare.fire_dt",
-    "prepare.max_relax_steps",
-    "jam.seeds",
-    "jam.pressure_threshold",
-    "jam.pressure_stop",
-    "jam.phi_max",
+// The keys of [system], [contact], [agitation] (but its calibration keys), [initial],
+// [neighbours] and [run]. The other sections' keys are declared beside their readers (see
+// scene.hpp).
+const Key kN{"system.n", required, "number of disks, >= 2; first half small, second half large"};
+const Key kRadii{"system.radii",
+                 {0.5, 0.7},
+                 "[small, large] radius, > 0 and small <= large (the first half of the disks "
+                 "is small)"};
+const Key kMass{"system.mass", 1.0, "mass of every disk, > 0"};
+const Key kBox{"system.box", derived("- (57 : 102 box at prepare.phi_initial)"),
+               "[Lx, Ly]; needed by a run without initial.from or system.phi; disks cover < "
+               "0.9069; a periodic side > 2 (2 R_large + skin); not with initial.from"};
+const Key kPhi{"system.phi", derived("-"),
+               "target area fraction, in (0, 0.9069): prepare compresses to it (required "
+               "there); a run from initial.from must match its packing"};
+const Key kPeriodic{"system.periodic", true,
+                    "periodic box with minimum image; false: open space (the box only bounds "
+                    "the initial positions)"};
+
+const Key kKn{"contact.kn", 2e5, "Hertz constant Kn, > 0"};
+const Key kKt{"contact.kt", 2e5, "Mindlin constant Kt, >= 0 (0: frictionless, no history)"};
+const Key kMu{"contact.mu", 0.1, "friction coefficient, >= 0 (0: frictionless, no history)"};
+const Key kGammaN{"contact.gamma_n", 5.0, "normal damping, >= 0"};
+
+const Key kGamma{"agitation.gamma", 1.0,
+                 "background damping rate, > 0 (section absent: no damping, no kicks)"};
+const Key kKick{"agitation.Gamma", derived("required (or temperature, or Gamma_from)"),
+                "kick strength, >= 0"};
+const Key kGammaFrom{"agitation.Gamma_from", derived("-"),
+                     "instead of Gamma: a run file whose calibrated Gamma the run uses (read by "
+                     "the run layer)"};
+const Key kNoise{"agitation.noise", "uniform",
+                 "\"uniform\" (bounded, the seed's) or \"gaussian\" kicks"};
+
+const Key kPosition{"initial.position", derived("-"),
+                    "[[x, y], ...]: n pairs inside [0, Lx) x [0, Ly), no overlaps"};
+const Key kPlacement{"initial.placement", derived("- (\"random\" where disks are compressed)"),
+                     "\"random\": random sequential placement without overlap (instead of "
+                     "position)"};
+const Key kFrom{"initial.from", derived("-"),
+                "a packing file from granudiff prepare (run only; excludes position, placement "
+                "and system.box)"};
+const Key kVelocity{"initial.velocity", "zeros", "[[vx, vy], ...], n pairs"};
+const Key kOmega{"initial.omega", "zeros", "[w, ...], n spins"};
+
+const Key kSkin{"neighbours.skin", 0.3,
+                "Verlet-list skin, > 0; rebuilt when a disk moved more than skin / 2"};
+
+const Key kSteps{"run.steps", derived("required for run; else 0"),
+                 "number of steps (of production, after a calibration), >= 0"};
+const Key kSeed{"run.seed", derived("required with [agitation] or random placement; else 0"),
+                "64-bit seed, >= 0 (never chosen silently)"};
+const Key kTrajectoryEvery{"run.trajectory_every", 0,
+                           "write a trajectory frame every k steps, >= 0 (0: none)"};
+const Key kCheckEvery{"run.check_every", 100,
+                      "stability check (and thermo sample) every k steps, >= 1"};
+const Key kCheckpointEvery{"run.checkpoint_every", 0,
+                           "write a checkpoint every k steps, >= 0 (0: none)"};
+const Key kEquilibrate{"run.equilibrate", 0,
+                       "steps run at fixed Gamma and not measured before production, >= 0"};
+
+const std::vector<std::pair<std::string, std::string>> kSections = {
+    {"system", "the disks and their box"},
+    {"contact", "the contact law"},
+    {"agitation", "background damping and random kicks (section absent: neither)"},
+    {"initial", "where the disks start"},
+    {"integrator", "the stepper"},
+    {"neighbours", "the Verlet list"},
+    {"run", "steps, seed, output"},
+    {"prepare", "quasistatic compression to system.phi"},
+    {"jam", "the jamming point (granudiff jam)"},
 };
 
-// A value as the user wrote it, on one line: floats in their shortest round-trip form
-// (0.3, not 0.29999999999999999), arrays in TOML style, long values cut.
-std::string show_full(const toml::node& node) {
-  if (auto v = node.value_exact<double>()) {
-    char buffer[32];
-    const auto end = std::to_chars(buffer, buffer + sizeof buffer, *v).ptr;
-    return std::string(buffer, end);
-  }
-  if (auto v = node.value_exact<std::int64_t>()) return std::to_string(*v);
-  if (auto v = node.value_exact<bool>()) return *v ? "true" : "false";
-  if (auto v = node.value_exact<std::string>()) return "\"" + *v + "\"";
-  if (const toml::array* a = node.as_array()) {
-    std::string out = "[";
-    for (std::size_t k = 0; k < a->size(); ++k)
-      out += (k ? ", " : " ") + show_full((*a)[k]);
-    return out + " ]";
-  }
-  return "{...}";
+std::size_t section_rank(const std::string& section) {
+  for (std::size_t k = 0; k < kSections.size(); ++k)
+    if (kSections[k].first == section) return k;
+  return kSections.size();
 }
 
-std::string show(const toml::node& node) {
-  std::string s = show_full(node);
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
+// The declared keys in listing order: by section; in a section the keys that always apply
+// before conditional ones, the scene's own before other modules', then as declared.
+std::vector<const KeyInfo*> ordered_keys() {
+  const auto& all = declared_keys();
+  std::vector<const KeyInfo*> out;
+  for (const KeyInfo& k : all)
+    out.push_back(&k);
+  auto rank = [](const KeyInfo* k) {
+    return std::make_tuple(section_rank(k->section()), !k->when.empty(),
+                           k->file.rfind("src/scene/", 0) != 0, k->file);
+  };
+  std::stable_sort(out.begin(), out.end(),
+                   [&](const KeyInfo* a, const KeyInfo* b) { return rank(a) < rank(b); });
+  return out;
 }
 
 std::string section_of(const std::string& key) {
@@ -96,164 +115,39 @@ std::string name_of(const std::string& key) {
   return key.substr(key.find('.') + 1);
 }
 
-// Typed access to "section.key" with defaults written back, so that `table` ends up holding
-// every resolved key.
-class Reader {
-public:
-  explicit Reader(toml::table& table) : table_(table) {}
+std::string allowed_in(const std::string& section) {
+  std::string allowed;
+  for (const KeyInfo* k : ordered_keys())
+    if (k->section() == section) allowed += (allowed.empty() ? "" : ", ") + k->key();
+  return allowed;
+}
 
-  bool has(const std::string& key) const { return node(key) != nullptr; }
-  bool has_section(const std::string& section) const { return table_.contains(section); }
+std::string section_names() {
+  std::string out;
+  for (const auto& [name, what] : kSections)
+    out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
 
-  double number(const std::string& key, std::optional<double> fallback) {
-    const toml::node* n = node(key);
-    if (!n) return missing(key, fallback, "a number is required");
-    if (auto v = n->value_exact<double>()) return *v;
-    if (auto v = n->value_exact<std::int64_t>()) return static_cast<double>(*v);
-    throw InputError(key, show(*n), "must be a number");
-  }
-
-  std::int64_t integer(const std::string& key, std::optional<std::int64_t> fallback) {
-    const toml::node* n = node(key);
-    if (!n) return missing(key, fallback, "an integer is required");
-    if (auto v = n->value_exact<std::int64_t>()) return *v;
-    throw InputError(key, show(*n), "must be an integer");
-  }
-
-  bool boolean(const std::string& key, bool fallback) {
-    const toml::node* n = node(key);
-    if (!n) return missing<bool>(key, fallback, "");
-    if (auto v = n->value_exact<bool>()) return *v;
-    throw InputError(key, show(*n), "must be true or false");
-  }
-
-  std::string string(const std::string& key, std::optional<std::string> fallback) {
-    const toml::node* n = node(key);
-    if (!n) return missing(key, fallback, "a string is required");
-    if (auto v = n->value_exact<std::string>()) return *v;
-    throw InputError(key, show(*n), "must be a string");
-  }
-
-  // A flat array of `count` numbers.
-  std::vector<double> numbers(const std::string& key, std::size_t count,
-                              std::optional<std::vector<double>> fallback) {
-    const toml::node* n = node(key);
-    const std::string what = "must be an array of " + std::to_string(count) + " numbers";
-    if (!n) {
-      if (!fallback) throw InputError(key, "(missing)", what);
-      toml::array a;
-      for (double x : *fallback)
-        a.push_back(x);
-      set(key, std::move(a));
-      return *fallback;
-    }
-    const toml::array* a = n->as_array();
-    if (!a || a->size() != count) throw InputError(key, show(*n), what);
-    std::vector<double> out;
-    for (const toml::node& e : *a) {
-      if (auto v = e.value<double>())
-        out.push_back(*v);
-      else
-        throw InputError(key, show(*n), what);
-    }
-    return out;
-  }
-
-  // An array of `count` pairs [x, y], or zeros when missing and `zero_default`.
-  Eigen::Array2Xd points(const std::string& key, int count, bool zero_default) {
-    const toml::node* n = node(key);
-    const std::string what = "must be an array of " + std::to_string(count) + " pairs [x, y]";
-    if (!n) {
-      if (!zero_default) throw InputError(key, "(missing)", what);
-      set(key, std::string("zeros")); // recorded as such: n pairs of zeros would bloat the record
-      return Eigen::Array2Xd::Zero(2, count);
-    }
-    const toml::array* a = n->as_array();
-    if (!a || static_cast<int>(a->size()) != count) throw InputError(key, show(*n), what);
-    Eigen::Array2Xd out(2, count);
-    for (int i = 0; i < count; ++i) {
-      const toml::array* p = (*a)[i].as_array();
-      std::optional<double> x, y;
-      if (p && p->size() == 2) x = (*p)[0].value<double>(), y = (*p)[1].value<double>();
-      if (!x || !y) throw InputError(key + "[" + std::to_string(i) + "]", show((*a)[i]), what);
-      out(0, i) = *x;
-      out(1, i) = *y;
-    }
-    return out;
-  }
-
-  Eigen::ArrayXd scalars(const std::string& key, int count) {
-    const toml::node* n = node(key);
-    if (!n) {
-      set(key, std::string("zeros"));
-      return Eigen::ArrayXd::Zero(count);
-    }
-    const std::string what = "must be an array of " + std::to_string(count) + " numbers";
-    const toml::array* a = n->as_array();
-    if (!a || static_cast<int>(a->size()) != count) throw InputError(key, show(*n), what);
-    Eigen::ArrayXd out(count);
-    for (int i = 0; i < count; ++i) {
-      auto v = (*a)[i].value<double>();
-      if (!v) throw InputError(key, show(*n), what);
-      out[i] = *v;
-    }
-    return out;
-  }
-
-  // The value of a present key as the user wrote it.
-  std::string shown(const std::string& key) const { return show(*node(key)); }
-
-  // Records a derived default (e.g. the default box) so that it appears in Scene::resolved.
-  void record(const std::string& key, const std::vector<double>& values) {
-    toml::array a;
-    for (double x : values)
-      a.push_back(x);
-    set(key, std::move(a));
-  }
-
-private:
-  const toml::node* node(const std::string& key) const {
-    const toml::table* s = table_[section_of(key)].as_table();
-    return s ? s->get(name_of(key)) : nullptr;
-  }
-  template <class T> void set(const std::string& key, T&& value) {
-    auto [it, inserted] = table_.insert(section_of(key), toml::table{});
-    it->second.as_table()->insert_or_assign(name_of(key), std::forward<T>(value));
-  }
-  template <class T>
-  T missing(const std::string& key, const std::optional<T>& fallback, const std::string& what) {
-    if (!fallback) throw InputError(key, "(missing)", what);
-    set(key, *fallback);
-    return *fallback;
-  }
-  toml::table& table_;
-};
-
+// Unknown keys: those in the table that no reader declared.
 void reject_unknown_keys(const toml::table& table) {
   for (auto&& [section, node] : table) {
     const std::string s(section.str());
     const toml::table* t = node.as_table();
-    if (!t) throw InputError(s, show(node), "unknown top-level key; a scene has only sections");
-    bool known_section = false;
-    for (const auto& k : kKeys)
-      known_section |= section_of(k) == s;
-    if (!known_section)
-      throw InputError("[" + s + "]", "(section)",
-                       "unknown section; allowed: system, contact, agitation, initial, "
-                       "integrator, neighbours, run, prepare, jam");
+    if (!t)
+      throw InputError(s, show_value(node), "unknown top-level key; a scene has only sections");
+    if (section_rank(s) == kSections.size())
+      throw InputError("[" + s + "]", "(section)", "unknown section; allowed: " + section_names());
     for (auto&& [name, value] : *t) {
       const std::string key = s + "." + std::string(name.str());
-      if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end()) {
-        std::string allowed;
-        for (const auto& k : kKeys)
-          if (section_of(k) == s) allowed += (allowed.empty() ? "" : ", ") + name_of(k);
-        throw InputError(key, show(value), "unknown key; allowed in [" + s + "]: " + allowed);
-      }
+      if (!find_declared_key(key))
+        throw InputError(key, show_value(value),
+                         "unknown key; allowed in [" + s + "]: " + allowed_in(s));
     }
   }
 }
 
-void apply_override(toml::table& table, const std::string& assignment) {
+void apply_set(toml::table& table, const std::string& assignment) {
   const auto eq = assignment.find('=');
   const std::string key = assignment.substr(0, eq);
   const auto dot = key.find('.');
@@ -273,105 +167,78 @@ void apply_override(toml::table& table, const std::string& assignment) {
   section->insert_or_assign(name_of(key), std::move(*parsed.get("v")));
 }
 
-void require(bool ok, const std::string& key, double value, const std::string& allowed) {
-  if (ok) return;
-  std::ostringstream v;
-  v.precision(10);
-  v << value;
-  throw InputError(key, v.str(), allowed);
+void apply_unset(toml::table& table, const std::string& key) {
+  const auto dot = key.find('.');
+  if (key.empty() || dot == 0 || (dot != std::string::npos && dot + 1 == key.size()) ||
+      (dot != std::string::npos && key.find('.', dot + 1) != std::string::npos) ||
+      key.find('=') != std::string::npos)
+    throw InputError("--unset", key, "must be section.key (or a whole section)");
+  if (dot == std::string::npos) {
+    if (section_rank(key) == kSections.size())
+      throw InputError("--unset", key, "unknown section; allowed: " + section_names());
+    table.erase(key);
+    return;
+  }
+  const std::string s = section_of(key);
+  if (section_rank(s) == kSections.size())
+    throw InputError("--unset", key, "unknown section; allowed: " + section_names());
+  if (!find_declared_key(key))
+    throw InputError("--unset", key, "unknown key; allowed in [" + s + "]: " + allowed_in(s));
+  toml::table* section = table[s].as_table();
+  if (!section) return;
+  section->erase(name_of(key));
+  // The keys that apply only with this one go with it (the calibration keys with
+  // agitation.temperature): left alone they would be refused.
+  for (const KeyInfo& k : declared_keys())
+    if (k.with_key == key)
+      if (toml::table* t = table[k.section()].as_table()) t->erase(k.key());
 }
 
-std::string show_number(double value) {
-  std::ostringstream v;
-  v.precision(10);
-  v << value;
-  return v.str();
-}
-
-void read_prepare(Reader& in, PrepareParams& p) {
-  p.phi_initial = in.number("prepare.phi_initial", 0.4);
-  require(p.phi_initial > 0 && p.phi_initial <= 0.55, "prepare.phi_initial", p.phi_initial,
-          "must be > 0 and at most 0.55 (random sequential placement of disks stalls near 0.55)");
-  p.dphi = in.number("prepare.dphi", 1e-3);
-  require(p.dphi > 0 && p.dphi <= 0.05, "prepare.dphi", p.dphi, "must be > 0 and at most 0.05");
-  p.dphi_coarse = in.number("prepare.dphi_coarse", 0.01);
-  require(p.dphi_coarse >= p.dphi && p.dphi_coarse <= 0.05, "prepare.dphi_coarse", p.dphi_coarse,
-          "must be at least prepare.dphi = " + show_number(p.dphi) + " and at most 0.05");
-  p.phi_fine = in.number("prepare.phi_fine", 0.7);
-  require(p.phi_fine > 0 && p.phi_fine < kClosePacking, "prepare.phi_fine", p.phi_fine,
-          "must be > 0 and below 0.9069");
-  p.force_tolerance = in.number("prepare.force_tolerance", 1e-4);
-  require(p.force_tolerance > 0 && std::isfinite(p.force_tolerance), "prepare.force_tolerance",
-          p.force_tolerance, "must be > 0");
-  p.fire_dt = in.number("prepare.fire_dt", 3e-4);
-  require(p.fire_dt > 0 && std::isfinite(p.fire_dt), "prepare.fire_dt", p.fire_dt, "must be > 0");
-  p.max_relax_steps = in.integer("prepare.max_relax_steps", std::int64_t{200'000});
-  require(p.max_relax_steps >= 1, "prepare.max_relax_steps", double(p.max_relax_steps),
-          "must be >= 1");
-}
-
-void read_jam(Reader& in, JamParams& j) {
-  j.seeds = in.integer("jam.seeds", std::int64_t{5});
-  require(j.seeds >= 1 && j.seeds <= 10000, "jam.seeds", double(j.seeds),
-          "must be an integer from 1 to 10000");
-  j.pressure_threshold = in.number("jam.pressure_threshold", 1e-6);
-  require(j.pressure_threshold > 0 && std::isfinite(j.pressure_threshold), "jam.pressure_threshold",
-          j.pressure_threshold, "must be > 0 (pressure in units of Kn)");
-  j.pressure_stop = in.number("jam.pressure_stop", 1e-4);
-  require(j.pressure_stop > j.pressure_threshold && std::isfinite(j.pressure_stop),
-          "jam.pressure_stop", j.pressure_stop,
-          "must exceed jam.pressure_threshold = " + show_number(j.pressure_threshold));
-  j.phi_max = in.number("jam.phi_max", 0.9);
-  require(j.phi_max > 0 && j.phi_max < kClosePacking, "jam.phi_max", j.phi_max,
-          "must be > 0 and below the close-packing fraction 0.9069 of disks");
+// The one of Gamma, temperature and Gamma_from that a scene gives.
+void read_kick_strength(Reader& in, const Scene& s, AgitationParams& a) {
+  const std::string kTemperature = "agitation.temperature"; // src/protocols/calibration_params
+  const bool by_temperature = in.has(kTemperature), by_file = in.has(kGammaFrom),
+             by_value = in.has(kKick);
+  if (by_temperature + by_file + by_value > 1) {
+    // Name the calibrated or file-given one, with the other beside it; a later --set adds a
+    // key and replaces no other, so the hint is --unset.
+    const std::string named = by_temperature ? kTemperature : kGammaFrom.name();
+    const std::string other = by_value ? kKick.name() : kGammaFrom.name();
+    throw InputError(named, in.shown(named),
+                     "give exactly one of agitation.Gamma, agitation.temperature and "
+                     "agitation.Gamma_from (also given: " +
+                         other + " = " + in.shown(other) +
+                         "; a --set adds a key and replaces no other: remove one with --unset " +
+                         named + " or --unset " + other + ")");
+  }
+  if (!by_temperature) refuse_calibration_keys(in);
+  if (by_temperature) {
+    a.calibration = read_calibration(in, s.mass, a.gamma);
+    // The free-disk value T = Gamma / (4 m gamma) is the first guess (models/agitation.hpp).
+    a.Gamma = free_disk_Gamma(s.mass, a.gamma, a.calibration->temperature);
+  } else if (by_file) {
+    a.Gamma_from = in.string(kGammaFrom, std::nullopt);
+    if (a.Gamma_from.empty())
+      throw InputError(kGammaFrom.name(), "\"\"", "must name a run file (a calibrated run)");
+    a.Gamma = std::numeric_limits<double>::quiet_NaN(); // the run layer reads the file
+  } else {
+    if (!by_value)
+      throw InputError(kKick.name(), "(missing)",
+                       "a number is required (or agitation.temperature, to calibrate Gamma, or "
+                       "agitation.Gamma_from, to take it from a calibrated run)");
+    a.Gamma = in.number(kKick, std::nullopt);
+    in.require(a.Gamma >= 0 && std::isfinite(a.Gamma), kKick, a.Gamma, "must be >= 0");
+  }
 }
 
 void read_agitation(Reader& in, Scene& s) {
   AgitationParams a;
-  a.gamma = in.number("agitation.gamma", 1.0);
-  require(a.gamma > 0 && std::isfinite(a.gamma), "agitation.gamma", a.gamma, "must be > 0");
-  const bool by_temperature = in.has("agitation.temperature");
-  if (by_temperature && in.has("agitation.Gamma"))
-    throw InputError("agitation.temperature", in.shown("agitation.temperature"),
-                     "give exactly one of agitation.Gamma and agitation.temperature, not both");
-  if (!by_temperature) {
-    for (const char* key :
-         {"agitation.calibration_tolerance", "agitation.calibration_block",
-          "agitation.calibration_warmup", "agitation.calibration_max_steps", "agitation.Gamma_max"})
-      if (in.has(key))
-        throw InputError(key, in.shown(key),
-                         "only with agitation.temperature (a calibrated Gamma)");
-    if (!in.has("agitation.Gamma"))
-      throw InputError("agitation.Gamma", "(missing)",
-                       "a number is required (or agitation.temperature, to calibrate Gamma)");
-    a.Gamma = in.number("agitation.Gamma", std::nullopt);
-    require(a.Gamma >= 0 && std::isfinite(a.Gamma), "agitation.Gamma", a.Gamma, "must be >= 0");
-  } else {
-    CalibrationParams c;
-    c.temperature = in.number("agitation.temperature", std::nullopt);
-    require(c.temperature > 0 && std::isfinite(c.temperature), "agitation.temperature",
-            c.temperature, "must be > 0");
-    // The free-disk value T = Gamma / (4 m gamma) is the first guess (models/agitation.hpp).
-    a.Gamma = 4 * s.mass * a.gamma * c.temperature;
-    c.tolerance = in.number("agitation.calibration_tolerance", 0.01);
-    require(c.tolerance > 0 && c.tolerance < 0.5, "agitation.calibration_tolerance", c.tolerance,
-            "must be > 0 and below 0.5 (relative)");
-    c.block = in.integer("agitation.calibration_block", std::int64_t{2000});
-    require(c.block >= 1, "agitation.calibration_block", double(c.block), "must be >= 1 steps");
-    c.warmup = in.integer("agitation.calibration_warmup", std::int64_t{200'000});
-    require(c.warmup >= 0, "agitation.calibration_warmup", double(c.warmup), "must be >= 0 steps");
-    c.max_steps = in.integer("agitation.calibration_max_steps", std::int64_t{2'000'000});
-    require(c.max_steps >= c.block, "agitation.calibration_max_steps", double(c.max_steps),
-            "must be at least agitation.calibration_block = " + std::to_string(c.block));
-    c.Gamma_max = in.number("agitation.Gamma_max", 100 * a.Gamma);
-    require(c.Gamma_max > 0 && std::isfinite(c.Gamma_max), "agitation.Gamma_max", c.Gamma_max,
-            "must be > 0");
-    a.calibration = c;
-  }
-  a.noise = in.string("agitation.noise", std::string("uniform"));
+  a.gamma = in.number(kGamma);
+  in.require(a.gamma > 0 && std::isfinite(a.gamma), kGamma, a.gamma, "must be > 0");
+  read_kick_strength(in, s, a);
+  a.noise = in.string(kNoise);
   if (a.noise != "uniform" && a.noise != "gaussian")
-    throw InputError("agitation.noise", "\"" + a.noise + "\"",
-                     "must be \"uniform\" or \"gaussian\"");
+    throw InputError(kNoise.name(), "\"" + a.noise + "\"", "must be \"uniform\" or \"gaussian\"");
   s.agitation = a;
 }
 
@@ -381,89 +248,96 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
   Scene s;
   const bool run = purpose == ScenePurpose::run;
 
-  const std::int64_t n = in.integer("system.n", std::nullopt);
-  require(n >= 2 && n <= 100'000'000, "system.n", double(n), "must be an integer >= 2");
+  const std::int64_t n = in.integer(kN);
+  in.require(n >= 2 && n <= 100'000'000, kN, double(n), "must be an integer >= 2");
   s.n = static_cast<int>(n);
-  const auto radii = in.numbers("system.radii", 2, std::vector<double>{0.5, 0.7});
+  const auto radii = in.numbers(kRadii, 2);
   s.r_small = radii[0];
   s.r_large = radii[1];
-  require(s.r_small > 0 && std::isfinite(s.r_small), "system.radii[0]", s.r_small, "must be > 0");
-  require(s.r_large > 0 && std::isfinite(s.r_large), "system.radii[1]", s.r_large, "must be > 0");
-  s.mass = in.number("system.mass", 1.0);
-  require(s.mass > 0 && std::isfinite(s.mass), "system.mass", s.mass, "must be > 0");
-  s.periodic = in.boolean("system.periodic", true);
-  if (in.has("system.phi")) {
-    s.phi = in.number("system.phi", std::nullopt);
-    require(*s.phi > 0 && *s.phi < kClosePacking, "system.phi", *s.phi,
-            "must be > 0 and below the close-packing fraction 0.9069 of disks");
+  in.require(s.r_small > 0 && std::isfinite(s.r_small), "system.radii[0]", s.r_small,
+             "must be > 0");
+  in.require(s.r_large > 0 && std::isfinite(s.r_large), "system.radii[1]", s.r_large,
+             "must be > 0");
+  if (s.r_small > s.r_large)
+    throw InputError(kRadii.name(), in.shown(kRadii),
+                     "must be [small, large]: the first half of the disks is small, the second "
+                     "half large (give the smaller radius first; equal radii are allowed)");
+  s.mass = in.number(kMass);
+  in.require(s.mass > 0 && std::isfinite(s.mass), kMass, s.mass, "must be > 0");
+  s.periodic = in.boolean(kPeriodic);
+  if (in.has(kPhi)) {
+    s.phi = in.number(kPhi, std::nullopt);
+    in.require(*s.phi > 0 && *s.phi < kClosePacking, kPhi, *s.phi,
+               "must be > 0 and below the close-packing fraction 0.9069 of disks");
   }
   if (purpose == ScenePurpose::prepare && !s.phi)
-    throw InputError("system.phi", "(missing)",
+    throw InputError(kPhi.name(), "(missing)",
                      "a number is required: the area fraction that prepare compresses to");
-  if (!run && !s.periodic)
-    throw InputError("system.periodic", "false",
-                     "prepare and jam compress a periodic box: must be true");
+  // The disks are compressed from an initial box (prepare, jam, and a run at system.phi without
+  // a packing, which the run layer prepares in-process the same way).
+  const bool compressed = !run || (s.phi && !in.has(kFrom));
+  if (compressed && !s.periodic)
+    throw InputError(kPeriodic.name(), "false",
+                     run ? "a run at system.phi without initial.from is prepared by compressing "
+                           "a periodic box: must be true"
+                         : "prepare and jam compress a periodic box: must be true");
 
-  // [prepare] and [jam] are read for the commands that use them, and validated wherever given.
-  if (!run || in.has_section("prepare")) read_prepare(in, s.prepare);
-  if (purpose == ScenePurpose::jam || in.has_section("jam")) read_jam(in, s.jam);
+  // [prepare] and [jam] are read where they are used, and validated wherever given.
+  if (compressed || in.has_section("prepare")) s.prepare = read_prepare(in);
+  if (purpose == ScenePurpose::jam || in.has_section("jam")) s.jam = read_jam(in);
 
-  s.kn = in.number("contact.kn", 2e5);
-  require(s.kn > 0 && std::isfinite(s.kn), "contact.kn", s.kn, "must be > 0");
-  s.kt = in.number("contact.kt", 2e5);
-  require(s.kt >= 0 && std::isfinite(s.kt), "contact.kt", s.kt, "must be >= 0");
-  s.mu = in.number("contact.mu", 0.1);
-  require(s.mu >= 0 && std::isfinite(s.mu), "contact.mu", s.mu, "must be >= 0");
-  s.gamma_n = in.number("contact.gamma_n", 5.0);
-  require(s.gamma_n >= 0 && std::isfinite(s.gamma_n), "contact.gamma_n", s.gamma_n, "must be >= 0");
+  s.kn = in.number(kKn);
+  in.require(s.kn > 0 && std::isfinite(s.kn), kKn, s.kn, "must be > 0");
+  s.kt = in.number(kKt);
+  in.require(s.kt >= 0 && std::isfinite(s.kt), kKt, s.kt, "must be >= 0");
+  s.mu = in.number(kMu);
+  in.require(s.mu >= 0 && std::isfinite(s.mu), kMu, s.mu, "must be >= 0");
+  s.gamma_n = in.number(kGammaN);
+  in.require(s.gamma_n >= 0 && std::isfinite(s.gamma_n), kGammaN, s.gamma_n, "must be >= 0");
 
   if (in.has_section("agitation")) read_agitation(in, s);
 
   // Where the disks start: a packing file (box and positions from it), explicit positions, or
-  // random placement; the box is system.box or, for prepare and jam, the seed-shaped box.
-  if (in.has("initial.from")) {
-    s.from = in.string("initial.from", std::nullopt);
+  // random placement; the box is system.box or, where the disks are compressed, the
+  // seed-shaped box.
+  if (in.has(kFrom)) {
+    s.from = in.string(kFrom, std::nullopt);
     if (!run)
-      throw InputError("initial.from", "\"" + s.from + "\"",
+      throw InputError(kFrom.name(), "\"" + s.from + "\"",
                        "is for run: prepare and jam place the disks themselves");
-    if (in.has("initial.position") || in.has("initial.placement"))
-      throw InputError("initial.from", "\"" + s.from + "\"",
+    if (in.has(kPosition) || in.has(kPlacement))
+      throw InputError(kFrom.name(), "\"" + s.from + "\"",
                        "excludes initial.position and initial.placement (the positions come "
                        "from the packing)");
-    if (in.has("system.box"))
-      throw InputError("system.box", in.shown("system.box"),
+    if (in.has(kBox))
+      throw InputError(kBox.name(), in.shown(kBox),
                        "must not be given with initial.from: the box comes from the packing");
   } else {
-    if (run && s.phi)
-      throw InputError("initial.from", "(missing)",
-                       "a run at system.phi = " + show_number(*s.phi) +
-                           " starts from a packing: set initial.from to the file that "
-                           "granudiff prepare writes");
-    if (in.has("system.box") || run) {
-      if (!in.has("system.box"))
-        throw InputError("system.box", "(missing)",
-                         "must be an array of 2 numbers [Lx, Ly] (or set initial.from to a "
-                         "packing made by granudiff prepare)");
-      const auto box = in.numbers("system.box", 2, std::nullopt);
+    if (in.has(kBox)) {
+      const auto box = in.numbers(kBox, 2);
       s.lx = box[0];
       s.ly = box[1];
-      require(s.lx > 0 && std::isfinite(s.lx), "system.box[0]", s.lx, "must be > 0");
-      require(s.ly > 0 && std::isfinite(s.ly), "system.box[1]", s.ly, "must be > 0");
-    } else {
+      in.require(s.lx > 0 && std::isfinite(s.lx), "system.box[0]", s.lx, "must be > 0");
+      in.require(s.ly > 0 && std::isfinite(s.ly), "system.box[1]", s.ly, "must be > 0");
+    } else if (compressed) {
       std::tie(s.lx, s.ly) = seed_box(s.disk_area(), s.prepare.phi_initial);
-      in.record("system.box", {s.lx, s.ly});
+      in.record(kBox, {s.lx, s.ly});
+    } else {
+      throw InputError(kBox.name(), "(missing)",
+                       "must be an array of 2 numbers [Lx, Ly] (or set initial.from to a "
+                       "packing made by granudiff prepare, or system.phi to prepare one)");
     }
-    if (!run && !in.has("initial.position") && !in.has("initial.placement"))
-      in.string("initial.placement", std::string("random")); // the seed's protocol
-    if (!in.has("initial.position") && !in.has("initial.placement"))
-      throw InputError("initial.position", "(missing)",
+    if (compressed && !in.has(kPosition) && !in.has(kPlacement))
+      in.string(kPlacement, std::string("random")); // the seed's protocol
+    if (!in.has(kPosition) && !in.has(kPlacement))
+      throw InputError(kPosition.name(), "(missing)",
                        "give n pairs [x, y], set initial.placement = \"random\", or set "
                        "initial.from to a packing");
-    s.placement = in.has("initial.position") ? "" : in.string("initial.placement", std::nullopt);
+    s.placement = in.has(kPosition) ? "" : in.string(kPlacement, std::nullopt);
     if (!s.placement.empty() && s.placement != "random")
-      throw InputError("initial.placement", "\"" + s.placement + "\"", "must be \"random\"");
+      throw InputError(kPlacement.name(), "\"" + s.placement + "\"", "must be \"random\"");
     if (s.placement.empty()) {
-      s.position = in.points("initial.position", s.n, false);
+      s.position = in.points(kPosition, s.n);
       for (int i = 0; i < s.n; ++i) {
         const double x = s.position(0, i), y = s.position(1, i);
         if (!(x >= 0 && x < s.lx && y >= 0 && y < s.ly))
@@ -474,45 +348,38 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
       }
     }
   }
-  s.velocity = in.points("initial.velocity", s.n, true);
-  s.omega = in.scalars("initial.omega", s.n);
-  if (!s.velocity.allFinite())
-    throw InputError("initial.velocity", "(non-finite)", "must be finite");
-  if (!s.omega.allFinite()) throw InputError("initial.omega", "(non-finite)", "must be finite");
+  s.velocity = in.points(kVelocity, s.n);
+  s.omega = in.scalars(kOmega, s.n);
+  if (!s.velocity.allFinite()) throw InputError(kVelocity.name(), "(non-finite)", "must be finite");
+  if (!s.omega.allFinite()) throw InputError(kOmega.name(), "(non-finite)", "must be finite");
 
-  StepperOptions& o = s.integrator;
-  o.name = in.string("integrator.stepper", std::string("verlet"));
-  o.dt = in.number("integrator.dt", 5e-4);
-  require(o.dt > 0 && std::isfinite(o.dt), "integrator.dt", o.dt, "must be > 0");
-  o.splitting = in.string("integrator.splitting", std::string("lie"));
-  o.table = in.string("integrator.table", std::string("dormand-prince"));
-  o.adaptive = in.boolean("integrator.adaptive", false);
-  o.rtol = in.number("integrator.rtol", 1e-8);
-  require(o.rtol > 0 && std::isfinite(o.rtol), "integrator.rtol", o.rtol, "must be > 0");
-  o.atol = in.number("integrator.atol", 1e-10);
-  require(o.atol > 0 && std::isfinite(o.atol), "integrator.atol", o.atol, "must be > 0");
-  validate_stepper_options(o); // names of steppers, tables and splittings
-  s.skin = in.number("neighbours.skin", 0.3);
-  require(s.skin > 0 && std::isfinite(s.skin), "neighbours.skin", s.skin, "must be > 0");
+  s.integrator = read_stepper_options(in);
+  s.skin = in.number(kSkin);
+  in.require(s.skin > 0 && std::isfinite(s.skin), kSkin, s.skin, "must be > 0");
 
-  s.steps = run ? in.integer("run.steps", std::nullopt) : in.integer("run.steps", 0);
-  require(s.steps >= 0, "run.steps", double(s.steps), "must be >= 0");
+  s.steps = in.integer(kSteps, run ? std::nullopt : std::optional<std::int64_t>(0));
+  in.require(s.steps >= 0, kSteps, double(s.steps), "must be >= 0");
   // A seed is never chosen silently: required whenever the run draws random numbers; a run that
   // draws none records seed 0 (unused).
   const bool needs_seed = s.agitation.has_value() || s.placement == "random";
-  if (needs_seed && !in.has("run.seed"))
+  if (needs_seed && !in.has(kSeed))
     throw InputError(
-        "run.seed", "(missing)",
+        kSeed.name(), "(missing)",
         "an integer >= 0 is required with [agitation] or initial.placement = \"random\"");
-  const std::int64_t seed = in.integer("run.seed", std::int64_t{0});
-  require(seed >= 0, "run.seed", double(seed), "must be an integer >= 0");
+  const std::int64_t seed = in.integer(kSeed, 0);
+  in.require(seed >= 0, kSeed, double(seed), "must be an integer >= 0");
   s.seed = static_cast<std::uint64_t>(seed);
   s.has_seed = needs_seed || seed != 0;
-  s.trajectory_every = in.integer("run.trajectory_every", 0);
-  require(s.trajectory_every >= 0, "run.trajectory_every", double(s.trajectory_every),
-          "must be >= 0 (0: no trajectory)");
-  s.check_every = in.integer("run.check_every", 100);
-  require(s.check_every >= 1, "run.check_every", double(s.check_every), "must be >= 1");
+  s.trajectory_every = in.integer(kTrajectoryEvery);
+  in.require(s.trajectory_every >= 0, kTrajectoryEvery, double(s.trajectory_every),
+             "must be >= 0 (0: no trajectory)");
+  s.check_every = in.integer(kCheckEvery);
+  in.require(s.check_every >= 1, kCheckEvery, double(s.check_every), "must be >= 1");
+  s.checkpoint_every = in.integer(kCheckpointEvery);
+  in.require(s.checkpoint_every >= 0, kCheckpointEvery, double(s.checkpoint_every),
+             "must be >= 0 (0: no checkpoints)");
+  s.equilibrate = in.integer(kEquilibrate);
+  in.require(s.equilibrate >= 0, kEquilibrate, double(s.equilibrate), "must be >= 0 steps");
   if (s.agitation && s.agitation->calibration && s.agitation->calibration->block < s.check_every)
     throw InputError("agitation.calibration_block", std::to_string(s.agitation->calibration->block),
                      "must be at least run.check_every = " + std::to_string(s.check_every) +
@@ -520,21 +387,16 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
 
   if (s.from.empty()) {
     validate_box(s);
-    if (purpose == ScenePurpose::prepare) {
-      const double phi_box = s.disk_area() / (s.lx * s.ly);
-      if (*s.phi < phi_box * (1 - 1e-12))
-        throw InputError("system.phi", show_number(*s.phi),
-                         "must be at least the area fraction " + show_number(phi_box) +
-                             " of the initial box (prepare.phi_initial or system.box): prepare "
-                             "only compresses");
-    }
-    if (purpose == ScenePurpose::jam) {
-      const double phi_box = s.disk_area() / (s.lx * s.ly);
-      if (s.jam.phi_max <= phi_box)
-        throw InputError("jam.phi_max", show_number(s.jam.phi_max),
-                         "must exceed the area fraction " + show_number(phi_box) +
-                             " of the initial box (prepare.phi_initial or system.box)");
-    }
+    const double phi_box = s.disk_area() / (s.lx * s.ly);
+    if (s.phi && compressed && purpose != ScenePurpose::jam && *s.phi < phi_box * (1 - 1e-12))
+      throw InputError(kPhi.name(), show_number(*s.phi),
+                       "must be at least the area fraction " + show_number(phi_box) +
+                           " of the initial box (prepare.phi_initial or system.box): prepare "
+                           "only compresses");
+    if (purpose == ScenePurpose::jam && s.jam.phi_max <= phi_box)
+      throw InputError("jam.phi_max", show_number(s.jam.phi_max),
+                       "must exceed the area fraction " + show_number(phi_box) +
+                           " of the initial box (prepare.phi_initial or system.box)");
   }
   s.resolved = std::move(table);
   return s;
@@ -542,8 +404,82 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
 
 } // namespace
 
-const std::vector<std::string>& scene_keys() {
-  return kKeys;
+std::vector<std::string> scene_keys() {
+  std::vector<std::string> out;
+  for (const KeyInfo* k : ordered_keys())
+    out.push_back(k->name);
+  return out;
+}
+
+const std::vector<std::pair<std::string, std::string>>& scene_sections() {
+  return kSections;
+}
+
+std::string describe_scene_keys() {
+  const auto keys = ordered_keys();
+  std::size_t name_width = 0, default_width = 0;
+  for (const KeyInfo* k : keys) {
+    name_width = std::max(name_width, k->key().size());
+    default_width = std::max(default_width, k->default_text.size());
+  }
+  default_width = std::min<std::size_t>(default_width, 24);
+  std::ostringstream out;
+  out << "Scene keys (section.key, default, meaning); README \"Scene keys\" explains them.\n";
+  for (const auto& [section, what] : kSections) {
+    std::vector<std::string> files;
+    for (const KeyInfo* k : keys)
+      if (k->section() == section && std::find(files.begin(), files.end(), k->file) == files.end())
+        files.push_back(k->file);
+    std::string declared;
+    for (const auto& f : files)
+      declared += (declared.empty() ? "" : ", ") + f;
+    // A condition shared by every key of the section is shown once, in its heading.
+    std::optional<std::string> common;
+    for (const KeyInfo* k : keys)
+      if (k->section() == section) {
+        if (!common)
+          common = k->when;
+        else if (*common != k->when)
+          common = "";
+      }
+    const bool shared = common && !common->empty();
+    out << "\n[" << section << "]  " << what << (shared ? " (only " + *common + ")" : "")
+        << "  (declared in " << declared << ")\n";
+    for (const KeyInfo* k : keys) {
+      if (k->section() != section) continue;
+      std::string line = "  " + k->key();
+      line.resize(2 + name_width + 2, ' ');
+      line += k->default_text;
+      if (k->default_text.size() <= default_width)
+        line.resize(2 + name_width + 2 + default_width + 2, ' ');
+      else
+        line += "  ";
+      line += k->description;
+      if (!k->when.empty() && !shared) line += " [only " + k->when + "]";
+      out << line << "\n";
+    }
+  }
+  return out.str();
+}
+
+SceneEdits::SceneEdits(const std::vector<std::string>& sets) {
+  for (const auto& s : sets)
+    set(s);
+}
+
+SceneEdits::SceneEdits(std::initializer_list<std::string> sets) {
+  for (const auto& s : sets)
+    set(s);
+}
+
+SceneEdits& SceneEdits::set(std::string assignment) {
+  list_.push_back({SceneEdit::set, std::move(assignment)});
+  return *this;
+}
+
+SceneEdits& SceneEdits::unset(std::string key) {
+  list_.push_back({SceneEdit::unset, std::move(key)});
+  return *this;
 }
 
 double Scene::disk_area() const {
@@ -575,8 +511,8 @@ void validate_box(const Scene& s) {
   }
 }
 
-Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& overrides,
-                  const std::string& origin, ScenePurpose purpose) {
+Scene parse_scene(std::string_view toml_text, const SceneEdits& edits, const std::string& origin,
+                  ScenePurpose purpose) {
   toml::table table;
   try {
     table = toml::parse(toml_text, origin);
@@ -586,18 +522,21 @@ Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& ov
     throw InputError(origin + ": TOML syntax error at " + where.str() + ": " +
                      std::string(e.description()));
   }
-  for (const auto& o : overrides)
-    apply_override(table, o);
+  for (const SceneEdit& e : edits.list()) {
+    if (e.kind == SceneEdit::set)
+      apply_set(table, e.text);
+    else
+      apply_unset(table, e.text);
+  }
   return read_scene(std::move(table), purpose);
 }
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides,
-                 ScenePurpose purpose) {
+Scene load_scene(const std::string& path, const SceneEdits& edits, ScenePurpose purpose) {
   std::ifstream file(path);
   if (!file) throw InputError("scene", path, "cannot be read (no such file or no permission)");
   std::stringstream text;
   text << file.rdbuf();
-  return parse_scene(text.str(), overrides, path, purpose);
+  return parse_scene(text.str(), edits, path, purpose);
 }
 
 } // namespace granudiff

@@ -1,9 +1,14 @@
 #pragma once
 // A scene: every parameter of one run, read from TOML, validated once, then immutable.
-// Keys, defaults and units are listed in README "Scene keys"; kScene keys below is the
-// authoritative list. Errors throw InputError naming the key, the value and what is allowed.
+// Each key is declared once, beside the module that reads it (src/scene/reader.hpp: Key), with
+// its default and meaning: src/scene/scene.cpp ([system], [contact], [agitation], [initial],
+// [neighbours], [run]), integrators/stepper_options.cpp ([integrator]),
+// src/protocols/prepare_params.cpp ([prepare], [jam]), src/protocols/calibration_params.cpp
+// (the calibration keys of [agitation]). `granudiff keys` lists them; README "Scene keys"
+// explains them. Errors throw InputError naming the key, the value and what is allowed.
 #include <Eigen/Core>
 #include <cstdint>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -13,44 +18,19 @@
 #include <toml++/toml.h>
 
 #include "integrators/stepper_options.hpp"
+#include "src/protocols/calibration_params.hpp"
+#include "src/protocols/prepare_params.hpp"
 
 namespace granudiff {
-
-// Calibration of Gamma to a target temperature (agitation.temperature; src/protocols/calibrate.hpp).
-struct CalibrationParams {
-  double temperature = 0;             // target T = m<v^2>/2, > 0
-  double tolerance = 0.01;            // relative: |T - target| and 3 standard errors below this
-  std::int64_t block = 2000;          // steps per measuring block
-  std::int64_t warmup = 200'000;      // steps run (unmeasured) once T is within 3 tol of target
-  std::int64_t max_steps = 2'000'000; // equilibration longer than this is an error
-  double Gamma_max = 0; // a calibration needing more is an error (default 100 x guess)
-};
 
 struct AgitationParams {
   double gamma;                  // background damping rate: force -m gamma v
   double Gamma;                  // kick strength: impulse sqrt(Gamma dt) R per step, <R . R> = 1
-                                 // (with a calibration: the free-disk guess 4 m gamma T)
+                                 // (with a calibration: the free-disk guess 4 m gamma T; with
+                                 // Gamma_from: NaN until the run layer reads the file)
   std::string noise = "uniform"; // distribution of R: "uniform" or "gaussian"
   std::optional<CalibrationParams> calibration; // set by agitation.temperature
-};
-
-// Quasistatic compression ([prepare]; src/protocols/compress.hpp and fire.hpp).
-struct PrepareParams {
-  double phi_initial = 0.4;  // area fraction of the default placement box
-  double dphi = 1e-3;        // area-fraction increment of one affine step above phi_fine
-  double dphi_coarse = 0.01; // ... and below phi_fine, far from jamming
-  double phi_fine = 0.7;
-  double force_tolerance = 1e-4;          // relaxed when max |F_i| and max |tau_i| / R_i are below
-  double fire_dt = 3e-4;                  // FIRE's initial step (its largest is 10 times this)
-  std::int64_t max_relax_steps = 200'000; // per relaxation; more is a compression that failed
-};
-
-// Jamming-point measurement ([jam]; src/protocols/jam.hpp).
-struct JamParams {
-  std::int64_t seeds = 5;           // packings, seeds run.seed, run.seed + 1, ...
-  double pressure_threshold = 1e-6; // phi_J: first phi with P / Kn above this
-  double pressure_stop = 1e-4;      // compression stops once P / Kn exceeds this
-  double phi_max = 0.9;             // ... or phi reaches this
+  std::string Gamma_from; // agitation.Gamma_from: a run file whose calibrated Gamma to use; ""
 };
 
 // What a scene is read for: the command decides which keys are required.
@@ -82,6 +62,7 @@ struct Scene {
   bool has_seed = false;
   std::int64_t trajectory_every = 0;
   std::int64_t check_every = 100;
+  std::int64_t checkpoint_every = 0, equilibrate = 0; // run.checkpoint_every, run.equilibrate
   // [prepare], [jam]
   PrepareParams prepare;
   JamParams jam;
@@ -94,17 +75,44 @@ struct Scene {
   double disk_area() const;
 };
 
-// All keys a scene may contain, as "section.key".
-const std::vector<std::string>& scene_keys();
+// All keys a scene may contain, as "section.key" (the declared keys, in listing order).
+std::vector<std::string> scene_keys();
+// The sections of a scene, in order, with one line on each.
+const std::vector<std::pair<std::string, std::string>>& scene_sections();
+// Every key by section with its default and meaning (`granudiff keys`), from the declarations.
+std::string describe_scene_keys();
 
-// Parses TOML text (origin names it in messages), applies "section.key=VALUE" overrides
-// (VALUE is any TOML value; a bare word is taken as a string), and validates for `purpose`:
-// run needs run.steps and a box (system.box, or initial.from); prepare needs system.phi; prepare
-// and jam place the disks themselves (random placement unless initial.position is given) in
-// system.box or, by default, the seed-shaped box of area fraction prepare.phi_initial.
-Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& overrides,
+// The --set and --unset options of the command line, in their order: each applies to the scene
+// as read from the file and after the edits before it. set: "section.key=VALUE" (VALUE any TOML
+// value; a bare word is taken as a string); unset: "section.key" removes that key, "section" the
+// whole section (absent keys: nothing to do; unknown keys and sections are errors).
+struct SceneEdit {
+  enum Kind { set, unset } kind;
+  std::string text;
+};
+class SceneEdits {
+public:
+  SceneEdits() = default;
+  SceneEdits(const std::vector<std::string>& sets); // only --set, in order
+  SceneEdits(std::initializer_list<std::string> sets);
+  SceneEdits& set(std::string assignment);
+  SceneEdits& unset(std::string key);
+  const std::vector<SceneEdit>& list() const { return list_; }
+
+private:
+  std::vector<SceneEdit> list_;
+};
+
+// Parses TOML text (origin names it in messages), applies the edits, and validates for
+// `purpose`. run needs run.steps and a box: system.box, initial.from (the packing's), or
+// system.phi (the run layer prepares the packing as prepare does, so the scene resolves the same
+// initial box and [prepare] keys). prepare needs system.phi. Where the disks are compressed
+// (prepare, jam, a run at system.phi without initial.from) they are placed at random unless
+// initial.position is given, in system.box or, by default, the seed-shaped box of area fraction
+// prepare.phi_initial.
+Scene parse_scene(std::string_view toml_text, const SceneEdits& edits,
                   const std::string& origin = "scene", ScenePurpose purpose = ScenePurpose::run);
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides,
+Scene load_scene(const std::string& path, const SceneEdits& edits,
                  ScenePurpose purpose = ScenePurpose::run);
 
 // The seed's box shape Lx : Ly = 57 : 102 (small diameters), scaled so that disks of total area
