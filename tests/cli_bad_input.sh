@@ -88,6 +88,63 @@ status=$?
 grep -qF -- "--out" "$tmp/o.err" || fail "--out in a missing directory" "stderr does not name --out"
 [[ -s "$tmp/o.out" ]] && fail "--out in a missing directory" "stdout not empty"
 
+# Scene edits and value rules.
+run_case "non-integral float for an integer key" 2 "run.steps = 1.5|must be an integer" -- \
+  "$two" --set run.steps=1.5
+run_case "ARKODE option with another stepper" 2 \
+  "integrator.adaptive = true|applies to integrator.stepper = \"arkode\" only" -- \
+  "$two" --set integrator.adaptive=true
+run_case "radii in the wrong order" 2 "system.radii|must be [small, large]" -- \
+  "$two" --set 'system.radii=[0.7,0.5]'
+run_case "--unset of an unknown key" 2 "--unset = contact.friction|unknown key" -- \
+  "$two" --unset contact.friction
+run_case "--unset of a required key" 2 "run.steps = (missing)" -- "$two" --unset run.steps
+run_case "--set then --unset, in order" 2 "run.steps = (missing)" -- \
+  "$two" --set run.steps=5 --unset run.steps
+run_case "a --set does not replace the other of an exclusive pair" 2 \
+  "agitation.temperature|exactly one|agitation.Gamma = 1|--unset" -- \
+  "$two" --set agitation.temperature=1.0 --set agitation.Gamma=1.0 --set run.seed=1
+
+# --out must name a file in an existing directory, for every command: status 2, one line naming
+# --out, nothing on stdout, nothing written (no FILE.partial beside it, nothing in it).
+demo="$src/studies/scenes/agitated.toml"
+for command in run prepare jam; do
+  scene=$two
+  [[ $command != run ]] && scene=$demo
+  for kind in directory parent; do
+    cases=$((cases + 1))
+    dir="$tmp/out-$command-$kind"
+    mkdir -p "$dir/d"
+    out="$dir/d"
+    [[ $kind == parent ]] && out="$dir/no/such/x.h5"
+    "$bin" "$command" "$scene" --set system.n=64 --out "$out" >"$dir/stdout" 2>"$dir/stderr"
+    status=$?
+    name="$command --out ($kind)"
+    [[ $status -eq 2 ]] || fail "$name" "exit status $status, expected 2"
+    [[ $(wc -l <"$dir/stderr") -eq 1 ]] || fail "$name" "stderr is not one line: $(cat "$dir/stderr")"
+    grep -qF -- "--out = $out" "$dir/stderr" || fail "$name" "stderr does not name --out"
+    [[ -s "$dir/stdout" ]] && fail "$name" "stdout not empty"
+    left=$(find "$dir" -mindepth 1 -not -name stdout -not -name stderr -not -path "$dir/d")
+    [[ -n $left ]] && fail "$name" "left behind: $left"
+    echo "ran: $name -> status $status: $(head -n 1 "$dir/stderr")"
+  done
+done
+
+# granudiff keys and --version: status 0, generated from the declarations.
+cases=$((cases + 1))
+"$bin" keys >"$tmp/keys.out" 2>"$tmp/keys.err" || fail "keys" "exit status $?"
+for needle in "[system]" "[agitation]" "calibration_block" "Gamma_from" "[integrator]" "rtol" \
+  "checkpoint_every" "equilibrate" "[jam]" "phi_max"; do
+  grep -qF -- "$needle" "$tmp/keys.out" || fail "keys" "does not list '$needle'"
+done
+cases=$((cases + 1))
+version=$("$bin" --version 2>&1)
+status=$?
+[[ $status -eq 0 ]] || fail "--version" "exit status $status"
+[[ $version =~ ^granudiff\ [0-9]+\.[0-9]+\.[0-9]+\ \(git\ [0-9a-z]+\)$ ]] ||
+  fail "--version" "unexpected: $version"
+echo "ran: keys, --version -> $version"
+
 # Unstable runs: status 3. Two disks approaching at 20 overlap by 0.75 (R_i + R_j) after one
 # step of 0.05; the agitated packing at dt = 0.01 overlaps beyond 0.2 within 100 steps.
 run_case "unstable two-disk run (checked every step)" 3 "unstable" -- \

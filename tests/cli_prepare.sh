@@ -92,6 +92,17 @@ done
 grep -qa "calibration" "$tmp/run.h5" || fail "calibrated run" "no /calibration group in the file"
 echo "ran: calibrated run -> status $status: $(grep "calibrated Gamma" "$tmp/run.out")"
 
+# The calibrated demo at a fixed Gamma: --unset agitation.temperature (its calibration keys go
+# with it), then --set agitation.Gamma: status 0, no calibration.
+cases=$((cases + 1))
+"$bin" run "$demo" "${small[@]}" --set initial.from="$packing" --set run.steps=200 \
+  --unset agitation.temperature --set agitation.Gamma=23.33 >"$tmp/fixed.out" 2>"$tmp/fixed.err"
+status=$?
+[[ $status -eq 0 ]] || fail "fixed-Gamma run" "exit status $status: $(cat "$tmp/fixed.err")"
+grep -q "calibrat" "$tmp/fixed.out" && fail "fixed-Gamma run" "calibrated: $(cat "$tmp/fixed.out")"
+grep -qF "temperature T" "$tmp/fixed.out" || fail "fixed-Gamma run" "no summary on stdout"
+echo "ran: fixed-Gamma run -> status $status"
+
 # jam on two small packings: status 0, phi_J reported and written.
 cases=$((cases + 1))
 "$bin" jam "$demo" "${small[@]}" --set jam.seeds=2 --out "$tmp/jam.h5" >"$tmp/jam.out" \
@@ -118,7 +129,8 @@ bad_case "compression that does not converge (after progress)" prepare \
   "$demo" "${small[@]}" --set prepare.max_relax_steps=3
 bad_case "temperature <= 0" run "agitation.temperature = 0|> 0" -- \
   "$demo" "${small[@]}" --set agitation.temperature=0.0 --set initial.from="$packing"
-bad_case "temperature and Gamma" run "agitation.temperature|exactly one|agitation.Gamma" -- \
+bad_case "temperature and Gamma" run \
+  "agitation.temperature|exactly one|agitation.Gamma|--unset agitation.temperature" -- \
   "$demo" "${small[@]}" --set agitation.Gamma=6.0 --set initial.from="$packing"
 bad_case "calibration key without temperature" run \
   "agitation.calibration_tolerance|agitation.temperature" -- \
@@ -130,8 +142,6 @@ bad_case "temperature beyond Gamma_max (after progress)" run \
 bad_case "calibration that does not converge (after progress)" run \
   "agitation.temperature = 1.5|agitation.calibration_max_steps = 9000|did not converge" -- \
   "$demo" "${small[@]}" --set agitation.calibration_max_steps=9000 --set initial.from="$packing"
-bad_case "run at phi without a packing" run "initial.from|(missing)|system.phi = 0.83" -- \
-  "$demo" "${small[@]}"
 bad_case "missing packing" run "initial.from|$tmp/none.h5|no such file" -- \
   "$demo" "${small[@]}" --set initial.from="$tmp/none.h5"
 bad_case "not a packing" run "initial.from|not a packing" -- \

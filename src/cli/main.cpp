@@ -1,7 +1,9 @@
 // granudiff command line:
-//   granudiff run SCENE.toml [--set section.key=VALUE]... [--out FILE.h5]
-//   granudiff prepare SCENE.toml [--set ...]... --out PACKING.h5 [--reuse]
-//   granudiff jam SCENE.toml [--set ...]... [--out FILE.h5]
+//   granudiff run SCENE.toml [--set section.key=VALUE | --unset section.key]... [--out FILE.h5]
+//   granudiff prepare SCENE.toml [--set ... | --unset ...]... --out PACKING.h5 [--reuse]
+//   granudiff jam SCENE.toml [--set ... | --unset ...]... [--out FILE.h5]
+//   granudiff keys        every scene key with its default and meaning
+//   granudiff --version
 // Exit status: 0 success, 2 bad input (one line naming key, value and what is allowed; also a
 // compression or a temperature calibration that cannot succeed), 3 numerically unstable run,
 // 1 anything else.
@@ -11,8 +13,8 @@
 #include "src/protocols/calibrate.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/protocols/jam.hpp"
-#include "src/scene/scene.hpp"
 #include "src/run/simulation.hpp"
+#include "src/scene/scene.hpp"
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -53,8 +55,7 @@ void print_summary(const Simulation& sim, const RunSummary& r,
   std::printf("  neighbour-list builds        %ld\n", r.neighbour_builds);
 }
 
-int run(const std::string& scene_path, const std::vector<std::string>& sets,
-        const std::string& out_path) {
+int run(const std::string& scene_path, const SceneEdits& sets, const std::string& out_path) {
   const Scene scene = load_scene(scene_path, sets);
   Simulation sim = build_simulation(scene);
   std::unique_ptr<RunWriter> writer;
@@ -111,8 +112,8 @@ void print_step(const CompressionStep& s) {
   std::fflush(stdout);
 }
 
-int prepare(const std::string& scene_path, const std::vector<std::string>& sets,
-            const std::string& out_path, bool reuse) {
+int prepare(const std::string& scene_path, const SceneEdits& sets, const std::string& out_path,
+            bool reuse) {
   const Scene scene = load_scene(scene_path, sets, ScenePurpose::prepare);
   if (out_path.empty()) throw InputError("--out", "(missing)", "prepare needs --out PACKING.h5");
   const std::string key = preparation_key(scene.resolved);
@@ -159,8 +160,7 @@ int prepare(const std::string& scene_path, const std::vector<std::string>& sets,
   return 0;
 }
 
-int jam(const std::string& scene_path, const std::vector<std::string>& sets,
-        const std::string& out_path) {
+int jam(const std::string& scene_path, const SceneEdits& sets, const std::string& out_path) {
   const Scene scene = load_scene(scene_path, sets, ScenePurpose::jam);
   if (!out_path.empty()) {
     RunWriter probe(out_path);
@@ -191,33 +191,72 @@ int jam(const std::string& scene_path, const std::vector<std::string>& sets,
   return 0;
 }
 
+// --out must name a file in an existing directory: checked before any work, so that a bad
+// --out leaves nothing behind (a directory would get a FILE.partial beside it).
+void check_out(const std::string& out_path) {
+  if (out_path.empty()) return;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path out(out_path);
+  if (fs::is_directory(out, ec))
+    throw InputError("--out", out_path, "is a directory: must name a file (FILE.h5)");
+  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw InputError("--out", out_path,
+                     "its directory " + parent.string() + " does not exist: create it first");
+}
+
+// The --set and --unset options of a command, in command-line order.
+SceneEdits edits_of(const CLI::App& command) {
+  SceneEdits edits;
+  const CLI::Option* set = command.get_option("--set");
+  const CLI::Option* unset = command.get_option("--unset");
+  std::size_t sets = 0, unsets = 0;
+  for (const CLI::Option* o : command.parse_order()) {
+    if (o == set) edits.set(set->results().at(sets++));
+    if (o == unset) edits.unset(unset->results().at(unsets++));
+  }
+  return edits;
+}
+
+void add_edit_options(CLI::App* command, std::vector<std::string>& sets,
+                      std::vector<std::string>& unsets) {
+  command->add_option("--set", sets, "override a scene key: section.key=VALUE (TOML value)")
+      ->allow_extra_args(false);
+  command
+      ->add_option("--unset", unsets,
+                   "remove a scene key (section.key) or section; with --set in command-line order")
+      ->allow_extra_args(false);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"granudiff: agitated frictional granular disks"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("granudiff ") + GRANUDIFF_VERSION + " (git " +
+                                        GRANUDIFF_GIT_REVISION + ")");
   std::string scene_path, out_path;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, unsets;
   CLI::App* run_cmd = app.add_subcommand("run", "run a scene");
   run_cmd->add_option("scene", scene_path, "scene file (TOML)")->required();
-  run_cmd->add_option("--set", sets, "override a scene key: section.key=VALUE (TOML value)")
-      ->allow_extra_args(false);
+  add_edit_options(run_cmd, sets, unsets);
   run_cmd->add_option("--out", out_path, "HDF5 output file");
   bool reuse = false;
   CLI::App* prepare_cmd =
       app.add_subcommand("prepare", "place disks at random and compress them to system.phi");
   prepare_cmd->add_option("scene", scene_path, "scene file (TOML)")->required();
-  prepare_cmd->add_option("--set", sets, "override a scene key: section.key=VALUE (TOML value)")
-      ->allow_extra_args(false);
+  add_edit_options(prepare_cmd, sets, unsets);
   prepare_cmd->add_option("--out", out_path, "packing file (HDF5)")->required();
   prepare_cmd->add_flag("--reuse", reuse,
                         "keep --out if it holds a packing of the same preparation parameters");
   CLI::App* jam_cmd =
       app.add_subcommand("jam", "compress un-agitated packings through jamming: phi_J over seeds");
   jam_cmd->add_option("scene", scene_path, "scene file (TOML)")->required();
-  jam_cmd->add_option("--set", sets, "override a scene key: section.key=VALUE (TOML value)")
-      ->allow_extra_args(false);
+  add_edit_options(jam_cmd, sets, unsets);
   jam_cmd->add_option("--out", out_path, "HDF5 file of the compression curves");
+  CLI::App* keys_cmd =
+      app.add_subcommand("keys", "list every scene key with its default and meaning, by section");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -225,9 +264,14 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*run_cmd) return run(scene_path, sets, out_path);
-    if (*prepare_cmd) return prepare(scene_path, sets, out_path, reuse);
-    if (*jam_cmd) return jam(scene_path, sets, out_path);
+    if (*keys_cmd) {
+      std::fputs(describe_scene_keys().c_str(), stdout);
+      return 0;
+    }
+    check_out(out_path);
+    if (*run_cmd) return run(scene_path, edits_of(*run_cmd), out_path);
+    if (*prepare_cmd) return prepare(scene_path, edits_of(*prepare_cmd), out_path, reuse);
+    if (*jam_cmd) return jam(scene_path, edits_of(*jam_cmd), out_path);
   } catch (const InputError& e) {
     std::fprintf(stderr, "granudiff: error: %s\n", e.what());
     return 2;
