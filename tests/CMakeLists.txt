@@ -10,7 +10,9 @@ foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source} $<TARGET_OBJECTS:catch_main>)
   target_link_libraries(${name} PRIVATE granudiff_core Catch2::Catch2 GSL::gsl)
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 600)
+  # --warn NoAssertions: a test case that asserts nothing fails (it could not have failed).
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS --warn NoAssertions
+                       PROPERTIES TIMEOUT 600)
 endforeach()
 
 # Command-line behaviour (exit status, messages, no partial files), driven by a shell script.

@@ -51,6 +51,8 @@ BranchFit fit_seed(std::uint64_t seed) {
     }
     return p < stop;
   });
+  // A fit of a, b and phi_J needs more points than parameters.
+  REQUIRE(phi.size() >= 3);
   BranchFit best;
   best.points = static_cast<int>(phi.size());
   double best_r = INFINITY;
