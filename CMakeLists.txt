@@ -54,5 +54,14 @@ target_link_libraries(granudiff_core PRIVATE
 add_executable(granudiff src/cli/main.cpp)
 target_link_libraries(granudiff PRIVATE granudiff_core CLI11::CLI11)
 
+# cmake --install build --prefix P: the binary into P/bin and, once there are any, the plotting
+# scripts of studies/plots/ into P/share/granudiff/plots.
+include(GNUInstallDirs)
+install(TARGETS granudiff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# OPTIONAL: checked at install time, so a studies/plots/ added later needs no reconfiguration.
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/studies/plots/
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/granudiff/plots
+        OPTIONAL USE_SOURCE_PERMISSIONS FILES_MATCHING PATTERN "*.py")
+
 enable_testing()
 add_subdirectory(tests)
