@@ -52,10 +52,12 @@ void write_value(hid_t group, const std::string& key, const toml::node& node) {
 void check_output_path(const std::string& path, const std::string& key) {
   namespace fs = std::filesystem;
   if (path.empty()) return;
-  if (fs::is_directory(path)) throw InputError(key, path, "is a directory: name a file");
-  const auto dir = fs::path(path).parent_path();
-  if (!dir.empty() && !fs::is_directory(dir))
-    throw InputError(key, path, "its directory does not exist");
+  std::error_code ec;
+  const fs::path out(path);
+  if (fs::is_directory(out, ec)) throw InputError(key, path, "is a directory: must name a file (FILE.h5)");
+  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw InputError(key, path, "its directory " + parent.string() + " does not exist: create it first");
 }
 
 OutputFile::OutputFile(std::string path, const std::string& kind)
