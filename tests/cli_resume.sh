@@ -28,10 +28,10 @@ Gamma = 8.0
 [initial]
 placement = "random"
 [run]
-steps = 400000
+steps = 150000
 seed = 17
-checkpoint_every = 20000
-trajectory_every = 20000
+checkpoint_every = 10000
+trajectory_every = 10000
 TOML
 cat >"$tmp/calibrated.toml" <<'TOML'
 [system]
