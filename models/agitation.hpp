@@ -62,17 +62,59 @@ struct Agitation {
   }
 };
 
-// v <- exp(-gamma dt) v + sqrt(Gamma dt) R / m, with R keyed by (seed, kicks, step, disk).
+// The kick loop, written once for every stepper. With R the unit kicks of step `step`
+// (Agitation::unit_kick) and the amplitude A = factor sqrt(Gamma dt), for every disk i and
+// component c:
+//   add_kicks:    out(c, i) = decay out(c, i) + (A / m_i) R_c    (velocity change of the kick)
+//   set_kicks:    out(c, i) =                   (A / m_i) R_c
+//   set_impulses: out(c, i) =                    A R_c           (the impulse itself, m-free)
+// (A / m_i is computed as A * inv_mass[i]; every stepper's kicks are these values, bit for bit.)
+// `factor` is a stepper's share of the step's kick: 1 for a whole kick, 1/2 for a Strang half
+// kick, BAOAB's exact-OU factor c; `out` has one column per disk (set_* resize it).
+namespace detail {
+enum class KickOutput { accumulate, assign, impulse };
+template <KickOutput Mode>
+inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::int64_t step,
+                      double amplitude, double decay, Eigen::Array2Xd& out) {
+  for (int i = 0; i < out.cols(); ++i) {
+    const auto r = a.unit_kick(step, i);
+    const double scale = Mode == KickOutput::impulse ? amplitude : amplitude * inv_mass[i];
+    if constexpr (Mode == KickOutput::accumulate) {
+      out(0, i) = decay * out(0, i) + scale * r[0];
+      out(1, i) = decay * out(1, i) + scale * r[1];
+    } else {
+      out(0, i) = scale * r[0];
+      out(1, i) = scale * r[1];
+    }
+  }
+}
+} // namespace detail
+
+inline void add_kicks(const Agitation& a, const Particles& p, std::int64_t step, double dt,
+                      double factor, Eigen::Array2Xd& out, double decay = 1.0) {
+  detail::kick_loop<detail::KickOutput::accumulate>(a, p.inv_mass, step,
+                                                    factor * std::sqrt(a.Gamma * dt), decay, out);
+}
+
+inline void set_kicks(const Agitation& a, const Particles& p, std::int64_t step, double dt,
+                      double factor, Eigen::Array2Xd& out) {
+  out.resize(2, p.size());
+  detail::kick_loop<detail::KickOutput::assign>(a, p.inv_mass, step,
+                                                factor * std::sqrt(a.Gamma * dt), 1.0, out);
+}
+
+inline void set_impulses(const Agitation& a, const Particles& p, std::int64_t step, double dt,
+                         Eigen::Array2Xd& out) {
+  out.resize(2, p.size());
+  detail::kick_loop<detail::KickOutput::impulse>(a, p.inv_mass, step, std::sqrt(a.Gamma * dt), 1.0,
+                                                 out);
+}
+
+// v <- exp(-gamma dt) v + sqrt(Gamma dt) R / m, with R keyed by (seed, kicks, step, disk): the
+// agitation step of stepper "verlet".
 inline void apply_agitation(const Agitation& a, const Particles& p, std::int64_t step, double dt,
                             Eigen::Array2Xd& velocity) {
-  const double decay = std::exp(-a.gamma * dt);
-  const double amplitude = std::sqrt(a.Gamma * dt);
-  for (int i = 0; i < velocity.cols(); ++i) {
-    const auto r = a.unit_kick(step, i);
-    const double scale = amplitude * p.inv_mass[i];
-    velocity(0, i) = decay * velocity(0, i) + scale * r[0];
-    velocity(1, i) = decay * velocity(1, i) + scale * r[1];
-  }
+  add_kicks(a, p, step, dt, 1.0, velocity, std::exp(-a.gamma * dt));
 }
 
 } // namespace granudiff

@@ -61,8 +61,7 @@ public:
     for (std::size_t k = 0; k < state.pairs.size(); ++k) {
       const Pair& p = state.pairs[k];
       const int i = p.i, j = p.j;
-      double dx = x(0, i) - x(0, j), dy = x(1, i) - x(1, j);
-      minimum_image<Periodic>(box_, dx, dy);
+      const auto [dx, dy] = separation<Periodic>(box_, x, i, j);
       const double reach = radius[i] + radius[j];
       const double r2 = dx * dx + dy * dy;
       if (r2 >= reach * reach) continue; // not touching: history stays 0 (erased)
@@ -112,8 +111,7 @@ public:
     const auto& radius = particles_.radius;
     for (std::size_t k = 0; k < state.pairs.size(); ++k) {
       const Pair& p = state.pairs[k];
-      double dx = x(0, p.i) - x(0, p.j), dy = x(1, p.i) - x(1, p.j);
-      minimum_image<Periodic>(box_, dx, dy);
+      const auto [dx, dy] = separation<Periodic>(box_, x, p.i, p.j);
       ContactGeometry g{};
       g.r = std::sqrt(dx * dx + dy * dy);
       out[2 * k] = g.r - (radius[p.i] + radius[p.j]);

@@ -1,5 +1,7 @@
 #include "models/neighbour_list.hpp"
 
+#include "models/contact_geometry.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -108,10 +110,8 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) con
         for (int k = start[c]; k < start[c + 1]; ++k) {
           const int j = members[k];
           if (j <= i) continue;
-          double dx = position(0, i) - position(0, j), dy = position(1, i) - position(1, j);
-          if (box_.periodic) minimum_image<true>(box_, dx, dy);
           const double cut = radius_[i] + radius_[j] + skin_;
-          if (dx * dx + dy * dy < cut * cut) partners.push_back(j);
+          if (separation(box_, position, i, j).r2() < cut * cut) partners.push_back(j);
         }
       }
     std::sort(partners.begin(), partners.end());
