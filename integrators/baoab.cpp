@@ -1,4 +1,5 @@
 #include "integrators/baoab.hpp"
+#include "integrators/cached_forces.hpp"
 #include "integrators/half_kick.hpp"
 
 #include <cmath>
@@ -21,14 +22,9 @@ void Baoab::step(State& state, Model& model) {
     drift_velocity_ = state.velocity;             // v_B
     const double decay = std::exp(-agitation->gamma * h);
     const double gh = agitation->gamma * h;
-    const double c = std::sqrt(-std::expm1(-2 * gh) / (2 * gh)); // exact OU variance
-    const double amplitude = c * std::sqrt(agitation->Gamma * h);
-    for (int i = 0; i < state.size(); ++i) { // O
-      const auto r = agitation->unit_kick(state.step, i);
-      state.velocity(0, i) = decay * state.velocity(0, i) + amplitude * p.inv_mass[i] * r[0];
-      state.velocity(1, i) = decay * state.velocity(1, i) + amplitude * p.inv_mass[i] * r[1];
-    }
-    state.position += (0.5 * h) * state.velocity; // A
+    const double c = std::sqrt(-std::expm1(-2 * gh) / (2 * gh));       // exact OU variance
+    add_kicks(*agitation, p, state.step, h, c, state.velocity, decay); // O
+    state.position += (0.5 * h) * state.velocity;                      // A
     drift_velocity_ = 0.5 * (drift_velocity_ + state.velocity);
     // The evaluation sees the drift velocity (history and velocity-dependent forces); the
     // state keeps v_O for the last B.
@@ -47,6 +43,22 @@ void Baoab::step(State& state, Model& model) {
   state.time += h;
   ++state.step;
   primed_step_ = state.step;
+}
+
+void Baoab::save(Archive& out) const {
+  save_forces(out, "baoab.", forces_);
+  out.put_int("baoab.primed_step", primed_step_);
+  out.put_int("baoab.evaluations", evaluations_);
+}
+
+void Baoab::load(const Archive& in) {
+  load_forces(in, "baoab.", forces_);
+  primed_step_ = in.get_int("baoab.primed_step");
+  evaluations_ = in.get_int("baoab.evaluations");
+}
+
+const Forces& Baoab::end_forces(const State& state, const Model& model) {
+  return cached_end_forces(primed_step_ == state.step, forces_, fresh_, state, model);
 }
 
 } // namespace granudiff

@@ -43,6 +43,10 @@
 // fixed-step scheme. Uniform kicks: weak order 1 for generic observables (second moments of
 // linear problems keep the Gaussian values).
 // Cost: one force evaluation per step (plus one on the first step).
+// end_forces(): the step's own evaluation F^{n+1}, tau^{n+1} at x^{n+1} and s^{n+1}, made with the
+// drift velocity vbar = (v_B + v_O)/2 and the spins w^{n+1/2} (without agitation: Verlet's
+// half-step velocities), so its normal damping and virial are those of vbar, not of the returned
+// v^{n+1}. save(): that evaluation (the next step's first B reads it), its step, the count.
 #include "integrators/stepper.hpp"
 
 #include <cstdint>
@@ -55,6 +59,9 @@ public:
   void step(State& state, Model& model) override;
   std::string name() const override { return "baoab"; }
   long force_evaluations() const override { return evaluations_; }
+  void save(Archive& out) const override;
+  void load(const Archive& in) override;
+  const Forces& end_forces(const State& state, const Model& model) override;
 
 private:
   double dt_;
@@ -62,6 +69,7 @@ private:
   Eigen::Array2Xd drift_velocity_; // vbar, swapped into the state for the evaluation
   std::int64_t primed_step_ = -1;
   long evaluations_ = 0;
+  Forces fresh_; // end_forces() before the first step
 };
 
 } // namespace granudiff

@@ -1,4 +1,5 @@
 #include "integrators/euler_maruyama.hpp"
+#include "integrators/cached_forces.hpp"
 
 #include <cmath>
 
@@ -20,14 +21,7 @@ void EulerMaruyama::step(State& state, Model& model) {
   state.velocity =
       (1 - gamma * h) * state.velocity + (forces_.force.rowwise() * p.inv_mass.transpose()) * h;
   state.omega += forces_.torque * p.inv_inertia * h;
-  if (agitation) {
-    const double amplitude = std::sqrt(agitation->Gamma * h);
-    for (int i = 0; i < state.size(); ++i) {
-      const auto r = agitation->unit_kick(state.step, i);
-      state.velocity(0, i) += amplitude * p.inv_mass[i] * r[0];
-      state.velocity(1, i) += amplitude * p.inv_mass[i] * r[1];
-    }
-  }
+  if (agitation) add_kicks(*agitation, p, state.step, h, 1.0, state.velocity);
   for (std::size_t k = 0; k < state.history.size(); ++k)
     state.history[k] += h * forces_.slip_rate[k];
   state.time += h;
@@ -40,6 +34,22 @@ void EulerMaruyama::step(State& state, Model& model) {
   ++evaluations_;
   commit_history(state, forces_);
   primed_step_ = state.step;
+}
+
+void EulerMaruyama::save(Archive& out) const {
+  save_forces(out, "euler.", forces_);
+  out.put_int("euler.primed_step", primed_step_);
+  out.put_int("euler.evaluations", evaluations_);
+}
+
+void EulerMaruyama::load(const Archive& in) {
+  load_forces(in, "euler.", forces_);
+  primed_step_ = in.get_int("euler.primed_step");
+  evaluations_ = in.get_int("euler.evaluations");
+}
+
+const Forces& EulerMaruyama::end_forces(const State& state, const Model& model) {
+  return cached_end_forces(primed_step_ == state.step, forces_, fresh_, state, model);
 }
 
 } // namespace granudiff

@@ -19,6 +19,9 @@
 // Stability: explicit Euler amplifies an undamped oscillation by (1 + (omega h)^2)^{1/2} per step,
 // so a contact gains energy; use it as a reference for order studies, not for production.
 // Cost: one force evaluation per step (plus one on the first step).
+// end_forces(): the end-of-step evaluation at y^{n+1} itself (the returned positions, velocities,
+// spins and projected histories), which is also the next step's drift. save(): that evaluation,
+// its step, the count.
 #include "integrators/stepper.hpp"
 
 #include <cstdint>
@@ -31,12 +34,16 @@ public:
   void step(State& state, Model& model) override;
   std::string name() const override { return "euler"; }
   long force_evaluations() const override { return evaluations_; }
+  void save(Archive& out) const override;
+  void load(const Archive& in) override;
+  const Forces& end_forces(const State& state, const Model& model) override;
 
 private:
   double dt_;
   Forces forces_;                 // F, tau, v_t at the start of the step
   std::int64_t primed_step_ = -1; // step at which forces_ holds them
   long evaluations_ = 0;
+  Forces fresh_; // end_forces() before the first step
 };
 
 } // namespace granudiff

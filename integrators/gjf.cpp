@@ -1,4 +1,5 @@
 #include "integrators/gjf.hpp"
+#include "integrators/cached_forces.hpp"
 #include "integrators/half_kick.hpp"
 
 #include <cmath>
@@ -23,13 +24,7 @@ void GronbechJensenFarago::step(State& state, Model& model) {
     a = (1 - g) / (1 + g);
     b = 1 / (1 + g);
     half_ = state.velocity;
-    impulse_.resize(2, n);
-    const double amplitude = std::sqrt(agitation->Gamma * h);
-    for (int i = 0; i < n; ++i) {
-      const auto r = agitation->unit_kick(state.step, i);
-      impulse_(0, i) = amplitude * r[0];
-      impulse_(1, i) = amplitude * r[1];
-    }
+    set_impulses(*agitation, p, state.step, h, impulse_);
     // The drift velocity vbar = b (v + (h/(2m)) F + beta / (2m)).
     state.velocity = b * (half_ + (impulse_.rowwise() * p.inv_mass.transpose()) * 0.5);
   }
@@ -44,6 +39,22 @@ void GronbechJensenFarago::step(State& state, Model& model) {
   state.time += h;
   ++state.step;
   primed_step_ = state.step;
+}
+
+void GronbechJensenFarago::save(Archive& out) const {
+  save_forces(out, "gjf.", forces_);
+  out.put_int("gjf.primed_step", primed_step_);
+  out.put_int("gjf.evaluations", evaluations_);
+}
+
+void GronbechJensenFarago::load(const Archive& in) {
+  load_forces(in, "gjf.", forces_);
+  primed_step_ = in.get_int("gjf.primed_step");
+  evaluations_ = in.get_int("gjf.evaluations");
+}
+
+const Forces& GronbechJensenFarago::end_forces(const State& state, const Model& model) {
+  return cached_end_forces(primed_step_ == state.step, forces_, fresh_, state, model);
 }
 
 } // namespace granudiff

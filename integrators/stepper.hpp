@@ -32,19 +32,28 @@ public:
   virtual std::string name() const = 0;
   // Force evaluations done so far (for work-precision accounting).
   virtual long force_evaluations() const = 0;
-  // Extra counters for the output file, named "group/name" (e.g. "integrator/rhs_evaluations",
-  // "collision/t_start"); each is written as attribute `name` of HDF5 group `/group`.
+  // Extra counters for the output file, named "group/name" (e.g. "integrator/rhs_evaluations");
+  // each is written as attribute `name` of HDF5 group `/group`.
   virtual std::map<std::string, double> counters() const { return {}; }
 
-  // What the stepper carries from one step to the next (cached forces, counters, an adaptive
-  // step size): save() writes it between two steps; load() into a stepper freshly built from
-  // the same options, with the State and the Model restored, makes every following step bit for
-  // bit that of the uninterrupted run.
+  // Checkpoints. Contract: save/load between steps; load into a stepper built from the same
+  // options with State and Model restored gives bitwise the uninterrupted run. save() writes what
+  // the stepper carries from one step to the next (cached forces and the step they belong to,
+  // evaluation counters, ARKODE's counters, time and step size, events not yet taken); after
+  // load() into a freshly built stepper (make_stepper with the same options), with the State
+  // copied back and Model::load done, every following step, force_evaluations(), counters() and
+  // take_events() are bit for bit those of the uninterrupted run. The one documented exception
+  // is deterministic adaptive ARKODE (integrators/arkode/arkode_erk.hpp). Names in the Archive
+  // are prefixed by the stepper's name; loading another stepper's archive throws.
+  // Tested for every registered stepper in tests/test_stepper_restart.cpp.
   virtual void save(Archive& out) const { (void)out; }
   virtual void load(const Archive& in) { (void)in; }
 
   // The contact forces of the step's last evaluation, at the positions the step returned (for
-  // observers: virial, contact count). A stepper that keeps no such evaluation makes one (pure).
+  // observers: virial, contact count). Each stepper's header says which velocities that
+  // evaluation used (only the normal-damping part of the force and the virial depends on it);
+  // a stepper with no such evaluation makes one (pure, not counted in force_evaluations()).
+  // Calling it never changes the trajectory. The reference is valid until the next step.
   virtual const Forces& end_forces(const State& state, const Model& model) {
     model.evaluate(state, 0.0, end_forces_);
     return end_forces_;

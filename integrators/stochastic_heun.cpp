@@ -1,4 +1,5 @@
 #include "integrators/stochastic_heun.hpp"
+#include "integrators/cached_forces.hpp"
 
 #include <cmath>
 
@@ -17,15 +18,7 @@ void StochasticHeun::step(State& state, Model& model) {
   }
 
   const double gamma = agitation ? agitation->gamma : 0.0;
-  if (agitation) {
-    kick_.resize(2, n);
-    const double amplitude = std::sqrt(agitation->Gamma * h);
-    for (int i = 0; i < n; ++i) {
-      const auto r = agitation->unit_kick(state.step, i);
-      kick_(0, i) = amplitude * p.inv_mass[i] * r[0];
-      kick_(1, i) = amplitude * p.inv_mass[i] * r[1];
-    }
-  }
+  if (agitation) set_kicks(*agitation, p, state.step, h, 1.0, kick_);
   drift_ = start_.force.rowwise() * p.inv_mass.transpose() - gamma * state.velocity;
 
   // Predictor, on a copy that shares the step's pair list.
@@ -61,6 +54,22 @@ void StochasticHeun::step(State& state, Model& model) {
   ++evaluations_;
   commit_history(state, start_);
   primed_step_ = state.step;
+}
+
+void StochasticHeun::save(Archive& out) const {
+  save_forces(out, "heun.", start_);
+  out.put_int("heun.primed_step", primed_step_);
+  out.put_int("heun.evaluations", evaluations_);
+}
+
+void StochasticHeun::load(const Archive& in) {
+  load_forces(in, "heun.", start_);
+  primed_step_ = in.get_int("heun.primed_step");
+  evaluations_ = in.get_int("heun.evaluations");
+}
+
+const Forces& StochasticHeun::end_forces(const State& state, const Model& model) {
+  return cached_end_forces(primed_step_ == state.step, start_, fresh_, state, model);
 }
 
 } // namespace granudiff

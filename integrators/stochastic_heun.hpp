@@ -31,6 +31,9 @@
 // included, is then first order per collision (error ~ gamma_n |v_n| h / m_eff, depending on
 // where in the step the contact begins).
 // Cost: two force evaluations per step (stage 1 reused from the end of the previous step).
+// end_forces(): the end-of-step evaluation at y^{n+1} itself (the returned positions, velocities,
+// spins and projected histories), which is also the next step's stage 1. save(): that
+// evaluation, its step, the count.
 #include "integrators/stepper.hpp"
 
 #include <cstdint>
@@ -43,6 +46,9 @@ public:
   void step(State& state, Model& model) override;
   std::string name() const override { return "heun"; }
   long force_evaluations() const override { return evaluations_; }
+  void save(Archive& out) const override;
+  void load(const Archive& in) override;
+  const Forces& end_forces(const State& state, const Model& model) override;
 
 private:
   double dt_;
@@ -53,6 +59,7 @@ private:
   Eigen::Array2Xd drift_;         // F/m - gamma v at y^n
   std::int64_t primed_step_ = -1; // step at which start_ holds stage 1
   long evaluations_ = 0;
+  Forces fresh_; // end_forces() before the first step
 };
 
 } // namespace granudiff

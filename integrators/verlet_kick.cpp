@@ -1,4 +1,5 @@
 #include "integrators/verlet_kick.hpp"
+#include "integrators/cached_forces.hpp"
 #include "integrators/half_kick.hpp"
 
 namespace granudiff {
@@ -21,6 +22,22 @@ void VerletKick::step(State& state, Model& model) {
   state.time += dt_;
   ++state.step;
   primed_step_ = state.step;
+}
+
+void VerletKick::save(Archive& out) const {
+  save_forces(out, "verlet.", forces_);
+  out.put_int("verlet.primed_step", primed_step_);
+  out.put_int("verlet.evaluations", evaluations_);
+}
+
+void VerletKick::load(const Archive& in) {
+  load_forces(in, "verlet.", forces_);
+  primed_step_ = in.get_int("verlet.primed_step");
+  evaluations_ = in.get_int("verlet.evaluations");
+}
+
+const Forces& VerletKick::end_forces(const State& state, const Model& model) {
+  return cached_end_forces(primed_step_ == state.step, forces_, fresh_, state, model);
 }
 
 } // namespace granudiff

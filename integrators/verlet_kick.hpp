@@ -12,6 +12,10 @@
 // (normal damping, the history rate v_t) use the half-step velocities, which is first order in
 // general; with additive noise the scheme is weak order 1 (strong order 1 for additive noise).
 // Cost: one force evaluation per step.
+// end_forces(): the step's own evaluation F^{n+1}, tau^{n+1} at x^{n+1} and s^{n+1}, made with the
+// half-step velocities v^{n+1/2}, w^{n+1/2} (so its normal damping, and hence its virial, is that
+// of v^{n+1/2}, not of the returned v^{n+1}). save(): that evaluation (the next step's first half
+// kick reads it), the step it belongs to and the evaluation count.
 #include "integrators/stepper.hpp"
 
 namespace granudiff {
@@ -22,10 +26,14 @@ public:
   void step(State& state, Model& model) override;
   std::string name() const override { return "verlet"; }
   long force_evaluations() const override { return evaluations_; }
+  void save(Archive& out) const override;
+  void load(const Archive& in) override;
+  const Forces& end_forces(const State& state, const Model& model) override;
 
 private:
   double dt_;
   Forces forces_;
+  Forces fresh_;                  // end_forces() before the first step
   std::int64_t primed_step_ = -1; // step at which forces_ holds F^n
   long evaluations_ = 0;
 };
