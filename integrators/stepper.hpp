@@ -46,8 +46,8 @@ public:
   // is deterministic adaptive ARKODE (integrators/arkode/arkode_erk.hpp). Names in the Archive
   // are prefixed by the stepper's name; loading another stepper's archive throws.
   // Tested for every registered stepper in tests/test_stepper_restart.cpp.
-  virtual void save(Archive& out) const { (void)out; }
-  virtual void load(const Archive& in) { (void)in; }
+  virtual void save(Archive& out) const = 0;
+  virtual void load(const Archive& in) = 0;
 
   // The contact forces of the step's last evaluation, at the positions the step returned (for
   // observers: virial, contact count). Each stepper's header says which velocities that

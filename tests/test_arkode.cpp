@@ -1,6 +1,6 @@
-// The ARKODE stepper's own behaviour: contact times from root finding, the Coulomb cap as a
-// post-step projection, history erasure, counters (also as HDF5 attributes), the cost per step,
-// table validation, and the lie / strang kick splitting.
+// The ARKODE stepper's own behaviour: contact events (onset, release) from root finding, the
+// Coulomb cap as a post-step projection, history erasure, counters (also as HDF5 attributes),
+// the cost per step, table validation, and the lie / strang kick splitting.
 #include "integrators/arkode/arkode_erk.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/run_writer.hpp"
@@ -30,6 +30,24 @@ double delta_max(double v0) {
 }
 double contact_time(double v0) {
   return 2 * 0.4 * gsl_sf_beta(0.4, 0.5) * delta_max(v0) / v0;
+}
+
+// The contact record an observer makes of the stepper's events (/collision): t_start = first
+// onset, t_end = first release after it, count = number of onsets.
+struct CollisionRecord {
+  double t_start = NAN, t_end = NAN;
+  int count = 0;
+};
+CollisionRecord record(const std::vector<granudiff::ContactEvent>& events) {
+  CollisionRecord r;
+  for (const auto& e : events) {
+    if (e.kind == granudiff::ContactEvent::onset) {
+      if (r.count++ == 0) r.t_start = e.time;
+    } else if (r.count > 0 && std::isnan(r.t_end)) {
+      r.t_end = e.time;
+    }
+  }
+  return r;
 }
 
 // Head-on: disk 0 at x = 9, disk 1 a gap g0 beyond contact, closing at v0.
@@ -76,14 +94,19 @@ TEST_CASE("contact onset and end from root finding: free flight and the Hertz co
       Simulation sim = granudiff::build_simulation(scene);
       const granudiff::test::Collision c = granudiff::test::collide(sim, 1000);
       REQUIRE(c.separated);
+      const auto events = sim.stepper->take_events();
+      REQUIRE(events.size() == 2);
+      CHECK(events[0].kind == granudiff::ContactEvent::onset);
+      CHECK(events[1].kind == granudiff::ContactEvent::release);
+      for (const auto& e : events)
+        CHECK((e.i == 0 && e.j == 1));
+      const double t_start = events[0].time, t_end = events[1].time;
+      CAPTURE(t_start - g0 / v0, (t_end - t_start) / tc - 1);
+      CHECK(std::abs(t_start - g0 / v0) < 1e-12);
+      CHECK(std::abs((t_end - t_start) / tc - 1) < 1e-6);
+      CHECK(sim.stepper->take_events().empty()); // taken: gone
       auto k = sim.stepper->counters();
-      REQUIRE(k.count("collision/t_start") == 1);
-      REQUIRE(k.count("collision/t_end") == 1);
-      CHECK(k["collision/count"] == 1);
-      CAPTURE(k["collision/t_start"] - g0 / v0,
-              (k["collision/t_end"] - k["collision/t_start"]) / tc - 1);
-      CHECK(std::abs(k["collision/t_start"] - g0 / v0) < 1e-12);
-      CHECK(std::abs((k["collision/t_end"] - k["collision/t_start"]) / tc - 1) < 1e-6);
+      CHECK(k.count("collision/t_start") == 0); // events, not counters
       CHECK(k["integrator/root_returns"] >= 2);
     }
   }
@@ -147,9 +170,10 @@ TEST_CASE("Coulomb cap holds after every macro step and the history is 0 after s
 
 // Reference: exact bookkeeping. The counters exist and agree (force evaluations = ARKODE's
 // right-hand-side evaluations + projections; no error-test failures with a fixed step; at least
-// one ARKODE step per macro step), and the CLI path (RunWriter::write_counters) stores them as
-// attributes of /collision and /integrator with the same values.
-TEST_CASE("counters: ARKODE's statistics and the contact times, also as HDF5 attributes",
+// one ARKODE step per macro step); the contact events are one onset and one release; the CLI
+// path (RunWriter::write_counters) stores the counters and the collision record made from the
+// events as attributes of /integrator and /collision with the same values.
+TEST_CASE("counters: ARKODE's statistics and the contact events, also as HDF5 attributes",
           "[arkode][counters]") {
   const double v0 = 2.0, tc = contact_time(v0);
   TwoDisk p = head_on(v0, 0.0123, tc / 50, 5.0);
@@ -157,14 +181,22 @@ TEST_CASE("counters: ARKODE's statistics and the contact times, also as HDF5 att
   Simulation sim = granudiff::build_simulation(p.scene());
   const granudiff::test::Collision c = granudiff::test::collide(sim, 1000);
   REQUIRE(c.separated);
-  const auto k = sim.stepper->counters();
+  auto k = sim.stepper->counters();
   for (const char* key :
        {"integrator/steps", "integrator/step_attempts", "integrator/rhs_evaluations",
         "integrator/error_test_failures", "integrator/projections", "integrator/resets",
-        "integrator/root_returns", "collision/t_start", "collision/t_end", "collision/count"}) {
+        "integrator/root_returns"}) {
     CAPTURE(key);
     CHECK(k.count(key) == 1);
   }
+  const CollisionRecord collision = record(sim.stepper->take_events());
+  CHECK(collision.count == 1);
+  REQUIRE(std::isfinite(collision.t_start));
+  REQUIRE(std::isfinite(collision.t_end));
+  CHECK(collision.t_end > collision.t_start);
+  k["collision/t_start"] = collision.t_start;
+  k["collision/t_end"] = collision.t_end;
+  k["collision/count"] = collision.count;
   CHECK(k.at("integrator/rhs_evaluations") + k.at("integrator/projections") ==
         double(sim.stepper->force_evaluations()));
   CHECK(k.at("integrator/error_test_failures") == 0);

@@ -68,6 +68,49 @@
 // installs equivalent ones the compiler can vectorise. The pair list is refreshed at both ends
 // of a macro step and fixed within it (the skin covers a step); a rebuild re-lays out s, so the
 // vectors are rebuilt and ARKODE is resized (ERKStepResize) or reset before the next step.
+//
+// Files (SUNDIALS headers only inside integrators/arkode/): state_vector.{hpp,cpp} the N_Vector
+// adapter (StateVector, the vectorisable kernels); erk_core.hpp/.cpp what the parts share (the
+// SUNDIALS handles, the State bound during a step, error checks); contact_roots.{hpp,cpp} root
+// finding, restarts and contact events in two-disk scenes; arkode_erk.cpp the stepper (right-hand
+// side, projection, kicks, the macro step, counters, checkpoints).
+//
+// Events (take_events): in two-disk scenes every located onset and release of the pair, at the
+// instant of zero gap (Newton step on the gap from the restart, exact in free flight), in the
+// order found. An observer reduces them (e.g. /collision: t_start = first onset, t_end = first
+// release after it, count = number of onsets); counters() holds ARKODE's statistics only.
+//
+// end_forces(): after a kick in a frictional scene (every agitated frictional step, both
+// splittings) the kick's cap projection, which is an evaluation at the returned state itself
+// (positions, velocities after the kick, spins, histories; h = 0), unless the final refresh
+// rebuilt the list; otherwise one pure evaluation at the returned state into a member (made once
+// per step however often it is called, and not counted in force_evaluations()). Either way the
+// velocities are the returned ones.
+//
+// save / load. A checkpoint holds the counters (ERKStep's own cannot be set: the adapter keeps
+// offsets), ARKODE's current time t_n (after a root restart it lags State::time by a few ulps)
+// and step size, the root directions in force, the events not yet taken, and whether the next
+// step of the uninterrupted run resets ARKODE anyway (after a kick or a list rebuild). The first
+// step after load() creates ARKODE afresh at that t_n (or at State::time where the uninterrupted
+// run resets), which in fixed-step mode is bit for bit the uninterrupted run (tested in
+// tests/test_stepper_restart.cpp, many-disk and two-disk with roots): its first stage
+// recomputes f(y_n), the same bits as the f(y_n) the uninterrupted run made at the end of its
+// last step, and that evaluation is counted once (so force_evaluations() and counters() are the
+// uninterrupted run's; the resumed run does one evaluation more than it counts).
+// Adaptive mode: the step size is restored, but not ARKODE's error-controller history (the
+// errors of the last steps, which the default PID controller reads; SUNDIALS 6.4 has no API to
+// set it) nor the first-step growth limit of a fresh integrator. A resumed adaptive run is
+// therefore bit for bit exactly where the uninterrupted run resets ARKODE at its next step
+// anyway (ERKStepReset clears that history): in agitated scenes after every kick, i.e. at every
+// step, except a step that follows a list rebuild which changed the history length, where the
+// adapter resizes ARKODE instead (ERKStepResize, which keeps the history). Elsewhere (that
+// case, and deterministic adaptive runs, which are never reset between macro steps) the resumed
+// run takes other internal steps as soon as the controller history matters and agrees only to
+// the error tolerances (measured: 160 agitated disks, one step after a resize, 2e-10 in x, 5e-7
+// in v, 2e-6 in w; a two-disk collision 1e-10 in x, 3e-9 in v, event times within 1e-10).
+// Making it bitwise would mean resetting ARKODE at every macro step, which would change the
+// uninterrupted runs; tests/test_stepper_restart.cpp asserts the bitwise cases and the
+// tolerances.
 #include "integrators/stepper.hpp"
 
 #include <memory>
@@ -95,8 +138,13 @@ public:
   // Right-hand-side evaluations plus cap projections.
   long force_evaluations() const override;
   // integrator/{steps, step_attempts, rhs_evaluations, error_test_failures, projections,
-  // resets, root_returns}; collision/{t_start, t_end, count} once a two-disk contact was found.
+  // resets, root_returns}.
   std::map<std::string, double> counters() const override;
+  void save(Archive& out) const override;
+  void load(const Archive& in) override;
+  const Forces& end_forces(const State& state, const Model& model) override;
+  // Contact onset and release of the two-disk pair, located by root finding.
+  std::vector<ContactEvent> take_events() override;
 
 private:
   struct Impl; // everything that touches SUNDIALS

@@ -1,0 +1,149 @@
+#include "integrators/arkode/contact_roots.hpp"
+
+#include "models/contact_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace granudiff::arkode {
+
+int ContactRoots::root_fn(sunrealtype, N_Vector v, sunrealtype* g, void* data) {
+  auto* core = static_cast<ErkCore*>(data);
+  return core->guarded([&] {
+    core->model->event_functions(core->view(v), core->events);
+    g[0] = core->events[0];
+    g[1] = core->events[1];
+  });
+}
+
+void ContactRoots::enable() {
+  core_.check(ERKStepRootInit(core_.mem.get(), 2, root_fn), "ERKStepRootInit");
+  core_.check(ERKStepSetNoInactiveRootWarn(core_.mem.get()), "ERKStepSetNoInactiveRootWarn");
+}
+
+void ContactRoots::set_directions(const std::array<int, 2>* found) {
+  core_.model->event_functions(*core_.state, core_.events);
+  std::array<int, 2> direction{core_.events[0] < 0 ? 1 : -1, core_.events[1] > 0 ? -1 : 1};
+  if (found)
+    for (int k = 0; k < 2; ++k)
+      if ((*found)[k] != 0) direction[k] = -(*found)[k];
+  set_directions(direction);
+}
+
+void ContactRoots::set_directions(const std::array<int, 2>& direction) {
+  direction_ = direction;
+  core_.check(ERKStepSetRootDirection(core_.mem.get(), direction_.data()),
+              "ERKStepSetRootDirection");
+}
+
+void ContactRoots::save_prev(double t) {
+  t_prev_ = t;
+  pack(*core_.state, y_prev_);
+}
+
+// Integrates from the saved start of the step that found a root to t over the smooth side
+// only, root finding off (the root sits at the end). Leaves the State at t.
+void ContactRoots::restep_to(double t) {
+  void* m = core_.mem.get();
+  unpack(y_prev_, *core_.state);
+  core_.check(ERKStepRootInit(m, 0, nullptr), "ERKStepRootInit");
+  core_.check(ERKStepReset(m, t_prev_, core_.y.get()), "ERKStepReset");
+  ++core_.resets;
+  const double h = t - t_prev_;
+  if (h <= ErkCore::tiny_time(t, core_.options.dt)) return;
+  if (core_.options.adaptive)
+    core_.check(ERKStepSetInitStep(m, h), "ERKStepSetInitStep");
+  else
+    core_.check(ERKStepSetFixedStep(m, h), "ERKStepSetFixedStep");
+  core_.check(ERKStepSetStopTime(m, t), "ERKStepSetStopTime");
+  double tret = 0;
+  core_.check(ERKStepEvolve(m, t, core_.y.get(), &tret, ARK_NORMAL), "ERKStepEvolve");
+  if (!core_.options.adaptive)
+    core_.check(ERKStepSetFixedStep(m, core_.options.dt), "ERKStepSetFixedStep");
+}
+
+// d(gap)/dt of the pair (0, 1).
+double ContactRoots::gap_rate() const {
+  const State& s = *core_.state;
+  const auto [dx, dy] = separation(core_.model->box(), s.position, 0, 1);
+  const double dvx = s.velocity(0, 0) - s.velocity(0, 1), dvy = s.velocity(1, 0) - s.velocity(1, 1);
+  return (dx * dvx + dy * dvy) / std::hypot(dx, dy);
+}
+
+ContactEvent ContactRoots::event(ContactEvent::Kind kind, double time) const {
+  const Pair& p = core_.state->pairs.at(0);
+  return ContactEvent{kind, time, p.i, p.j};
+}
+
+// A root at t_root of the step that began at t_prev: redo that step up to the root (so no
+// step straddles the non-smooth point), then restart there. Onset needs care, since with
+// damping the force jumps there: Newton steps on the gap find t_in, where the disks overlap
+// by eta (a few rounding errors of the positions), and t_out, where they are eta apart; the
+// step is redone to t_out (every stage before the contact), bridged to t_in, and restarted
+// at t_in (every stage after). The bridge costs an impulse error of order eta / delta_max.
+// Onset and release are recorded at the instant of zero gap, by a Newton step on the gap from
+// the restart (exact in free flight); the event functions are pure, so this changes nothing.
+double ContactRoots::handle_root(double t_root) {
+  std::array<int, 2> found{0, 0};
+  core_.check(ERKStepGetRootInfo(core_.mem.get(), found.data()), "ERKStepGetRootInfo");
+  ++root_returns_;
+  restep_to(t_root);
+  const bool onset = found[0]<0, release = found[0]> 0;
+  if (onset) {
+    const double eta =
+        8 * std::numeric_limits<double>::epsilon() *
+        (core_.state->position.abs().maxCoeff() + core_.model->particles().radius.maxCoeff());
+    double rate = gap_rate();
+    for (int k = 0; k < 6 && rate < 0; ++k) {
+      core_.model->event_functions(*core_.state, core_.events);
+      const double miss = core_.events[0] + eta;
+      if (std::abs(miss) <= 0.5 * eta) break;
+      t_root = std::max(t_prev_, t_root - miss / rate);
+      restep_to(t_root);
+      rate = gap_rate();
+    }
+    if (rate < 0) {
+      const double t_in = t_root, t_out = std::max(t_prev_, t_in + 2 * eta / rate);
+      restep_to(t_out);
+      save_prev(t_out);
+      restep_to(t_in);
+    }
+    core_.model->event_functions(*core_.state, core_.events);
+    events_.push_back(
+        event(ContactEvent::onset, rate < 0 ? t_root - core_.events[0] / rate : t_root));
+  } else if (release) {
+    core_.model->event_functions(*core_.state, core_.events);
+    events_.push_back(event(ContactEvent::release, t_root - core_.events[0] / gap_rate()));
+  }
+  enable();
+  core_.check(ERKStepReset(core_.mem.get(), t_root, core_.y.get()), "ERKStepReset");
+  ++core_.resets;
+  set_directions(&found);
+  return t_root;
+}
+
+void ContactRoots::integrate(double t0, double t1) {
+  void* m = core_.mem.get();
+  double tret = t0, t = t0;
+  while (t1 - t > ErkCore::tiny_time(t1, core_.options.dt)) {
+    save_prev(t);
+    core_.check(ERKStepSetStopTime(m, t1), "ERKStepSetStopTime");
+    const int flag = ERKStepEvolve(m, t1, core_.y.get(), &tret, ARK_ONE_STEP);
+    core_.check(flag, "ERKStepEvolve");
+    if (flag == ARK_ROOT_RETURN)
+      t = handle_root(tret);
+    else if (flag == ARK_TSTOP_RETURN)
+      return;
+    else
+      t = tret;
+  }
+}
+
+std::vector<ContactEvent> ContactRoots::take() {
+  std::vector<ContactEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+} // namespace granudiff::arkode
