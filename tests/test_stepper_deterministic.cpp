@@ -4,8 +4,11 @@
 // contact onset, and every fixed-step scheme is first order there, with an error of order
 // gamma_n |v_n| h / m_eff per collision that depends on where in the step the contact begins.)
 // Reference: stepper heun at dt = 4e-7 (about 4e4 steps per contact).
-// Error: |(v_0, v_1, w_0, w_1) - reference| after separation.
+// Error: |(v_0, v_1, w_0, w_1) - reference| after separation. Every registered stepper; what is
+// asserted of its order is its row's `tangential` in tests/problems/steppers.hpp (and every
+// stepper must converge: the error at the smallest step below that at the largest).
 #include "models/model.hpp"
+#include "tests/problems/steppers.hpp"
 #include "tests/problems/two_disk.hpp"
 
 #include <catch2/catch.hpp>
@@ -41,8 +44,8 @@ double slope(const std::vector<double>& h, const std::vector<double>& e) {
 
 TEST_CASE(
     "Deterministic orders with tangential history and Coulomb cap (sticking and gross "
-    "sliding oblique impacts with gamma_n = 0): heun >= 1.7 - euler 1 +- 0.3 - reference heun at "
-    "dt = 4e-7",
+    "sliding oblique impacts with gamma_n = 0): each stepper's traits row (heun >= 1.7 - euler "
+    "1 +- 0.3) - reference heun at dt = 4e-7",
     "[stepper][deterministic]") {
   const std::vector<double> steps = {2.56e-4, 1.28e-4, 6.4e-5, 3.2e-5};
   for (int sliding = 0; sliding < 2; ++sliding) {
@@ -80,16 +83,21 @@ TEST_CASE(
       else
         CHECK(capped < touching / 2);
     }
-    for (const char* name : {"verlet", "euler", "heun", "baoab", "gjf"}) {
+    for (const auto& name : steppers_under_test()) {
+      const TangentialOrder expected = traits(name).tangential;
       std::vector<double> errors;
       for (double dt : steps)
         errors.push_back((after_collision(p, name, dt) - ref).norm());
       const double s = slope(steps, errors);
       std::printf("%s %-6s errors %.2e .. %.2e  order %.2f\n", sliding ? "sliding " : "sticking",
-                  name, errors.front(), errors.back(), s);
+                  name.c_str(), errors.front(), errors.back(), s);
       INFO(name << (sliding ? " sliding" : " sticking") << ": order " << s);
-      if (std::string(name) == "heun") CHECK(s >= 1.7);
-      if (std::string(name) == "euler") CHECK(std::abs(s - 1) <= 0.3);
+      if (expected.order == 0)
+        std::printf("  %s: order not asserted (%s)\n", name.c_str(), expected.reason);
+      else if (expected.at_least)
+        CHECK(s >= expected.order);
+      else
+        CHECK(std::abs(s - expected.order) <= 0.3);
       CHECK(errors.back() < errors.front()); // every stepper converges to the same collision
     }
   }

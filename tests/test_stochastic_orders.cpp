@@ -16,7 +16,8 @@
 // (both chains see the same kicks), the second exact. This is what makes O(h^2) errors of 1e-4
 // measurable in a second. References per stepper, observable and step:
 //  - the exact discrete value of the scheme (the stationary law of its linear map, written out
-//    below from the scheme's equations, independently of the stepper code): |measured - exact
+//    in tests/problems/steppers.hpp from the scheme's equations, independently of the stepper
+//    code): |measured - exact
 //    discrete| <= 4 sigma + 1e-9;
 //  - the continuum value: the fitted slope of log|weak error| against log h must lie within 0.3
 //    of the expected weak order; where theory says the error is exactly zero, |error| <= 4 sigma
@@ -25,6 +26,7 @@
 #include "models/agitation.hpp"
 #include "src/core/rng.hpp"
 #include "tests/problems/harmonic_trap.hpp"
+#include "tests/problems/steppers.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -48,58 +50,28 @@ constexpr double kSpring = 1.0;
 constexpr double kCorrelationTime = 2.0 / kGamma; // t of <v(0).v(t)>
 const std::vector<double> kSteps = {0.05, 0.05 * M_SQRT2, 0.1, 0.1 * M_SQRT2, 0.2};
 const std::vector<double> kFreeSteps = {0.05 * M_SQRT2, 0.1, 0.1 * M_SQRT2, 0.2}; // cheaper
-// The steppers whose linear maps are written out below (a new stepper gets a map and a row).
-const std::vector<std::string> kSteppers = {"verlet", "euler", "heun", "baoab", "gjf"};
+// Every registered stepper; its linear map and expected orders are its row in
+// tests/problems/steppers.hpp (linear_step, weak).
+const std::vector<std::string>& steppers() {
+  for (const auto& name : steppers_under_test())
+    if (!traits(name).linear_step)
+      FAIL("stepper " << name << " has no linear_step in tests/problems/steppers.hpp");
+  return steppers_under_test();
+}
 
 // ---- exact discrete references: each scheme on the linear problem, per component -------------
 // y = (x, v), one step y' = M y + N xi, xi = sqrt(Gamma h) R_c / m the velocity kick of the step
-// (variance Gamma h / (2 m^2)), written from each scheme's equations with F = -k x.
+// (variance Gamma h / (2 m^2)), from each scheme's equations with F = -k x (the linear_step of
+// its row in tests/problems/steppers.hpp).
 struct LinearMap {
   Eigen::Matrix2d M;
   Eigen::Vector2d N;
 };
 
-using Scheme = std::function<std::array<double, 2>(double x, double v, double xi)>;
-
-Scheme scheme(const std::string& name, double h, double k) {
-  const double m = kMass, g = kGamma;
-  auto F = [k](double x) { return -k * x; };
-  if (name == "euler")
-    return [=](double x, double v, double xi) {
-      return std::array<double, 2>{x + h * v, v + h * (F(x) / m - g * v) + xi};
-    };
-  if (name == "heun")
-    return [=](double x, double v, double xi) {
-      const double xp = x + h * v, vp = v + h * (F(x) / m - g * v) + xi;
-      return std::array<double, 2>{x + h / 2 * (v + vp),
-                                   v + h / 2 * (F(x) / m - g * v + F(xp) / m - g * vp) + xi};
-    };
-  if (name == "verlet")
-    return [=](double x, double v, double xi) {
-      const double vh = v + h / 2 * F(x) / m, x1 = x + h * vh, v1 = vh + h / 2 * F(x1) / m;
-      return std::array<double, 2>{x1, std::exp(-g * h) * v1 + xi};
-    };
-  if (name == "baoab")
-    return [=](double x, double v, double xi) {
-      const double c = std::sqrt(-std::expm1(-2 * g * h) / (2 * g * h));
-      const double vb = v + h / 2 * F(x) / m, x1 = x + h / 2 * vb;
-      const double vo = std::exp(-g * h) * vb + c * xi, x2 = x1 + h / 2 * vo;
-      return std::array<double, 2>{x2, vo + h / 2 * F(x2) / m};
-    };
-  if (name == "gjf")
-    return [=](double x, double v, double xi) {
-      const double a = (1 - g * h / 2) / (1 + g * h / 2), b = 1 / (1 + g * h / 2);
-      const double beta = m * xi; // the impulse of the step
-      const double x1 = x + b * h * v + b * h * h / (2 * m) * F(x) + b * h / (2 * m) * beta;
-      return std::array<double, 2>{x1, a * v + h / (2 * m) * (a * F(x) + F(x1)) + b / m * beta};
-    };
-  FAIL("no linear map for stepper " << name);
-  return {};
-}
-
 LinearMap linear_map(const std::string& name, double h, double k) {
-  const Scheme s = scheme(name, h, k);
-  const auto ex = s(1, 0, 0), ev = s(0, 1, 0), en = s(0, 0, 1);
+  const LinearProblem q{h, k, kMass, kGamma};
+  const auto step = traits(name).linear_step;
+  const auto ex = step(1, 0, 0, q), ev = step(0, 1, 0, q), en = step(0, 0, 1, q);
   LinearMap out;
   out.M << ex[0], ev[0], ex[1], ev[1];
   out.N << en[0], en[1];
@@ -317,31 +289,13 @@ Measured coupled_run(const std::string& name, double h, double k, int disks, dou
   return m;
 }
 
-// Expected weak order per observable; 0 means exact (the error is zero at every h).
-struct Orders {
-  int v2, corr, diffusion; // free disk
-  int x2_trap, v2_trap;    // harmonic trap
-};
-const std::map<std::string, Orders>& expected_orders() {
-  static const std::map<std::string, Orders> table = {
-      // verlet: the kick after an exact decay biases <v^2> by ~gamma h (agitation.hpp free_v2)
-      // and D by (gamma h / (1 - exp(-gamma h)))^2.
-      {"verlet", {1, 1, 1, 1, 1}},
-      {"euler", {1, 1, 0, 1, 1}},
-      {"heun", {2, 2, 0, 2, 2}},
-      // BAOAB: O is the exact OU step; D (gamma h / 2) coth(gamma h / 2); trap <x^2> exact,
-      // <v^2> (1 - (omega h)^2 / 4).
-      {"baoab", {0, 0, 2, 0, 2}},
-      // G-JF: v decays by a = (1 - gamma h/2)/(1 + gamma h/2) per step; D and trap <x^2> exact.
-      {"gjf", {0, 2, 0, 0, 2}},
-  };
-  return table;
-}
-
 // Checks one observable of one stepper over the grid of steps: agreement with the exact
 // discrete value at every h, then the order against the continuum.
+// order kWeakUnresolved (a traits row, with its reason): the continuum error is below these
+// statistics, so only the exact discrete value is checked.
 void check_order(const std::string& what, int order, const std::vector<double>& steps,
-                 const std::vector<Estimate>& measured, const std::vector<double>& discrete) {
+                 const std::vector<Estimate>& measured, const std::vector<double>& discrete,
+                 const char* unresolved = "") {
   std::vector<double> errors;
   for (std::size_t j = 0; j < steps.size(); ++j) {
     const Estimate& e = measured[j];
@@ -351,7 +305,7 @@ void check_order(const std::string& what, int order, const std::vector<double>& 
     if (order == 0) {
       CHECK(std::abs(discrete[j]) < 1e-9); // the linear map agrees that it is exact
       CHECK(std::abs(e.mean) <= 4 * e.error + 1e-9);
-    } else {
+    } else if (order > 0) {
       CHECK(std::abs(e.mean) > 10 * e.error); // statistics well below the effect
     }
     errors.push_back(e.mean);
@@ -361,9 +315,11 @@ void check_order(const std::string& what, int order, const std::vector<double>& 
     std::printf("    %-22s slope %.3f (expected %d)\n", what.c_str(), slope, order);
     INFO(what << ": fitted weak order " << slope << ", expected " << order);
     CHECK(std::abs(slope - order) <= 0.3);
-  } else {
+  } else if (order == 0) {
     std::printf("    %-22s exact: |error| <= %.1e (4 sigma at h = 0.2: %.1e)\n", what.c_str(),
                 std::abs(errors.back()), 4 * measured.back().error);
+  } else {
+    std::printf("    %-22s order not fitted: %s\n", what.c_str(), unresolved);
   }
 }
 
@@ -379,8 +335,8 @@ TEST_CASE("Free disk (Ornstein-Uhlenbeck): weak errors of <v^2> and <v(0).v(t)> 
           "weak order",
           "[stochastic][weak]") {
   constexpr int kDisks = 1500;
-  for (const auto& name : kSteppers) {
-    const Orders o = expected_orders().at(name);
+  for (const auto& name : steppers()) {
+    const WeakOrders o = traits(name).weak;
     std::vector<Estimate> v2, corr, diffusion;
     std::vector<double> v2_d, corr_d, diffusion_d;
     std::printf("free disk, %s\n", name.c_str());
@@ -393,9 +349,9 @@ TEST_CASE("Free disk (Ornstein-Uhlenbeck): weak errors of <v^2> and <v(0).v(t)> 
       print_row("corr", h, m.corr, d.corr);
       print_row("D", h, m.diffusion, d.diffusion);
     }
-    check_order(name + " <v^2>", o.v2, kFreeSteps, v2, v2_d);
-    check_order(name + " <v(0).v(2/gamma)>", o.corr, kFreeSteps, corr, corr_d);
-    check_order(name + " D", o.diffusion, kFreeSteps, diffusion, diffusion_d);
+    check_order(name + " <v^2>", o.v2, kFreeSteps, v2, v2_d, o.unresolved);
+    check_order(name + " <v(0).v(2/gamma)>", o.corr, kFreeSteps, corr, corr_d, o.unresolved);
+    check_order(name + " D", o.diffusion, kFreeSteps, diffusion, diffusion_d, o.unresolved);
   }
 }
 
@@ -404,8 +360,8 @@ TEST_CASE("Harmonic trap: weak errors of <x^2> and <v^2> against kT/k and kT/m a
           "says exact",
           "[stochastic][weak]") {
   constexpr int kDisks = 300;
-  for (const auto& name : kSteppers) {
-    const Orders o = expected_orders().at(name);
+  for (const auto& name : steppers()) {
+    const WeakOrders o = traits(name).weak;
     std::vector<Estimate> x2, v2;
     std::vector<double> x2_d, v2_d;
     std::printf("harmonic trap, %s\n", name.c_str());
@@ -417,8 +373,8 @@ TEST_CASE("Harmonic trap: weak errors of <x^2> and <v^2> against kT/k and kT/m a
       print_row("x2", h, m.x2, d.x2);
       print_row("v2", h, m.v2, d.v2);
     }
-    check_order(name + " trap <x^2>", o.x2_trap, kSteps, x2, x2_d);
-    check_order(name + " trap <v^2>", o.v2_trap, kSteps, v2, v2_d);
+    check_order(name + " trap <x^2>", o.x2_trap, kSteps, x2, x2_d, o.unresolved);
+    check_order(name + " trap <v^2>", o.v2_trap, kSteps, v2, v2_d, o.unresolved);
   }
 }
 
@@ -442,7 +398,7 @@ TEST_CASE("Strong order on a shared Brownian path (Agitation::path_levels): E|y_
     return s;
   };
   const State ref = run("heun", kLevels);
-  for (const auto& name : kSteppers) {
+  for (const auto& name : steppers()) {
     std::vector<double> hs, ex, ev;
     for (int j = 0; j < kCoarse; ++j) {
       const State s = run(name, j);
@@ -489,7 +445,7 @@ TEST_CASE("Uniform kicks: the stationary <|v|^4>/<|v|^2>^2 of a free disk is 2 -
       influence[i] = b[i] / (A * A) - 2 * B * a[i] / (A * A * A);
     return Estimate{R, over_disks(influence).error};
   };
-  for (const auto& name : kSteppers) {
+  for (const auto& name : steppers()) {
     std::vector<double> bias;
     for (double h : steps) {
       const double rho = linear_map(name, h, 0.0).M(1, 1);

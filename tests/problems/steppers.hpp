@@ -32,6 +32,15 @@
 // steppers' documented values in test_free_disks): verlet Gamma h / (m^2 (1 - e^{-2g})); euler
 // Gamma / (gamma m^2 (2 - g)); heun (Gamma / (2 gamma m^2)) (2 - g) / (2 - g + g^2/2); baoab
 // and gjf exactly the continuum Gamma / (2 gamma m^2).
+//  - linear_step: the scheme's one step on the linear Langevin problem m dv = -k x dt - m gamma v
+//    dt + kick, per component (x, v) -> (x', v') with the step's velocity kick xi, written out
+//    from the stepper's header independently of its code (test_stochastic_orders takes the
+//    exact discrete stationary moments from it).
+//  - weak: the expected weak orders of test_stochastic_orders (free disk <v^2>, <v(0) v(t)>, D;
+//    harmonic trap <x^2>, <v^2>; 0 = exact at every h).
+//  - tangential: the deterministic order on oblique frictional impacts without damping
+//    (test_stepper_deterministic): asserted as order +- 0.3, or as a lower bound (at_least), or
+//    not at all (order 0, with the reason).
 #include "integrators/arkode/arkode_erk.hpp"
 #include "integrators/stepper.hpp"
 #include "src/scene/scene.hpp"
@@ -39,11 +48,32 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
 
 namespace granudiff::test {
+
+struct LinearProblem {
+  double h, k, m, gamma; // step, trap constant (0: free), mass, damping rate
+};
+
+// An observable whose continuum error is below the statistics of test_stochastic_orders: only
+// its exact discrete value is checked there (the row says why in `unresolved`).
+constexpr int kWeakUnresolved = -1;
+
+struct WeakOrders {
+  int v2, corr, diffusion;     // free disk
+  int x2_trap, v2_trap;        // harmonic trap
+  const char* unresolved = ""; // why an order is kWeakUnresolved
+};
+
+struct TangentialOrder {
+  double order = 0;        // 0: not asserted (reason)
+  bool at_least = false;   // a lower bound: slope >= order
+  const char* reason = ""; // why not asserted
+};
 
 struct StepperTraits {
   std::string name;
@@ -52,6 +82,10 @@ struct StepperTraits {
   double (*decay)(double gamma_h) = nullptr;
   double (*kick_scale)(double gamma_h) = nullptr;
   const char* free_disk_unknown = ""; // why decay / kick_scale are unknown (WARNed)
+  std::array<double, 2> (*linear_step)(double x, double v, double xi,
+                                       const LinearProblem&) = nullptr;
+  WeakOrders weak{};
+  TangentialOrder tangential{};
 
   // Order of the errors of a two-disk collision (the Hertz tau^{3/2} caps it at 5/2).
   double collision_order() const { return std::min(order, 2.5); }
@@ -63,25 +97,150 @@ struct StepperTraits {
   }
 };
 
+using Step = std::array<double, 2>;
+
+// The linear one-step maps (F = -k x), from each header's scheme.
+inline Step verlet_step(double x, double v, double xi, const LinearProblem& q) {
+  const double h = q.h;
+  const auto F = [&](double y) { return -q.k * y; };
+  const double vh = v + h / 2 * F(x) / q.m, x1 = x + h * vh, v1 = vh + h / 2 * F(x1) / q.m;
+  return {x1, std::exp(-q.gamma * h) * v1 + xi};
+}
+inline Step euler_step(double x, double v, double xi, const LinearProblem& q) {
+  return {x + q.h * v, v + q.h * (-q.k * x / q.m - q.gamma * v) + xi};
+}
+inline Step heun_step(double x, double v, double xi, const LinearProblem& q) {
+  const double h = q.h;
+  const auto a = [&](double y, double u) { return -q.k * y / q.m - q.gamma * u; };
+  const double xp = x + h * v, vp = v + h * a(x, v) + xi;
+  return {x + h / 2 * (v + vp), v + h / 2 * (a(x, v) + a(xp, vp)) + xi};
+}
+inline Step baoab_step(double x, double v, double xi, const LinearProblem& q) {
+  const double h = q.h, g = q.gamma;
+  const auto F = [&](double y) { return -q.k * y; };
+  const double c = std::sqrt(-std::expm1(-2 * g * h) / (2 * g * h));
+  const double vb = v + h / 2 * F(x) / q.m, x1 = x + h / 2 * vb;
+  const double vo = std::exp(-g * h) * vb + c * xi, x2 = x1 + h / 2 * vo;
+  return {x2, vo + h / 2 * F(x2) / q.m};
+}
+inline Step gjf_step(double x, double v, double xi, const LinearProblem& q) {
+  const double h = q.h, m = q.m, g = q.gamma;
+  const auto F = [&](double y) { return -q.k * y; };
+  const double a = (1 - g * h / 2) / (1 + g * h / 2), b = 1 / (1 + g * h / 2);
+  const double beta = m * xi; // the impulse of the step
+  const double x1 = x + b * h * v + b * h * h / (2 * m) * F(x) + b * h / (2 * m) * beta;
+  return {x1, a * v + h / (2 * m) * (a * F(x) + F(x1)) + b / m * beta};
+}
+// arkode, lie splitting: one ERK step of the linear ODE, then the whole kick. The ERK step is
+// the table's stability polynomial P(hA), here exp(hA) (dormand-prince: |P(z) - e^z| ~ |z|^6 /
+// 600, a relative 1e-6 at |hA| = 0.3, below the tests' standard errors).
+inline Step arkode_lie_step(double x, double v, double xi, const LinearProblem& q) {
+  const double h = q.h, w2 = q.k / q.m, g = q.gamma;
+  // exp(hA), A = [[0, 1], [-w2, -g]], by scaling and squaring of a Taylor series.
+  double e[2][2] = {{1, 0}, {0, 1}}, t[2][2] = {{1, 0}, {0, 1}};
+  const int squarings = 10;
+  const double s = h / (1 << squarings), a[2][2] = {{0, s}, {-w2 * s, -g * s}};
+  for (int j = 1; j <= 16; ++j) {
+    double n[2][2];
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c)
+        n[r][c] = (t[r][0] * a[0][c] + t[r][1] * a[1][c]) / j;
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c)
+        t[r][c] = n[r][c], e[r][c] += n[r][c];
+  }
+  for (int j = 0; j < squarings; ++j) {
+    double n[2][2];
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c)
+        n[r][c] = e[r][0] * e[0][c] + e[r][1] * e[1][c];
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c)
+        e[r][c] = n[r][c];
+  }
+  return {e[0][0] * x + e[0][1] * v, e[1][0] * x + e[1][1] * v + xi};
+}
+
 // One row per stepper (also rows for steppers not registered in this build).
 inline const std::vector<StepperTraits>& stepper_traits_table() {
+  // Measured slopes over dt = 2.56e-4 .. 3.2e-5 (test_stepper_deterministic): verlet, baoab and
+  // gjf 1.90 sticking and 3.47 sliding, pre-asymptotic.
+  static const char* const kHalfStep =
+      "first order in the slip rate (half-step velocities) asymptotically, while the measured "
+      "slopes (1.9 sticking, 3.5 sliding) are pre-asymptotic: only convergence is asserted";
   static const std::vector<StepperTraits> rows = {
-      {"verlet", 2, true, [](double g) { return std::exp(-g); }, [](double) { return 1.0; }},
-      {"euler", 1, false, [](double g) { return 1 - g; }, [](double) { return 1.0; }},
-      {"heun", 2, false, [](double g) { return 1 - g + g * g / 2; },
-       [](double g) { return 1 - g / 2; }},
-      {"baoab", 2, true, [](double g) { return std::exp(-g); },
-       [](double g) { return std::sqrt(-std::expm1(-2 * g) / (2 * g)); }},
-      {"gjf", 2, true, [](double g) { return (1 - g / 2) / (1 + g / 2); },
-       [](double g) { return 1 / (1 + g / 2); }},
+      // verlet: the kick after an exact decay biases <v^2> by ~gamma h (agitation.hpp free_v2)
+      // and D by (gamma h / (1 - exp(-gamma h)))^2.
+      {"verlet",
+       2,
+       true,
+       [](double g) { return std::exp(-g); },
+       [](double) { return 1.0; },
+       "",
+       verlet_step,
+       {1, 1, 1, 1, 1},
+       {0, false, kHalfStep}},
+      {"euler",
+       1,
+       false,
+       [](double g) { return 1 - g; },
+       [](double) { return 1.0; },
+       "",
+       euler_step,
+       {1, 1, 0, 1, 1},
+       {1, false}},
+      {"heun",
+       2,
+       false,
+       [](double g) { return 1 - g + g * g / 2; },
+       [](double g) { return 1 - g / 2; },
+       "",
+       heun_step,
+       {2, 2, 0, 2, 2},
+       {1.7, true}},
+      // BAOAB: O is the exact OU step; D (gamma h / 2) coth(gamma h / 2); trap <x^2> exact,
+      // <v^2> (1 - (omega h)^2 / 4).
+      {"baoab",
+       2,
+       true,
+       [](double g) { return std::exp(-g); },
+       [](double g) { return std::sqrt(-std::expm1(-2 * g) / (2 * g)); },
+       "",
+       baoab_step,
+       {0, 0, 2, 0, 2},
+       {0, false, kHalfStep}},
+      // G-JF: v decays by a = (1 - gamma h/2)/(1 + gamma h/2) per step; D and trap <x^2> exact.
+      {"gjf",
+       2,
+       true,
+       [](double g) { return (1 - g / 2) / (1 + g / 2); },
+       [](double g) { return 1 / (1 + g / 2); },
+       "",
+       gjf_step,
+       {0, 2, 0, 0, 2},
+       {0, false, kHalfStep}},
       // SUNDIALS ERK, fixed step: the order of the default integrator.table (dormand-prince, 5),
       // which the tests use. Not symplectic. In two-disk scenes it restarts at contact onset,
       // release and clamp (root finding), so its collisions converge as dt^{5/2}. Free disk with
       // the default lie splitting: one ERK step of v' = -gamma v, then the full kick, so the decay
       // is the table's stability polynomial R(-gamma h) = exp(-gamma h) + O((gamma h)^6) (a
       // relative 5e-6 in <v^2> at gamma h = 0.5, far below the tests' standard errors).
-      {"arkode", static_cast<double>(arkode_table_order(StepperOptions{}.table)), false,
-       [](double g) { return std::exp(-g); }, [](double) { return 1.0; }},
+      // Weak order 1 with the default lie splitting (the kick after the ERK step, like verlet's
+      // after its decay) for <v^2> and the correlation, free and trapped. D is exact: the ERK
+      // flow moves x by (1 - e^{-g}) / gamma per unit v, so a kick's total displacement is
+      // xi / gamma. Trap <x^2>: error -(1.04e-7 .. 2.7e-5) at h = 0.05 .. 0.2 (order 4, exact
+      // discrete map), below the test's 1e-4 .. 3e-4 standard errors. Tangential order: root
+      // restarts, the Hertz tau^{3/2} caps it at 5/2 (measured 2.1 sticking, 3.0 sliding).
+      {"arkode",
+       static_cast<double>(arkode_table_order(StepperOptions{}.table)),
+       false,
+       [](double g) { return std::exp(-g); },
+       [](double) { return 1.0; },
+       "",
+       arkode_lie_step,
+       {1, 1, 0, kWeakUnresolved, 1,
+        "trap <x^2> error O(h^4), at most 2.7e-5, below the standard errors (1e-4)"},
+       {1.7, true}},
   };
   return rows;
 }
