@@ -242,8 +242,13 @@ TEST_CASE("head-on collisions: restitution and final velocities converge at the 
 // confirmed by two runs that share neither its steps nor its scheme: velocity Verlet at
 // t_c / 32768 and ARKODE adaptive at rtol 1e-12 agree with it within 1e-9. Asserted: the slope
 // is at least the row's frictional order minus 0.3, and the contact really slides.
+// This is a self-convergence check (for the arkode row literally: arkode against itself at a
+// finer step): it shows that each stepper converges, and how fast, to one numerical answer, not
+// that the answer is right. Correctness stays with the closed forms: the head-on test above
+// (GSL rk8pd on the overlap ODE) and the rigid-impulse sliding formulas of
+// test_two_disk_oblique.
 TEST_CASE("sliding oblique collision: the error falls at least at the expected order "
-          "(converged fine-step reference)",
+          "(self-convergence against arkode at t_c/8192)",
           "[orders][two-disk][friction]") {
   const Impact sliding{0.0, 0.1, 1.0};
   const Outcome ref = run_impact(sliding, "arkode", 8192);
