@@ -1,5 +1,7 @@
 #include "src/observables/elastic_energy.hpp"
 
+#include "models/contact_geometry.hpp"
+
 #include <cmath>
 
 namespace granudiff {
@@ -12,9 +14,7 @@ double elastic_energy(const State& state, const Model& model, double kn, double 
   double energy = 0;
   for (std::size_t k = 0; k < state.pairs.size(); ++k) {
     const Pair& p = state.pairs[k];
-    double dx = x(0, p.i) - x(0, p.j), dy = x(1, p.i) - x(1, p.j);
-    if (box.periodic) minimum_image<true>(box, dx, dy);
-    const double delta = r[p.i] + r[p.j] - std::sqrt(dx * dx + dy * dy);
+    const double delta = r[p.i] + r[p.j] - std::sqrt(separation(box, x, p.i, p.j).r2());
     if (delta <= 0) continue;
     energy += 0.4 * kn * delta * delta * std::sqrt(delta);
     if (history) energy += 0.5 * kt * std::sqrt(delta) * state.history[k] * state.history[k];

@@ -1,5 +1,6 @@
 #include "src/protocols/compress.hpp"
 
+#include "models/contact_geometry.hpp"
 #include "models/make_model.hpp"
 #include "src/core/box.hpp"
 #include "src/core/errors.hpp"
@@ -99,11 +100,8 @@ PackingRecord Packing::record() const {
   const bool history = model_->has_history() && state_.history.size() == state_.pairs.size();
   for (std::size_t k = 0; k < state_.pairs.size(); ++k) {
     const Pair& q = state_.pairs[k];
-    double dx = state_.position(0, q.i) - state_.position(0, q.j);
-    double dy = state_.position(1, q.i) - state_.position(1, q.j);
-    minimum_image<true>(model_->box(), dx, dy);
     const double reach = r[q.i] + r[q.j];
-    if (dx * dx + dy * dy >= reach * reach) continue;
+    if (separation<true>(model_->box(), state_.position, q.i, q.j).r2() >= reach * reach) continue;
     p.pairs.push_back(q);
     p.history.push_back(history ? state_.history[k] : 0.0);
   }

@@ -1,5 +1,6 @@
 #include "src/run/simulation.hpp"
 
+#include "models/contact_geometry.hpp"
 #include "models/make_model.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/checkpoint_file.hpp"
@@ -29,9 +30,7 @@ void reject_overlaps(const Simulation& sim) {
   const auto& x = sim.state.position;
   const auto& r = sim.model->particles().radius;
   for (const Pair& p : sim.state.pairs) {
-    double dx = x(0, p.i) - x(0, p.j), dy = x(1, p.i) - x(1, p.j);
-    if (sim.model->box().periodic) minimum_image<true>(sim.model->box(), dx, dy);
-    const double gap = std::sqrt(dx * dx + dy * dy) - r[p.i] - r[p.j];
+    const double gap = std::sqrt(separation(sim.model->box(), x, p.i, p.j).r2()) - r[p.i] - r[p.j];
     if (gap < 0) {
       std::ostringstream what;
       what << "disks " << p.i << " and " << p.j << " overlap by " << -gap;
