@@ -192,3 +192,34 @@ TEST_CASE("run layer: a scene at system.phi without initial.from prepares its pa
   CHECK(a.thermo.pressure.mean == b.thermo.pressure.mean);
   fs::remove_all(dir);
 }
+
+TEST_CASE("run layer: run.equilibrate runs unmeasured steps before production, and "
+          "agitation.Gamma_from takes the calibrated Gamma of an earlier run file",
+          "[run]") {
+  const fs::path dir = scratch("equilibrate");
+  const std::string base = "[system]\nn = 60\nbox = [12.0, 12.0]\n[initial]\nplacement = "
+                           "\"random\"\n[run]\nsteps = 1000\nseed = 9\n";
+  // A calibrated run, its file the source of Gamma.
+  const std::string calibrated = (dir / "cal.h5").string();
+  RunOptions o1;
+  o1.out = calibrated;
+  const RunResult cal = run_scene(
+      parse_scene(base + "[agitation]\ngamma = 1.0\ntemperature = 1.0\ncalibration_block = 500\n"
+                         "calibration_warmup = 0\ncalibration_tolerance = 0.1\n",
+                  {}, "cal"),
+      o1);
+  REQUIRE(cal.calibration);
+  // From it: equilibrate 700 steps at its Gamma, then production.
+  RunOptions o2;
+  const RunResult r = run_scene(parse_scene(base + "[agitation]\ngamma = 1.0\nGamma_from = \"" +
+                                                calibrated + "\"\n",
+                                            {"run.equilibrate=700"}, "from"),
+                                o2);
+  CHECK(r.Gamma == cal.calibration->Gamma); // exactly the frozen value
+  CHECK(r.Gamma_source == calibrated);
+  CHECK(r.first_step == 700);
+  CHECK(r.last_step == 1700);
+  CHECK(r.sim.state.step == 1700);
+  CHECK(r.thermo.samples == 5); // steps 1200 .. 1700 every 100: the second half of production
+  fs::remove_all(dir);
+}
