@@ -46,15 +46,11 @@ void Baoab::step(State& state, Model& model) {
 }
 
 void Baoab::save(Archive& out) const {
-  save_forces(out, "baoab.", forces_);
-  out.put_int("baoab.primed_step", primed_step_);
-  out.put_int("baoab.evaluations", evaluations_);
+  save_cache(out, "baoab.", forces_, primed_step_, evaluations_);
 }
 
 void Baoab::load(const Archive& in) {
-  load_forces(in, "baoab.", forces_);
-  primed_step_ = in.get_int("baoab.primed_step");
-  evaluations_ = in.get_int("baoab.evaluations");
+  load_cache(in, "baoab.", forces_, primed_step_, evaluations_);
 }
 
 const Forces& Baoab::end_forces(const State& state, const Model& model) {

@@ -31,6 +31,22 @@ inline void load_forces(const Archive& in, const std::string& prefix, Forces& f)
   f.history.clear();
 }
 
+// A fixed-step stepper's whole carried state: its cached evaluation, the step it belongs to and
+// its evaluation count.
+inline void save_cache(Archive& out, const std::string& prefix, const Forces& f,
+                       std::int64_t primed_step, long evaluations) {
+  save_forces(out, prefix, f);
+  out.put_int(prefix + "primed_step", primed_step);
+  out.put_int(prefix + "evaluations", evaluations);
+}
+
+inline void load_cache(const Archive& in, const std::string& prefix, Forces& f,
+                       std::int64_t& primed_step, long& evaluations) {
+  load_forces(in, prefix, f);
+  primed_step = in.get_int(prefix + "primed_step");
+  evaluations = static_cast<long>(in.get_int(prefix + "evaluations"));
+}
+
 // end_forces() from the cached evaluation when it belongs to the returned state (`valid`: made in
 // the step that returned it), else (before the first step) one pure evaluation into `fresh`.
 // The cached history was committed into the State (a swap), so it is copied back from there.

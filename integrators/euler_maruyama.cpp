@@ -37,15 +37,11 @@ void EulerMaruyama::step(State& state, Model& model) {
 }
 
 void EulerMaruyama::save(Archive& out) const {
-  save_forces(out, "euler.", forces_);
-  out.put_int("euler.primed_step", primed_step_);
-  out.put_int("euler.evaluations", evaluations_);
+  save_cache(out, "euler.", forces_, primed_step_, evaluations_);
 }
 
 void EulerMaruyama::load(const Archive& in) {
-  load_forces(in, "euler.", forces_);
-  primed_step_ = in.get_int("euler.primed_step");
-  evaluations_ = in.get_int("euler.evaluations");
+  load_cache(in, "euler.", forces_, primed_step_, evaluations_);
 }
 
 const Forces& EulerMaruyama::end_forces(const State& state, const Model& model) {

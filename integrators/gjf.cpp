@@ -42,15 +42,11 @@ void GronbechJensenFarago::step(State& state, Model& model) {
 }
 
 void GronbechJensenFarago::save(Archive& out) const {
-  save_forces(out, "gjf.", forces_);
-  out.put_int("gjf.primed_step", primed_step_);
-  out.put_int("gjf.evaluations", evaluations_);
+  save_cache(out, "gjf.", forces_, primed_step_, evaluations_);
 }
 
 void GronbechJensenFarago::load(const Archive& in) {
-  load_forces(in, "gjf.", forces_);
-  primed_step_ = in.get_int("gjf.primed_step");
-  evaluations_ = in.get_int("gjf.evaluations");
+  load_cache(in, "gjf.", forces_, primed_step_, evaluations_);
 }
 
 const Forces& GronbechJensenFarago::end_forces(const State& state, const Model& model) {

@@ -57,15 +57,11 @@ void StochasticHeun::step(State& state, Model& model) {
 }
 
 void StochasticHeun::save(Archive& out) const {
-  save_forces(out, "heun.", start_);
-  out.put_int("heun.primed_step", primed_step_);
-  out.put_int("heun.evaluations", evaluations_);
+  save_cache(out, "heun.", start_, primed_step_, evaluations_);
 }
 
 void StochasticHeun::load(const Archive& in) {
-  load_forces(in, "heun.", start_);
-  primed_step_ = in.get_int("heun.primed_step");
-  evaluations_ = in.get_int("heun.evaluations");
+  load_cache(in, "heun.", start_, primed_step_, evaluations_);
 }
 
 const Forces& StochasticHeun::end_forces(const State& state, const Model& model) {

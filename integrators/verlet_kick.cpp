@@ -25,15 +25,11 @@ void VerletKick::step(State& state, Model& model) {
 }
 
 void VerletKick::save(Archive& out) const {
-  save_forces(out, "verlet.", forces_);
-  out.put_int("verlet.primed_step", primed_step_);
-  out.put_int("verlet.evaluations", evaluations_);
+  save_cache(out, "verlet.", forces_, primed_step_, evaluations_);
 }
 
 void VerletKick::load(const Archive& in) {
-  load_forces(in, "verlet.", forces_);
-  primed_step_ = in.get_int("verlet.primed_step");
-  evaluations_ = in.get_int("verlet.evaluations");
+  load_cache(in, "verlet.", forces_, primed_step_, evaluations_);
 }
 
 const Forces& VerletKick::end_forces(const State& state, const Model& model) {

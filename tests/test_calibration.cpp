@@ -38,7 +38,9 @@ namespace {
 // about 10 over a calibration but practically never touch (about 1e-3 encounters expected), and a
 // touch would be a soft elastic contact (Kn = 1, mu = gamma_n = 0), which conserves the kinetic
 // energy anyway.
-std::string free_disks(double gamma, double dt, double temperature, const std::string& extra) {
+// `strength`: the [agitation] line that sets the kicks ("temperature = ..." or "Gamma = ...").
+std::string free_disks(double gamma, double dt, const std::string& strength,
+                       const std::string& extra) {
   const int side = 16;
   const double spacing = 20;
   std::ostringstream t;
@@ -46,7 +48,8 @@ std::string free_disks(double gamma, double dt, double temperature, const std::s
   t << "[system]\nn = " << side * side << "\nbox = [" << side * spacing << ", " << side * spacing
     << "]\nradii = [1e-6, 1e-6]\n[contact]\nkn = 1.0\nmu = 0.0\ngamma_n = 0.0\n[agitation]\ngamma "
        "= "
-    << gamma << "\ntemperature = " << temperature << "\n"
+    << gamma << "\n"
+    << strength << "\n"
     << extra << "[initial]\nposition = [";
   for (int k = 0; k < side * side; ++k)
     t << (k ? ", " : "") << "[" << (k % side + 0.5) * spacing << ", " << (k / side + 0.5) * spacing
@@ -60,7 +63,7 @@ std::string free_disks(double gamma, double dt, double temperature, const std::s
 TEST_CASE("calibration: free disks reach the exact discrete Gamma", "[calibration]") {
   const double gamma = 2, dt = 0.05, target = 0.3, tol = 0.01; // gamma dt = 0.1
   const Scene scene = parse_scene(
-      free_disks(gamma, dt, target,
+      free_disks(gamma, dt, "temperature = 0.3",
                  "calibration_tolerance = 0.01\ncalibration_block = 100\ncalibration_warmup = 0\n"),
       {}, "calibration test");
   Simulation sim = build_simulation(scene);
@@ -72,6 +75,28 @@ TEST_CASE("calibration: free disks reach the exact discrete Gamma", "[calibratio
   CHECK(r.rounds >= 3); // the guess is 9.4% off: one correction, then two confirming rounds
   CHECK(r.Gamma == Approx(exact).epsilon(tol));
   CHECK(sim.model->agitation()->Gamma == r.Gamma); // installed on the live model
+
+  // Gamma frozen: from the state where the calibration ended, a plain simulation with
+  // agitation.Gamma = the calibrated value (model and stepper rebuilt, their state carried over)
+  // follows the calibrated simulation bit for bit: no feedback is left acting.
+  std::ostringstream g;
+  g.precision(17);
+  g << r.Gamma;
+  const Scene plain_scene =
+      parse_scene(free_disks(gamma, dt, "Gamma = " + g.str(), ""), {}, "plain");
+  Simulation plain = restore_simulation(plain_scene, sim.model->box(), sim.state);
+  Archive model, stepper;
+  sim.model->save(model);
+  sim.stepper->save(stepper);
+  plain.model->load(model);
+  plain.stepper->load(stepper);
+  REQUIRE(plain.model->agitation()->Gamma == r.Gamma);
+  for (int k = 0; k < 2000; ++k) {
+    sim.stepper->step(sim.state, *sim.model);
+    plain.stepper->step(plain.state, *plain.model);
+  }
+  CHECK((plain.state.position == sim.state.position).all());
+  CHECK((plain.state.velocity == sim.state.velocity).all());
 }
 
 TEST_CASE("calibration: production of a collisional packing hits the target T with Gamma frozen",
@@ -107,35 +132,13 @@ TEST_CASE("calibration: production of a collisional packing hits the target T wi
   CHECK(!run.temperature_outside_tolerance);
   CHECK(run.first_step == r.equilibration_steps);
 
-  // Gamma frozen: from the state where the calibration ended, a plain simulation with
-  // agitation.Gamma = the calibrated value (model and stepper rebuilt, their state carried over)
-  // follows the calibrated run's production bit for bit.
-  Simulation sim = build_simulation(scene);
-  const CalibrationResult again = calibrate_temperature(sim, {});
-  REQUIRE(again.Gamma == r.Gamma); // deterministic
-  std::ostringstream g;
-  g.precision(17);
-  g << r.Gamma;
-  const Scene plain_scene = parse_scene(base + "Gamma = " + g.str() + "\n", {}, "plain");
-  Simulation plain = restore_simulation(plain_scene, sim.model->box(), sim.state);
-  Archive model, stepper;
-  sim.model->save(model);
-  sim.stepper->save(stepper);
-  plain.model->load(model);
-  plain.stepper->load(stepper);
-  REQUIRE(plain.model->agitation()->Gamma == r.Gamma);
-  for (int k = 0; k < 2000; ++k) {
-    sim.stepper->step(sim.state, *sim.model);
-    plain.stepper->step(plain.state, *plain.model);
-  }
-  CHECK((plain.state.position == sim.state.position).all());
-  CHECK((plain.state.velocity == sim.state.velocity).all());
   fs::remove_all(dir);
 }
 
 TEST_CASE("calibration: an unreachable target is an error naming the cause", "[calibration]") {
   const auto error_of = [](const std::string& extra) -> std::string {
-    Simulation sim = build_simulation(parse_scene(free_disks(2, 0.05, 0.3, extra), {}, "c"));
+    Simulation sim =
+        build_simulation(parse_scene(free_disks(2, 0.05, "temperature = 0.3", extra), {}, "c"));
     try {
       calibrate_temperature(sim, {});
     } catch (const InputError& e) {

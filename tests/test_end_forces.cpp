@@ -18,6 +18,8 @@
 #include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
 
+#include "tests/problems/kicked_packing.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -28,27 +30,6 @@ using namespace granudiff;
 using namespace granudiff::test;
 
 namespace {
-
-const char* const kPacking = R"(
-[system]
-n = 160
-box = [17.61, 17.61]
-[contact]
-kn = 2e5
-kt = 2e5
-mu = 0.1
-gamma_n = 5.0
-[agitation]
-gamma = 1.0
-Gamma = 40.0
-[initial]
-placement = "random"
-[integrator]
-dt = 5e-4
-[run]
-steps = 0
-seed = 20261213
-)";
 
 std::vector<std::vector<std::string>> stepper_rows() {
   std::vector<std::vector<std::string>> out;
@@ -81,7 +62,7 @@ TEST_CASE("end_forces: the contacts of a fresh evaluation at the returned state,
       std::vector<std::string> o = overrides;
       o.push_back("contact.gamma_n=" + std::to_string(gamma_n));
       INFO(label(o));
-      Simulation sim = build_simulation(parse_scene(kPacking, o));
+      Simulation sim = build_simulation(parse_scene(kKickedPacking, o));
       Forces fresh;
       long contacts = 0, mismatched = 0, force_off = 0;
       double worst = 0;
@@ -114,7 +95,7 @@ TEST_CASE("end_forces does not change the trajectory: a run calling it after eve
   constexpr int kSteps = 200;
   for (const auto& overrides : stepper_rows()) {
     INFO(label(overrides));
-    const Scene scene = parse_scene(kPacking, overrides);
+    const Scene scene = parse_scene(kKickedPacking, overrides);
     Simulation quiet = build_simulation(scene), asked = build_simulation(scene);
     double virial = 0;
     for (int k = 0; k < kSteps; ++k) {

@@ -71,14 +71,15 @@ TEST_CASE("run file: every resolved key and the unwrapped F x N x 2 trajectory -
   RunOptions options;
   options.out = path;
   // An observer that checks, mid-run, that only the partial file exists.
+  bool partial = false, whole = true;
   struct Spy final : Observer {
     std::string path;
-    bool partial = false, whole = true;
+    bool *partial = nullptr, *whole = nullptr;
     std::string name() const override { return "spy"; }
     bool wants(std::int64_t step) const override { return step == 500; }
     void observe(const Sample&) override {
-      partial = fs::exists(path + ".partial");
-      whole = fs::exists(path);
+      *partial = fs::exists(path + ".partial");
+      *whole = fs::exists(path);
     }
     void save(Archive&) const override {}
     void load(const Archive&) override {}
@@ -86,12 +87,13 @@ TEST_CASE("run file: every resolved key and the unwrapped F x N x 2 trajectory -
   };
   auto spy = std::make_unique<Spy>();
   spy->path = path;
-  const Spy* seen = spy.get();
+  spy->partial = &partial;
+  spy->whole = &whole;
   options.extra_observers.push_back(std::move(spy));
   const RunResult result = run_scene(scene, options);
   const Simulation& sim = result.sim;
-  CHECK(seen->partial);
-  CHECK_FALSE(seen->whole);
+  CHECK(partial); // the Spy itself is gone with the run: it wrote into these
+  CHECK_FALSE(whole);
   REQUIRE(fs::exists(path));
   CHECK_FALSE(fs::exists(path + ".partial"));
 

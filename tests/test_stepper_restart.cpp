@@ -23,6 +23,8 @@
 #include "tests/problems/steppers.hpp"
 #include "tests/problems/two_disk.hpp"
 
+#include "tests/problems/kicked_packing.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -34,30 +36,6 @@ using namespace granudiff;
 using namespace granudiff::test;
 
 namespace {
-
-// 160 disks (80 of R = 0.5, 80 of R = 0.7, area 186.0) in a 17.61 x 17.61 periodic box:
-// phi = 0.60, strongly kicked (free-disk T = Gamma / 4 = 10) so that disks collide all the time
-// and the list is rebuilt every few tens of steps.
-const char* const kPacking = R"(
-[system]
-n = 160
-box = [17.61, 17.61]
-[contact]
-kn = 2e5
-kt = 2e5
-mu = 0.1
-gamma_n = 5.0
-[agitation]
-gamma = 1.0
-Gamma = 40.0
-[initial]
-placement = "random"
-[integrator]
-dt = 5e-4
-[run]
-steps = 0
-seed = 20261213
-)";
 
 struct Row {
   std::string label;
@@ -227,7 +205,7 @@ TEST_CASE("A restarted run is bit for bit the uninterrupted one: agitated fricti
           "later)",
           "[stepper][restart]") {
   constexpr long kSteps = 400;
-  const Scene packing = parse_scene(kPacking, {});
+  const Scene packing = parse_scene(kKickedPacking, {});
   for (const Row& row : rows()) {
     const Scene scene = with_stepper(packing, row);
     const Run ref = straight(scene, kSteps);
