@@ -46,7 +46,7 @@ target_compile_definitions(granudiff_core PUBLIC
   GRANUDIFF_VERSION="${PROJECT_VERSION}" GRANUDIFF_GIT_REVISION="${GRANUDIFF_GIT_REVISION}"
   SUNDIALS_VERSION_STRING="${SUNDIALS_VERSION}")
 target_link_libraries(granudiff_core PUBLIC
-  Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5)
+  Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5 GSL::gsl)
 # Only integrators/arkode/ includes SUNDIALS headers.
 target_link_libraries(granudiff_core PRIVATE
   SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::nvecmanyvector)

@@ -1,6 +1,7 @@
 #include "src/observables/registry.hpp"
 
 #include "src/observables/collision_times.hpp"
+#include "src/observables/displacement.hpp"
 #include "src/observables/thermo.hpp"
 #include "src/observables/trajectory.hpp"
 
@@ -14,6 +15,8 @@ std::vector<std::unique_ptr<Observer>> make_observers(const Scene& s) {
     out.push_back(std::make_unique<TrajectoryObserver>(s.trajectory_every));
   if (s.n == 2)
     out.push_back(std::make_unique<CollisionObserver>()); // steppers locate events there
+  if (s.displacement.every > 0)
+    out.push_back(std::make_unique<DisplacementObserver>(s.displacement));
   return out;
 }
 

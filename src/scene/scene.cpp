@@ -84,6 +84,7 @@ const std::vector<std::pair<std::string, std::string>> kSections = {
     {"run", "steps, seed, output"},
     {"prepare", "quasistatic compression to system.phi"},
     {"jam", "the jamming point (granudiff jam)"},
+    {"displacement", "displacement moments and diffusion (group /displacement)"},
 };
 
 std::size_t section_rank(const std::string& section) {
@@ -378,6 +379,7 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
   s.checkpoint_every = in.integer(kCheckpointEvery);
   in.require(s.checkpoint_every >= 0, kCheckpointEvery, double(s.checkpoint_every),
              "must be >= 0 (0: no checkpoints)");
+  s.displacement = read_displacement(in, s.check_every);
   s.equilibrate = in.integer(kEquilibrate);
   in.require(s.equilibrate >= 0, kEquilibrate, double(s.equilibrate), "must be >= 0 steps");
   if (s.agitation && s.agitation->calibration && s.agitation->calibration->block < s.check_every)

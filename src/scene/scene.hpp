@@ -4,8 +4,9 @@
 // its default and meaning: src/scene/scene.cpp ([system], [contact], [agitation], [initial],
 // [neighbours], [run]), integrators/stepper_options.cpp ([integrator]),
 // src/protocols/prepare_params.cpp ([prepare], [jam]), src/protocols/calibration_params.cpp
-// (the calibration keys of [agitation]). `granudiff keys` lists them; README "Scene keys"
-// explains them. Errors throw InputError naming the key, the value and what is allowed.
+// (the calibration keys of [agitation]), src/observables/displacement.cpp ([displacement]).
+// `granudiff keys` lists them; README "Scene keys" explains them. Errors throw InputError naming
+// the key, the value and what is allowed.
 #include <Eigen/Core>
 #include <cstdint>
 #include <initializer_list>
@@ -18,6 +19,7 @@
 #include <toml++/toml.h>
 
 #include "integrators/stepper_options.hpp"
+#include "src/observables/displacement_params.hpp"
 #include "src/protocols/calibration_params.hpp"
 #include "src/protocols/prepare_params.hpp"
 
@@ -63,6 +65,8 @@ struct Scene {
   std::int64_t trajectory_every = 0;
   std::int64_t check_every = 100;
   std::int64_t checkpoint_every = 0, equilibrate = 0; // run.checkpoint_every, run.equilibrate
+  // [displacement] (src/observables/displacement.cpp)
+  DisplacementParams displacement;
   // [prepare], [jam]
   PrepareParams prepare;
   JamParams jam;

@@ -1,0 +1,323 @@
+#include "src/observables/displacement.hpp"
+
+#include "src/core/block_stats.hpp"
+#include "src/scene/reader.hpp"
+#include "src/scene/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace granudiff {
+
+namespace {
+
+const Key kEvery{"displacement.every", derived("run.check_every"),
+                 "sample positions for the displacement moments every k steps, >= 0 (0: none)"};
+const Key kPointsPerDecade{"displacement.points_per_decade", 8,
+                           "lags per decade of the displacement moments, 1 to 20"};
+
+std::int64_t power10(int k) {
+  std::int64_t p = 1;
+  while (k-- > 0)
+    p *= 10;
+  return p;
+}
+
+} // namespace
+
+DisplacementParams read_displacement(Reader& in, std::int64_t check_every) {
+  DisplacementParams p;
+  p.every = in.integer(kEvery, check_every);
+  in.require(p.every >= 0, kEvery, double(p.every), "must be >= 0 steps (0: no observer)");
+  p.points_per_decade = static_cast<int>(in.integer(kPointsPerDecade));
+  in.require(p.points_per_decade >= 1 && p.points_per_decade <= 20, kPointsPerDecade,
+             p.points_per_decade, "must be 1 to 20");
+  return p;
+}
+
+// ---- the correlator ----------------------------------------------------------------------------
+
+int DisplacementCorrelator::level_of(std::int64_t lag) {
+  int k = 0;
+  while (lag >= power10(k + 2))
+    ++k;
+  return k;
+}
+
+std::vector<std::int64_t> DisplacementCorrelator::lag_grid(std::int64_t max_lag,
+                                                           int points_per_decade) {
+  std::vector<std::int64_t> out;
+  for (int i = 0;; ++i) {
+    const double g = std::round(std::pow(10.0, double(i) / points_per_decade));
+    if (g > double(max_lag)) break;
+    const std::int64_t stride = power10(level_of(std::int64_t(g)));
+    std::int64_t lag = std::llround(g / double(stride)) * stride;
+    if (lag > max_lag) lag -= stride;
+    if (lag >= 1 && (out.empty() || lag > out.back())) out.push_back(lag);
+  }
+  // The run length itself (to its level's stride), if the grid stopped short of it.
+  if (max_lag >= 1) {
+    const std::int64_t stride = power10(level_of(max_lag));
+    const std::int64_t lag = max_lag / stride * stride;
+    if (out.empty() || lag > out.back()) out.push_back(lag);
+  }
+  return out;
+}
+
+DisplacementCorrelator::DisplacementCorrelator(int n, std::int64_t max_lag, int points_per_decade,
+                                               std::int64_t expected_samples)
+    : n_(n), ppd_(points_per_decade), expected_(std::max<std::int64_t>(expected_samples, 1)),
+      lags_(lag_grid(max_lag, points_per_decade)) {
+  const int levels = lags_.empty() ? 1 : level_of(lags_.back()) + 1;
+  level_lags_.assign(levels, {});
+  for (std::size_t l = 0; l < lags_.size(); ++l)
+    level_lags_[level_of(lags_[l])].push_back(l);
+  ring_.assign(levels, Eigen::ArrayXXd::Zero(2, Eigen::Index(n) * kCapacity));
+  sums_.assign(lags_.size() * kBlocks * groups * moments, 0.0);
+  counts_.assign(lags_.size() * kBlocks, 0);
+}
+
+int DisplacementCorrelator::block_of(std::int64_t origin) const {
+  return int(std::min<std::int64_t>(kBlocks - 1, origin * kBlocks / expected_));
+}
+
+void DisplacementCorrelator::add(const Eigen::Array2Xd& r) {
+  if (r.cols() != n_) throw std::logic_error("displacement correlator: wrong number of disks");
+  const std::int64_t j = samples_++;
+  const int half = n_ / 2;
+  const double size[groups] = {double(n_), double(half), double(n_ - half)};
+  for (std::size_t k = 0; k < ring_.size(); ++k) {
+    const std::int64_t stride = power10(int(k));
+    if (j % stride != 0) break; // a sample of level k + 1 is one of level k
+    const std::int64_t slot = j / stride;
+    ring_[k].middleCols(Eigen::Index(slot % kCapacity) * n_, n_) = r;
+    for (std::size_t l : level_lags_[k]) {
+      const std::int64_t lag = lags_[l];
+      if (lag > j) break; // lags ascend
+      const std::int64_t origin_slot = slot - lag / stride;
+      const auto r0 = ring_[k].middleCols(Eigen::Index(origin_slot % kCapacity) * n_, n_);
+      const Eigen::Array2Xd d = r - r0;
+      const double cx = d.row(0).mean(), cy = d.row(1).mean();
+      double m[groups][moments] = {};
+      for (int i = 0; i < n_; ++i) {
+        const double x = d(0, i) - cx, y = d(1, i) - cy;
+        const double x2 = x * x, y2 = y * y, s2 = x2 + y2;
+        const double raw2 = d(0, i) * d(0, i) + d(1, i) * d(1, i);
+        const double v[moments] = {x2, y2, s2, s2 * s2, s2 * s2 * s2, raw2, raw2 * raw2};
+        double* g = m[i < half ? small : large];
+        for (int q = 0; q < moments; ++q)
+          g[q] += v[q];
+      }
+      const int b = block_of(j - lag);
+      for (int q = 0; q < moments; ++q) {
+        const double total = m[small][q] + m[large][q];
+        sums_[at(l, b, all, q)] += total / size[all];
+        if (half > 0) sums_[at(l, b, small, q)] += m[small][q] / size[small];
+        sums_[at(l, b, large, q)] += m[large][q] / size[large];
+      }
+      ++counts_[l * kBlocks + b];
+    }
+  }
+}
+
+std::int64_t DisplacementCorrelator::origins(std::size_t l) const {
+  std::int64_t c = 0;
+  for (int b = 0; b < kBlocks; ++b)
+    c += counts_[l * kBlocks + b];
+  return c;
+}
+
+double DisplacementCorrelator::mean(std::size_t l, int group, int moment) const {
+  double s = 0;
+  for (int b = 0; b < kBlocks; ++b)
+    s += sums_[at(l, b, group, moment)];
+  const std::int64_t c = origins(l);
+  return c > 0 ? s / double(c) : NAN;
+}
+
+double DisplacementCorrelator::block_mean(std::size_t l, int b, int group, int moment) const {
+  const std::int64_t c = counts_[l * kBlocks + b];
+  return c > 0 ? sums_[at(l, b, group, moment)] / double(c) : NAN;
+}
+
+double DisplacementCorrelator::error(std::size_t l, int group, int moment) const {
+  std::vector<double> means;
+  for (int b = 0; b < kBlocks; ++b)
+    if (counts_[l * kBlocks + b] > 0) means.push_back(block_mean(l, b, group, moment));
+  return mean_error(means).error;
+}
+
+void DisplacementCorrelator::save(Archive& out) const {
+  out.put_ints("shape", {n_, ppd_, expected_, samples_});
+  out.put_ints("lags", lags_);
+  for (std::size_t k = 0; k < ring_.size(); ++k)
+    out.put_array("ring_" + std::to_string(k), ring_[k]);
+  out.put_reals("sums", sums_);
+  out.put_ints("counts", counts_);
+}
+
+void DisplacementCorrelator::load(const Archive& in) {
+  const std::vector<std::int64_t>& shape = in.get_ints("shape");
+  if (shape.size() != 4) throw std::runtime_error("archive: displacement shape has the wrong size");
+  std::int64_t max_lag = 0;
+  const std::vector<std::int64_t>& lags = in.get_ints("lags");
+  if (!lags.empty()) max_lag = lags.back();
+  *this = DisplacementCorrelator(int(shape[0]), max_lag, int(shape[1]), shape[2]);
+  if (lags_ != lags) throw std::runtime_error("archive: displacement lags differ");
+  samples_ = shape[3];
+  for (std::size_t k = 0; k < ring_.size(); ++k)
+    in.get_array("ring_" + std::to_string(k), ring_[k], 2);
+  const std::vector<double>& sums = in.get_reals("sums");
+  const std::vector<std::int64_t>& counts = in.get_ints("counts");
+  if (sums.size() != sums_.size() || counts.size() != counts_.size())
+    throw std::runtime_error("archive: displacement accumulators have the wrong size");
+  sums_ = sums;
+  counts_ = counts;
+}
+
+// ---- the observer ------------------------------------------------------------------------------
+
+bool DisplacementObserver::wants(std::int64_t step) const {
+  return params_.every > 0 && step >= first_ && (step - first_) % params_.every == 0;
+}
+
+void DisplacementObserver::begin(const ObserverInfo& info, const io::Group*) {
+  first_ = info.first_step;
+  last_ = info.last_step;
+  dt_ = info.scene.integrator.dt;
+  if (started_) return; // resumed: load() has rebuilt the correlator
+  const std::int64_t samples = params_.every > 0 ? (last_ - first_) / params_.every + 1 : 1;
+  c_ = DisplacementCorrelator(info.scene.n, samples - 1, params_.points_per_decade, samples);
+  started_ = true;
+}
+
+void DisplacementObserver::observe(const Sample& s) {
+  if (s.state.step != first_ + c_.samples() * params_.every)
+    throw std::logic_error("displacement observer: a sample off its schedule");
+  c_.add(s.state.position);
+}
+
+void DisplacementObserver::save(Archive& out) const {
+  c_.save(out);
+}
+
+void DisplacementObserver::load(const Archive& in) {
+  c_.load(in);
+  started_ = true;
+}
+
+DiffusionCurves DisplacementObserver::curves() const {
+  using C = DisplacementCorrelator;
+  DiffusionCurves out;
+  out.run_time = double(last_ - first_) * dt_;
+  // The fits' blocks: pairs of adjacent blocks of origins (see diffusion_fit.hpp).
+  constexpr int pair = 2, fit_blocks = C::kBlocks / pair;
+  out.d2_blocks.assign(fit_blocks, {});
+  out.d4_blocks.assign(fit_blocks, {});
+  for (std::size_t l = 0; l < c_.lags().size(); ++l) {
+    if (c_.origins(l) == 0) continue;
+    out.t.push_back(double(c_.lags()[l] * params_.every) * dt_);
+    out.d2.push_back(c_.mean(l, C::all, C::d2));
+    out.d2_error.push_back(c_.error(l, C::all, C::d2));
+    out.d4.push_back(c_.mean(l, C::all, C::d4));
+    out.d4_error.push_back(c_.error(l, C::all, C::d4));
+    for (int b = 0; b < fit_blocks; ++b) {
+      double count = 0, d2 = 0, d4 = 0;
+      for (int k = b * pair; k < (b + 1) * pair; ++k) {
+        const double o = double(c_.origins(l, k));
+        if (o == 0) continue;
+        count += o;
+        d2 += o * c_.block_mean(l, k, C::all, C::d2);
+        d4 += o * c_.block_mean(l, k, C::all, C::d4);
+      }
+      out.d2_blocks[b].push_back(count > 0 ? d2 / count : NAN);
+      out.d4_blocks[b].push_back(count > 0 ? d4 / count : NAN);
+    }
+  }
+  return out;
+}
+
+void DisplacementObserver::write(const io::Group& g) const {
+  using C = DisplacementCorrelator;
+  std::vector<std::size_t> reported;
+  for (std::size_t l = 0; l < c_.lags().size(); ++l)
+    if (c_.origins(l) > 0) reported.push_back(l);
+  std::vector<double> lag_time;
+  std::vector<long long> lag_steps, origins;
+  for (std::size_t l : reported) {
+    lag_steps.push_back(c_.lags()[l] * params_.every);
+    lag_time.push_back(double(lag_steps.back()) * dt_);
+    origins.push_back(c_.origins(l));
+  }
+  g.dataset("lag_time", lag_time);
+  g.dataset("lag_steps", lag_steps);
+  g.dataset("origins", origins);
+  const auto moments = [&](const io::Group& h, int group) {
+    const auto column = [&](int q, bool error) {
+      std::vector<double> v;
+      for (std::size_t l : reported)
+        v.push_back(error ? c_.error(l, group, q) : c_.mean(l, group, q));
+      return v;
+    };
+    h.dataset("d2", column(C::d2, false));
+    h.dataset("d2_error", column(C::d2, true));
+    h.dataset("d2x", column(C::dx2, false));
+    h.dataset("d2y", column(C::dy2, false));
+    h.dataset("d4", column(C::d4, false));
+    h.dataset("d4_error", column(C::d4, true));
+    h.dataset("d6", column(C::d6, false));
+    h.dataset("d2_raw", column(C::d2_raw, false));
+    h.dataset("d4_raw", column(C::d4_raw, false));
+    std::vector<double> alpha2;
+    for (std::size_t l : reported) {
+      const double m2 = c_.mean(l, group, C::d2);
+      alpha2.push_back(c_.mean(l, group, C::d4) / (2 * m2 * m2) - 1);
+    }
+    h.dataset("alpha2", alpha2);
+  };
+  moments(g, C::all);
+  moments(g.group("small"), C::small);
+  moments(g.group("large"), C::large);
+
+  g.attribute("every", (long long)params_.every);
+  g.attribute("points_per_decade", (long long)params_.points_per_decade);
+  g.attribute("samples", (long long)c_.samples());
+  g.attribute("definition",
+              std::string("d = r_i(t0 + lag) - r_i(t0) minus the mean of that over all disks "
+                          "(centre of mass removed; *_raw without), unwrapped positions; <.> over "
+                          "disks and every origin t0 on the lag's level; alpha2 = <d^4> / (2 "
+                          "<d^2>^2) - 1 (2D); errors: sd of 16 time blocks of origins / sqrt(K)"));
+  g.attribute("units", std::string("lag_time in time units (lag_steps x integrator.dt); d2 in "
+                                   "length^2, d4 length^4, d6 length^6"));
+  g.attribute("species", std::string("small: the first N/2 disks; large: the rest"));
+
+  const DiffusionFit f = fit();
+  g.attribute("D", f.D);
+  g.attribute("D_error", f.D_error);
+  g.attribute("D_seed", f.D_seed());
+  g.attribute("D_seed_error", f.D_seed_error());
+  g.attribute("D_fit_range", std::vector<double>{f.t0, f.t1});
+  g.attribute("D_definition",
+              std::string("<d^2> = 4 D t + c (2D Einstein), weighted line over the decade of "
+                          "lags ending at the longest lag <= run / 16; D_seed = 4 D (the seed's "
+                          "<d^2> ~ D t)"));
+  g.attribute("slope", f.slope);
+  g.attribute("slope_error", f.slope_error);
+  g.attribute("D_upper_bound", (long long)(f.slope_below_one ? 1 : 0));
+  g.attribute("x", f.d4.exponent);
+  g.attribute("x_error", f.d4.exponent_error);
+  g.attribute("x_definition", std::string("<d^4> ~ t^x over D_fit_range"));
+  g.attribute("eta2", f.subdiffusive.exponent);
+  g.attribute("eta2_error", f.subdiffusive.exponent_error);
+  g.attribute("A", f.subdiffusive.prefactor);
+  g.attribute("A_error", f.subdiffusive.prefactor_error);
+  g.attribute("eta2_fit_range", std::vector<double>{f.subdiffusive.t0, f.subdiffusive.t1});
+  g.attribute("eta2_definition",
+              std::string("<d^2> = A t^eta2 over the longest stretch of >= 3 lag intervals with "
+                          "local slope + 2 sigma < 1 after the ballistic regime; NaN: none"));
+  g.attribute("t_cross", f.t_cross);
+  g.attribute("t_cross_definition", std::string("A t^eta2 = 4 D t; NaN without eta2"));
+}
+
+} // namespace granudiff

@@ -1,0 +1,264 @@
+// The displacement observer (src/observables/displacement.hpp) and its fits
+// (src/observables/diffusion_fit.hpp).
+//  (a) the correlator against brute force on a random walk of 7 disks, 3000 samples: every lag,
+//      origin count and moment (all, small, large; mean and block error) equal to relative 1e-12;
+//  (b) a rigid translation of all disks changes no centre-of-mass-removed moment (relative
+//      1e-12) and does change the raw ones;
+//  (c) free Langevin disks (verlet, no contacts): <d^2>(t) against the exact discrete result of
+//      the AR(1) velocity within 4 standard errors at lags from ballistic to diffusive, alpha_2
+//      within 4 standard errors of 0 at long lags, the fitted D within 4 standard errors of
+//      (1 - 1/N) T / (m gamma), x within 4 standard errors of 2, no subdiffusive stretch.
+#include "src/core/block_stats.hpp"
+#include "src/observables/displacement.hpp"
+#include "src/run/simulation.hpp"
+#include "src/scene/scene.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+using namespace granudiff;
+using C = DisplacementCorrelator;
+
+namespace {
+
+// A random walk of n disks, `samples` frames, steps uniform in [-1, 1] (large disks slower).
+std::vector<Eigen::Array2Xd> random_walk(int n, int samples, std::uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Eigen::Array2Xd> out(samples, Eigen::Array2Xd(2, n));
+  for (int i = 0; i < n; ++i)
+    out[0].col(i) << 10 * u(gen), 10 * u(gen);
+  for (int j = 1; j < samples; ++j)
+    for (int i = 0; i < n; ++i)
+      out[j].col(i) = out[j - 1].col(i) + (i < n / 2 ? 1.0 : 0.6) * Eigen::Array2d(u(gen), u(gen));
+  return out;
+}
+
+bool close(double a, double b, double rel = 1e-12) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b)) + 1e-300;
+}
+
+} // namespace
+
+TEST_CASE("displacement: the correlator equals brute force at every lag", "[displacement]") {
+  const int n = 7, J = 3000;
+  const auto r = random_walk(n, J, 42);
+  C c(n, J - 1, 8, J);
+  for (const auto& frame : r)
+    c.add(frame);
+  REQUIRE(c.samples() == J);
+  // The grid: 1, 2, 3, 4, 6, 7, 10, 13, ... ascending, each lag a multiple of its level's stride
+  // and within 5% of a point 10^(i/8); the last one the run's length.
+  const auto& lags = c.lags();
+  REQUIRE(lags.size() >= 25);
+  CHECK(lags.front() == 1);
+  CHECK(lags.back() <= J - 1);
+  CHECK(lags.back() == 2900); // the run, 2999, to the stride 100 of its level
+  for (std::size_t l = 0; l + 1 < lags.size(); ++l) {
+    const std::int64_t stride = std::int64_t(std::pow(10, C::level_of(lags[l])));
+    CHECK(lags[l] % stride == 0);
+    CHECK(lags[l + 1] > lags[l]);
+    const double i = std::round(8 * std::log10(double(lags[l])));
+    CHECK(std::abs(lags[l] / std::pow(10, i / 8) - 1) < 0.05 + 0.5 / lags[l]);
+  }
+  const int half = n / 2;
+  for (std::size_t l = 0; l < lags.size(); ++l) {
+    const std::int64_t lag = lags[l];
+    const std::int64_t stride = std::int64_t(std::pow(10, C::level_of(lag)));
+    // Brute force: per-origin disk means over all origins o = 0, stride, ... with o + lag < J.
+    std::vector<double> per_block_sum(C::kBlocks * int(C::groups) * C::moments, 0.0);
+    std::vector<std::int64_t> per_block_count(C::kBlocks, 0);
+    std::vector<double> total(int(C::groups) * C::moments, 0.0);
+    std::int64_t count = 0;
+    for (std::int64_t o = 0; o + lag < J; o += stride) {
+      const Eigen::Array2Xd d = r[o + lag] - r[o];
+      const Eigen::Array2d cm = d.rowwise().mean();
+      double m[C::groups][C::moments] = {};
+      for (int i = 0; i < n; ++i) {
+        const double x = d(0, i) - cm(0), y = d(1, i) - cm(1), s2 = x * x + y * y;
+        const double raw = d.col(i).square().sum();
+        const double v[C::moments] = {x * x, y * y, s2, s2 * s2, s2 * s2 * s2, raw, raw * raw};
+        for (int q = 0; q < C::moments; ++q) {
+          m[C::all][q] += v[q] / n;
+          m[i < half ? C::small : C::large][q] += v[q] / (i < half ? half : n - half);
+        }
+      }
+      const int b = int(std::min<std::int64_t>(C::kBlocks - 1, o * C::kBlocks / J));
+      for (int g = 0; g < C::groups; ++g)
+        for (int q = 0; q < C::moments; ++q) {
+          total[g * C::moments + q] += m[g][q];
+          per_block_sum[(b * C::groups + g) * C::moments + q] += m[g][q];
+        }
+      ++per_block_count[b];
+      ++count;
+    }
+    INFO("lag " << lag << " (stride " << stride << ")");
+    CHECK(c.origins(l) == count);
+    CHECK(count == (J - 1 - lag) / stride + 1);
+    for (int g = 0; g < C::groups; ++g)
+      for (int q = 0; q < C::moments; ++q) {
+        INFO("group " << g << ", moment " << q);
+        CHECK(close(c.mean(l, g, q), total[g * C::moments + q] / count));
+        std::vector<double> means;
+        for (int b = 0; b < C::kBlocks; ++b)
+          if (per_block_count[b] > 0)
+            means.push_back(per_block_sum[(b * C::groups + g) * C::moments + q] /
+                            per_block_count[b]);
+        CHECK(close(c.error(l, g, q), mean_error(means).error, 1e-9));
+      }
+  }
+  // Memory is bounded by the levels: 3 levels (strides 1, 10, 100) for lags up to 2999.
+  CHECK(C::level_of(lags.back()) == 2);
+}
+
+TEST_CASE("displacement: a rigid translation leaves the centre-of-mass-removed moments",
+          "[displacement]") {
+  const int n = 7, J = 1500;
+  const auto r = random_walk(n, J, 7);
+  std::mt19937_64 gen(3);
+  std::normal_distribution<double> drift(0, 3);
+  C plain(n, J - 1, 8, J), moved(n, J - 1, 8, J);
+  Eigen::Array2d shift(0, 0);
+  for (const auto& frame : r) {
+    plain.add(frame);
+    shift += Eigen::Array2d(drift(gen), drift(gen)); // a drifting frame, same for every disk
+    moved.add(frame.colwise() + shift);
+  }
+  int raw_changed = 0;
+  for (std::size_t l = 0; l < plain.lags().size(); ++l)
+    for (int g = 0; g < C::groups; ++g) {
+      for (int q : {C::dx2, C::dy2, C::d2, C::d4, C::d6}) {
+        INFO("lag " << plain.lags()[l] << ", group " << g << ", moment " << q);
+        // Rounding: the shift is up to ~100 times the displacements; positions carry 1e-16.
+        CHECK(close(plain.mean(l, g, q), moved.mean(l, g, q), 1e-9));
+      }
+      if (std::abs(moved.mean(l, g, C::d2_raw) / plain.mean(l, g, C::d2_raw) - 1) > 0.1)
+        ++raw_changed;
+    }
+  CHECK(raw_changed == int(plain.lags().size()) * C::groups); // every raw <d^2> moved
+}
+
+namespace {
+
+// 256 disks on a lattice of spacing 20 in a periodic box: the rms displacement over the run is
+// about 3, so they never touch. Verlet: with F = 0 each velocity component is the AR(1) process
+// v' = rho v + sqrt(Gamma dt) R_c / m, rho = exp(-gamma dt), and x' = x + dt v.
+struct FreeDisks {
+  int side = 16;
+  double spacing = 20, gamma = 1, Gamma = 5e-4, dt = 0.2, mass = 1; // gamma dt = 0.2
+  int n() const { return side * side; }
+  Scene scene(std::int64_t steps) const {
+    std::ostringstream t;
+    t.precision(17);
+    t << "[system]\nn = " << n() << "\nbox = [" << side * spacing << ", " << side * spacing
+      << "]\n[contact]\nmu = 0.0\ngamma_n = 0.0\n[agitation]\ngamma = " << gamma
+      << "\nGamma = " << Gamma << "\n[initial]\nposition = [";
+    for (int k = 0; k < n(); ++k)
+      t << (k ? ", " : "") << "[" << (k % side + 0.5) * spacing << ", "
+        << (k / side + 0.5) * spacing << "]";
+    t << "]\n[integrator]\nstepper = \"verlet\"\ndt = " << dt << "\n[run]\nsteps = " << steps
+      << "\nseed = 20261215\n[displacement]\nevery = 1\n";
+    return parse_scene(t.str(), {}, "displacement test");
+  }
+  double rho() const { return std::exp(-gamma * dt); }
+  // The exact stationary <v^2> of verlet's scheme (both components) and T = m <v^2> / 2.
+  double v2() const { return Gamma * dt / (mass * mass * (1 - rho() * rho())); }
+  double temperature() const { return mass * v2() / 2; }
+  // The exact <d^2> after k steps: 2 components of dt^2 var [k (1 + rho) / (1 - rho)
+  // - 2 rho (1 - rho^k) / (1 - rho)^2], var = <v^2> / 2.
+  double d2(std::int64_t k) const {
+    const double r = rho();
+    return dt * dt * v2() *
+           (k * (1 + r) / (1 - r) - 2 * r * (1 - std::pow(r, double(k))) / ((1 - r) * (1 - r)));
+  }
+};
+
+} // namespace
+
+TEST_CASE("displacement: free Langevin disks follow the exact mean-squared displacement",
+          "[displacement]") {
+  const FreeDisks f;
+  const std::int64_t steps = 80000, equilibrate = 100; // gamma t = 16000 after 20 relaxation times
+  const Scene scene = f.scene(steps);
+  Simulation sim = build_simulation(scene);
+  for (int k = 0; k < equilibrate; ++k)
+    sim.stepper->step(sim.state, *sim.model);
+  DisplacementObserver ob(scene.displacement);
+  const std::vector<ContactEvent> none;
+  const std::int64_t first = sim.state.step;
+  ob.begin({scene, *sim.model, first, first + steps}, nullptr);
+  const auto sample = [&] {
+    if (ob.wants(sim.state.step)) ob.observe({sim.state, *sim.model, nullptr, none});
+  };
+  sample();
+  for (std::int64_t k = 0; k < steps; ++k) {
+    sim.stepper->step(sim.state, *sim.model);
+    sample();
+  }
+  check_stable(sim, sim.state.step);
+  REQUIRE(sim.model->neighbour_builds() >= 1);
+  const C& c = ob.correlator();
+  REQUIRE(c.samples() == steps + 1);
+
+  // <d^2>(t), raw and with the centre of mass removed ((1 - 1/N) of it for independent disks),
+  // at lags from 1 step (gamma t = 0.2, ballistic) to 4200 steps (gamma t = 840 < run / 16;
+  // beyond a block of origins, run / 16, the block errors are too small: displacement.hpp).
+  const double n = f.n(), com = 1 - 1 / n;
+  int checked = 0;
+  for (std::size_t l = 0; l < c.lags().size(); ++l) {
+    const std::int64_t k = c.lags()[l];
+    if (k != 1 && k != 4 && k != 10 && k != 56 && k != 100 && k != 560 && k != 4200) continue;
+    const double exact = f.d2(k);
+    INFO("lag " << k << " steps: <d^2> " << c.mean(l, C::all, C::d2) << " +- "
+                << c.error(l, C::all, C::d2) << ", raw " << c.mean(l, C::all, C::d2_raw) << " +- "
+                << c.error(l, C::all, C::d2_raw) << ", exact " << exact << " (continuum "
+                << 4 * f.temperature() / f.gamma *
+                       (k * f.dt - (1 - std::exp(-f.gamma * k * f.dt)) / f.gamma)
+                << ")");
+    CHECK(std::abs(c.mean(l, C::all, C::d2_raw) - exact) < 4 * c.error(l, C::all, C::d2_raw));
+    CHECK(std::abs(c.mean(l, C::all, C::d2) - com * exact) < 4 * c.error(l, C::all, C::d2));
+    for (int g : {C::small, C::large})
+      CHECK(std::abs(c.mean(l, g, C::d2_raw) - exact) < 4 * c.error(l, g, C::d2_raw));
+    CHECK(c.mean(l, C::all, C::dx2) + c.mean(l, C::all, C::dy2) ==
+          Approx(c.mean(l, C::all, C::d2)).epsilon(1e-12));
+    ++checked;
+    if (k < 100) continue;
+    // alpha_2 at long lags: its block values give its error.
+    std::vector<double> a;
+    for (int b = 0; b < C::kBlocks; ++b)
+      if (c.origins(l, b) > 0) {
+        const double m2 = c.block_mean(l, b, C::all, C::d2);
+        a.push_back(c.block_mean(l, b, C::all, C::d4) / (2 * m2 * m2) - 1);
+      }
+    const double m2 = c.mean(l, C::all, C::d2);
+    const double alpha2 = c.mean(l, C::all, C::d4) / (2 * m2 * m2) - 1;
+    const MeanError ae = mean_error(a);
+    INFO("alpha_2 = " << alpha2 << " +- " << ae.error);
+    CHECK(std::abs(alpha2) < 4 * ae.error);
+  }
+  CHECK(checked == 7);
+
+  // D against T / (m gamma) with the scheme's exact T, times 1 - 1/N (centre of mass removed).
+  // verlet's exact long-time D differs from T / (m gamma) by gamma dt (1 + rho) / (2 (1 - rho))
+  // - 1 = 0.33%, far below the error.
+  const DiffusionFit fit = ob.fit();
+  const double D = com * f.temperature() / (f.mass * f.gamma);
+  INFO("D = " << fit.D << " +- " << fit.D_error << " over [" << fit.t0 << ", " << fit.t1
+              << "], expected " << D << "; slope " << fit.slope << " +- " << fit.slope_error
+              << "; x = " << fit.d4.exponent << " +- " << fit.d4.exponent_error << "; eta2 "
+              << fit.subdiffusive.exponent);
+  CHECK(fit.t1 <= steps * f.dt / 16);
+  CHECK(fit.t0 == Approx(fit.t1 / 10).epsilon(0.1));
+  CHECK(fit.D_error > 0);
+  CHECK(fit.D_error < 0.05 * D);
+  CHECK(std::abs(fit.D - D) < 4 * fit.D_error);
+  CHECK(fit.D_seed() == 4 * fit.D);
+  CHECK(std::abs(fit.d4.exponent - 2) < 4 * fit.d4.exponent_error);
+  CHECK_FALSE(fit.slope_below_one);
+  CHECK(std::isnan(fit.subdiffusive.exponent)); // no subdiffusive stretch
+  CHECK(std::isnan(fit.t_cross));
+}
