@@ -59,6 +59,26 @@ void print_summary(const Scene& s, const RunResult& r) {
   std::printf("  pressure (kinetic + contact) %.5g +- %.2g, P / Kn %.4g (contact part %.5g)\n",
               t.pressure.mean, t.pressure.error, t.pressure.mean / s.kn, t.pressure_contact.mean);
   std::printf("  mean contact number z        %.4g\n", t.contact_number.mean);
+  if (r.diffusion) {
+    const DiffusionFit& d = *r.diffusion;
+    if (std::isfinite(d.D))
+      std::printf(
+          "  diffusion D (<d^2> = 4 D t)  %.5g +- %.2g over t in [%.4g, %.4g] (D_seed = 4 D "
+          "= %.5g)\n",
+          d.D, d.D_error, d.t0, d.t1, d.D_seed());
+    else
+      std::printf("  diffusion D                  (too few lags: see displacement.every)\n");
+    if (d.slope_below_one)
+      std::printf(
+          "  warning: the log slope of <d^2> is %.3g +- %.2g over the fit range, not yet 1: "
+          "D is an upper bound\n",
+          d.slope, d.slope_error);
+    if (std::isfinite(d.subdiffusive.exponent))
+      std::printf("  subdiffusive <d^2> = A t^eta2 eta2 = %.4g +- %.2g over t in [%.4g, %.4g], "
+                  "t_cross %.4g\n",
+                  d.subdiffusive.exponent, d.subdiffusive.exponent_error, d.subdiffusive.t0,
+                  d.subdiffusive.t1, d.t_cross);
+  }
   const StageSeconds& w = r.seconds;
   std::printf("  wall time                    %.3g s (prepare %.3g, calibration %.3g, "
               "equilibration %.3g, production %.3g)%s\n",

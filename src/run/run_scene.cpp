@@ -5,6 +5,7 @@
 #include "src/io/output_file.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/io/run_file.hpp"
+#include "src/observables/displacement.hpp"
 #include "src/observables/elastic_energy.hpp"
 #include "src/observables/registry.hpp"
 #include "src/protocols/compress.hpp"
@@ -312,6 +313,8 @@ RunResult Runner::finish() {
   for (const auto& ob : observers_)
     if (auto* t = dynamic_cast<const ThermoObserver*>(ob.get())) thermo = t;
   if (thermo) r.thermo = thermo->summary();
+  for (const auto& ob : observers_)
+    if (auto* d = dynamic_cast<const DisplacementObserver*>(ob.get())) r.diffusion = d->fit();
   if (cal_) {
     r.calibration = cal_->result();
     const CalibrationParams& c = *scene_.agitation->calibration;

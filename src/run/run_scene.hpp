@@ -14,6 +14,7 @@
 // SIGINT and SIGTERM write one and stop (Interrupted). options.resume continues from the
 // checkpoint beside the output file: the output then equals, dataset for dataset, that of the
 // uninterrupted run (the group /timing, wall-clock figures, aside).
+#include "src/observables/diffusion_fit.hpp"
 #include "src/observables/observer.hpp"
 #include "src/observables/thermo.hpp"
 #include "src/protocols/calibrate.hpp"
@@ -45,7 +46,8 @@ struct StageSeconds {
 };
 
 struct RunResult {
-  ThermoSummary thermo; // production, second half
+  ThermoSummary thermo;                  // production, second half
+  std::optional<DiffusionFit> diffusion; // from /displacement (absent with displacement.every = 0)
   std::optional<CalibrationResult> calibration;
   bool temperature_outside_tolerance = false; // calibrated, and production T misses the target
   double Gamma = 0;                           // the kick strength of production (0: none)
