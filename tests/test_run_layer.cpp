@@ -4,6 +4,7 @@
 #include "integrators/stepper.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/checkpoint_file.hpp"
+#include "src/io/hdf5_file.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/run/run_scene.hpp"
@@ -12,6 +13,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -74,6 +76,36 @@ void require_same_state(const State& a, const State& b) {
   CHECK(a.pairs.size() == b.pairs.size());
 }
 
+// The displacement observer's output (/displacement, its species subgroups and fitted numbers)
+// in two files, compared bit for bit (NaN included); returns how many values were compared.
+std::size_t require_same_displacement(const std::string& a, const std::string& b) {
+  const h5::Handle fa = h5::open_file_readonly(a), fb = h5::open_file_readonly(b);
+  std::size_t compared = 0;
+  for (const char* group : {"/displacement", "/displacement/small", "/displacement/large"}) {
+    const h5::Handle ga = h5::open_group(fa.get(), group), gb = h5::open_group(fb.get(), group);
+    for (const char* name :
+         {"d2", "d2_error", "d2x", "d2y", "d4", "d4_error", "d6", "alpha2", "d2_raw", "d4_raw"}) {
+      const std::vector<double> x = h5::read_doubles(ga.get(), name).data;
+      const std::vector<double> y = h5::read_doubles(gb.get(), name).data;
+      INFO(group << "/" << name);
+      REQUIRE(x.size() == y.size());
+      CHECK(std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0);
+      compared += x.size();
+    }
+  }
+  const h5::Handle ga = h5::open_group(fa.get(), "/displacement");
+  const h5::Handle gb = h5::open_group(fb.get(), "/displacement");
+  CHECK(h5::read_ints(ga.get(), "origins").data == h5::read_ints(gb.get(), "origins").data);
+  CHECK(h5::read_ints(ga.get(), "lag_steps").data == h5::read_ints(gb.get(), "lag_steps").data);
+  for (const char* name : {"D", "D_error", "x", "x_error"}) {
+    const double x = h5::read_double_attribute(ga.get(), name);
+    const double y = h5::read_double_attribute(gb.get(), name);
+    INFO(name << ": " << x << " and " << y);
+    CHECK(std::memcmp(&x, &y, sizeof x) == 0);
+  }
+  return compared;
+}
+
 } // namespace
 
 TEST_CASE("run layer: a run interrupted by SIGTERM and resumed equals the uninterrupted run, bit "
@@ -103,6 +135,12 @@ TEST_CASE("run layer: a run interrupted by SIGTERM and resumed equals the uninte
     for (std::size_t k = 0; k < straight_seen.size(); ++k)
       CHECK(straight_seen[k] == std::int64_t(70 * k));
     CHECK(resumed_seen == straight_seen);
+    // The displacement observer (on by default, every run.check_every = 50 steps: 61 samples,
+    // 14 lags from 1 to 60 samples) across the resume.
+    CHECK(require_same_displacement((dir / "a.h5").string(), out) == 3 * 10 * 14);
+    REQUIRE(straight.diffusion);
+    REQUIRE(resumed.diffusion);
+    CHECK(std::memcmp(&straight.diffusion->D, &resumed.diffusion->D, sizeof(double)) == 0);
     CHECK_FALSE(fs::exists(checkpoint_path(out))); // removed once the run is complete
     fs::remove_all(dir);
   }
@@ -211,10 +249,10 @@ TEST_CASE("run layer: run.equilibrate runs unmeasured steps before production, a
   REQUIRE(cal.calibration);
   // From it: equilibrate 700 steps at its Gamma, then production.
   RunOptions o2;
-  const RunResult r = run_scene(parse_scene(base + "[agitation]\ngamma = 1.0\nGamma_from = \"" +
-                                                calibrated + "\"\n",
-                                            {"run.equilibrate=700"}, "from"),
-                                o2);
+  const RunResult r = run_scene(
+      parse_scene(base + "[agitation]\ngamma = 1.0\nGamma_from = \"" + calibrated + "\"\n",
+                  {"run.equilibrate=700"}, "from"),
+      o2);
   CHECK(r.Gamma == cal.calibration->Gamma); // exactly the frozen value
   CHECK(r.Gamma_source == calibrated);
   CHECK(r.first_step == 700);
