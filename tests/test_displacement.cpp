@@ -1,13 +1,15 @@
 // The displacement observer (src/observables/displacement.hpp) and its fits
 // (src/observables/diffusion_fit.hpp).
 //  (a) the correlator against brute force on a random walk of 7 disks, 3000 samples: every lag,
-//      origin count and moment (all, small, large; mean and block error) equal to relative 1e-12;
+//      origin count and moment (all, small, large) equal to relative 1e-12, block errors to
+//      1e-9 (a spread of nearly equal block means: cancellation);
 //  (b) a rigid translation of all disks changes no centre-of-mass-removed moment (relative
 //      1e-12) and does change the raw ones;
 //  (c) free Langevin disks (verlet, no contacts): <d^2>(t) against the exact discrete result of
 //      the AR(1) velocity within 4 standard errors at lags from ballistic to diffusive, alpha_2
 //      within 4 standard errors of 0 at long lags, the fitted D within 4 standard errors of
-//      (1 - 1/N) T / (m gamma), x within 4 standard errors of 2, no subdiffusive stretch.
+//      (1 - 1/N) T / (m gamma), x within 4 standard errors of 2, no subdiffusive stretch;
+//  (d) the fits on a synthetic curve with a subdiffusive stretch: eta2, D, t_cross.
 #include "src/core/block_stats.hpp"
 #include "src/observables/displacement.hpp"
 #include "src/run/simulation.hpp"
@@ -133,8 +135,8 @@ TEST_CASE("displacement: a rigid translation leaves the centre-of-mass-removed m
     for (int g = 0; g < C::groups; ++g) {
       for (int q : {C::dx2, C::dy2, C::d2, C::d4, C::d6}) {
         INFO("lag " << plain.lags()[l] << ", group " << g << ", moment " << q);
-        // Rounding: the shift is up to ~100 times the displacements; positions carry 1e-16.
-        CHECK(close(plain.mean(l, g, q), moved.mean(l, g, q), 1e-9));
+        // To rounding (relative 1e-12; the shift reaches ~100, positions carry 1e-16 each).
+        CHECK(close(plain.mean(l, g, q), moved.mean(l, g, q), 1e-12));
       }
       if (std::abs(moved.mean(l, g, C::d2_raw) / plain.mean(l, g, C::d2_raw) - 1) > 0.1)
         ++raw_changed;
@@ -261,4 +263,64 @@ TEST_CASE("displacement: free Langevin disks follow the exact mean-squared displ
   CHECK_FALSE(fit.slope_below_one);
   CHECK(std::isnan(fit.subdiffusive.exponent)); // no subdiffusive stretch
   CHECK(std::isnan(fit.t_cross));
+}
+
+TEST_CASE("displacement: the fits find a subdiffusive stretch, its exponent and the crossover",
+          "[displacement]") {
+  // A synthetic <d^2> = [1 / (b t^2) + 1 / (A t^eta)]^-1 + 4 D t: ballistic below t ~ 0.017, a
+  // stretch A t^0.3 until it meets 4 D t at t_cross = (A / 4 D)^(1 / 0.7) = 2660, diffusive
+  // after. 8 blocks, each the curve times (1 + 0.003 g), g standard normal; <d^4> = 2 <d^2>^2
+  // per block. References: the generating eta = 0.3 and t_cross within the bias of the
+  // crossovers at the stretch's ends (eta2 within 0.05, t_cross within a factor 2), D within 2%.
+  const double b = 100, A = 0.1, eta = 0.3, D = 1e-4;
+  DiffusionCurves c;
+  c.run_time = 1.6e7; // the long-time range is then [1e5, 1e6]
+  std::mt19937_64 gen(11);
+  std::normal_distribution<double> g(0, 1);
+  c.d2_blocks.assign(8, {});
+  c.d4_blocks.assign(8, {});
+  for (int i = -16; i <= 48; ++i) {
+    const double t = std::pow(10.0, i / 8.0);
+    const double d2 = 1 / (1 / (b * t * t) + 1 / (A * std::pow(t, eta))) + 4 * D * t;
+    std::vector<double> blocks2, blocks4;
+    for (int k = 0; k < 8; ++k) {
+      const double v = d2 * (1 + 0.003 * g(gen));
+      c.d2_blocks[k].push_back(v);
+      c.d4_blocks[k].push_back(2 * v * v);
+      blocks2.push_back(v);
+      blocks4.push_back(2 * v * v);
+    }
+    c.t.push_back(t);
+    const MeanError m2 = mean_error(blocks2), m4 = mean_error(blocks4);
+    c.d2.push_back(m2.mean);
+    c.d2_error.push_back(m2.error);
+    c.d4.push_back(m4.mean);
+    c.d4_error.push_back(m4.error);
+  }
+  const DiffusionFit f = fit_diffusion(c);
+  const PowerLaw& s = f.subdiffusive;
+  INFO("D " << f.D << " +- " << f.D_error << " over [" << f.t0 << ", " << f.t1 << "]; eta2 "
+            << s.exponent << " +- " << s.exponent_error << ", A " << s.prefactor << " +- "
+            << s.prefactor_error << " over [" << s.t0 << ", " << s.t1 << "]; t_cross " << f.t_cross
+            << "; x " << f.d4.exponent << " +- " << f.d4.exponent_error);
+  CHECK(f.t1 == Approx(1e6));
+  CHECK(f.t0 == Approx(1e5));
+  CHECK(f.D == Approx(D).epsilon(0.02));
+  CHECK(f.D_error > 0);
+  // A t^0.3 still adds to 4 D t there: the log slope is 0.98, below 1 by far more than its
+  // error, so D is flagged as an upper bound (as it is: the fit takes up part of A t^0.3).
+  CHECK(f.slope_below_one);
+  REQUIRE(std::isfinite(s.exponent));
+  CHECK(std::abs(s.exponent - eta) < 0.05);
+  CHECK(s.exponent_error > 0);
+  CHECK(s.t0 > 0.017);
+  CHECK(s.t1 < 2660);
+  CHECK(s.t1 / s.t0 > 100); // two decades at least
+  // t_cross is where the two fitted laws meet; eta2's crossover bias (0.35 for 0.3) moves it
+  // by a factor ((A / 4 D)^(1 / (1 - eta2)) is steep in eta2): within a factor 2 of 2660.
+  CHECK(f.t_cross == Approx(std::pow(s.prefactor / (4 * f.D), 1 / (1 - s.exponent))));
+  CHECK(std::abs(std::log(f.t_cross / 2660)) < std::log(2.0));
+  // d4 = 2 d2^2 block by block: x = 2 slope (up to the weights, d4's errors are not exactly
+  // twice d2's relative ones).
+  CHECK(std::abs(f.d4.exponent - 2 * f.slope) < 1e-3);
 }

@@ -115,17 +115,24 @@ DiffusionFit fit_diffusion(const DiffusionCurves& c) {
     const double r0 = c.d2_error[k] / c.d2[k], r1 = c.d2_error[k + 1] / c.d2[k + 1];
     sigma[k] = std::sqrt(r0 * r0 + r1 * r1) / dl;
   }
-  std::size_t k = 0;
-  while (k < s.size() && !(s[k] < 1))
-    ++k; // the ballistic regime
-  std::size_t best_lo = 0, best_n = 0;
+  std::size_t first = 0;
+  while (first < s.size() && !(s[first] < 1))
+    ++first; // the ballistic regime
+  double s_min = 1;
+  for (std::size_t k = first; k < s.size(); ++k)
+    if (s[k] < s_min) s_min = s[k];
+  const double threshold = s_min + (1 - s_min) / 2; // the lower half of the dip below 1
+  const auto in_stretch = [&](std::size_t k) {
+    return std::isfinite(sigma[k]) && s[k] + 2 * sigma[k] < 1 && s[k] <= threshold;
+  };
+  std::size_t best_lo = 0, best_n = 0, k = first;
   while (k < s.size()) {
-    if (!(std::isfinite(sigma[k]) && s[k] + 2 * sigma[k] < 1)) {
+    if (!in_stretch(k)) {
       ++k;
       continue;
     }
     std::size_t e = k;
-    while (e < s.size() && std::isfinite(sigma[e]) && s[e] + 2 * sigma[e] < 1)
+    while (e < s.size() && in_stretch(e))
       ++e;
     if (e - k > best_n) best_lo = k, best_n = e - k;
     k = e;

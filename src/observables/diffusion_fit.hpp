@@ -13,8 +13,10 @@
 //  - x: of ln <d^4> against ln t over the same range (2 in the diffusive regime).
 //  - eta_2, A: <d^2> = A t^eta_2 over the subdiffusive stretch: the longest run of at least 3
 //    consecutive lag intervals, after the local slope has first fallen below 1 (past the
-//    ballistic regime), whose local slope s is clearly below 1: s + 2 sigma_s < 1 (sigma_s from
-//    the two lags' relative errors in quadrature). None: NaN.
+//    ballistic regime), whose local slope s is clearly below 1, s + 2 sigma_s < 1 (sigma_s from
+//    the two lags' relative errors in quadrature), and in the lower half of the dip,
+//    s <= s_min + (1 - s_min) / 2 with s_min the least local slope past the ballistic regime
+//    (the approach to diffusion from below is not part of the stretch). None: NaN.
 //  - t_cross = (A / (4 D))^(1 / (1 - eta_2)), where A t^eta_2 meets 4 D t (NaN without a stretch).
 // Errors: each fit is repeated on the curve of each of 8 fit blocks (2 adjacent blocks of
 // origins each, twice the longest lag of the long-time range, so that neighbouring fit blocks

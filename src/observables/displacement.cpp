@@ -315,7 +315,8 @@ void DisplacementObserver::write(const io::Group& g) const {
   g.attribute("eta2_fit_range", std::vector<double>{f.subdiffusive.t0, f.subdiffusive.t1});
   g.attribute("eta2_definition",
               std::string("<d^2> = A t^eta2 over the longest stretch of >= 3 lag intervals with "
-                          "local slope + 2 sigma < 1 after the ballistic regime; NaN: none"));
+                          "local slope + 2 sigma < 1 and in the lower half of its dip below 1, "
+                          "after the ballistic regime; NaN: none"));
   g.attribute("t_cross", f.t_cross);
   g.attribute("t_cross_definition", std::string("A t^eta2 = 4 D t; NaN without eta2"));
 }
