@@ -4,6 +4,7 @@
 #include "integrators/stepper.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/checkpoint_file.hpp"
+#include "src/io/hdf5_file.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/run/run_scene.hpp"
@@ -14,6 +15,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -35,7 +37,11 @@ std::string liquid(const std::string& stepper, const std::string& extra = "") {
          "[initial]\nplacement = \"random\"\n[integrator]\nstepper = \"" +
          stepper +
          "\"\n[run]\nsteps = 3000\nseed = 11\ncheck_every = 50\ncheckpoint_every = 700\n" +
-         "trajectory_every = 400\n" + extra;
+         "trajectory_every = 400\n" +
+         // The displacement observers at small values: lag 2500 has origins every 70 steps.
+         "[pdf]\nevery = 10\nlags = [20, 200, 1000, 2500]\n[traces]\nevery = 100\n"
+         "[fields]\nintervals = [1000, 5000]\n" +
+         extra;
 }
 
 // Records every step it is called at; its record is its checkpointed accumulator.
@@ -62,6 +68,48 @@ RunResult run(const Scene& scene, const std::string& out, std::vector<std::int64
   counter->sink = seen;
   o.extra_observers.push_back(std::move(counter));
   return run_scene(scene, o);
+}
+
+// The datasets of the displacement observers in two run files, compared bit for bit; returns
+// the straight run's datasets by path for further checks.
+std::map<std::string, h5::DoubleArray> require_same_observer_output(const std::string& a,
+                                                                    const std::string& b) {
+  const std::vector<std::string> paths = {"pdf/lag_steps",
+                                          "pdf/lag_time",
+                                          "pdf/origins",
+                                          "pdf/samples",
+                                          "pdf/scale",
+                                          "pdf/bin_edges",
+                                          "pdf/x",
+                                          "pdf/y",
+                                          "pdf/counts_x",
+                                          "pdf/counts_y",
+                                          "pdf/outside_x",
+                                          "pdf/outside_y",
+                                          "pdf/isotropy",
+                                          "traces/disk",
+                                          "traces/time",
+                                          "traces/step",
+                                          "traces/d2",
+                                          "traces/d2_raw",
+                                          "fields/interval_steps",
+                                          "fields/interval_time",
+                                          "fields/interval_0/position",
+                                          "fields/interval_0/displacement",
+                                          "fields/interval_1/position",
+                                          "fields/interval_1/displacement",
+                                          "fields/interval_1/species",
+                                          "fields/interval_1/radius"};
+  const h5::Handle fa = h5::open_file_readonly(a), fb = h5::open_file_readonly(b);
+  std::map<std::string, h5::DoubleArray> out;
+  for (const std::string& p : paths) {
+    INFO("dataset /" << p);
+    const h5::DoubleArray x = h5::read_doubles(fa.get(), p), y = h5::read_doubles(fb.get(), p);
+    CHECK(x.shape == y.shape);
+    CHECK(x.data == y.data);
+    out[p] = x;
+  }
+  return out;
 }
 
 void require_same_state(const State& a, const State& b) {
@@ -103,6 +151,16 @@ TEST_CASE("run layer: a run interrupted by SIGTERM and resumed equals the uninte
     for (std::size_t k = 0; k < straight_seen.size(); ++k)
       CHECK(straight_seen[k] == std::int64_t(70 * k));
     CHECK(resumed_seen == straight_seen);
+    // /pdf, /traces and /fields of the resumed run are those of the straight run, bit for bit;
+    // their shapes are the scene's (4 lags of 120 bins, 3000 / 100 + 1 trace samples of 50
+    // disks, intervals 1000 and 5000 capped at 3000).
+    auto d = require_same_observer_output((dir / "a.h5").string(), out);
+    CHECK(d["pdf/x"].shape == std::vector<hsize_t>{4, 120});
+    CHECK(d["pdf/lag_steps"].data == std::vector<double>{20, 200, 1000, 2500});
+    CHECK(d["pdf/origins"].data ==
+          std::vector<double>{299, 281, 67, 8}); // floor((3000 - L) / S) + 1
+    CHECK(d["traces/d2"].shape == std::vector<hsize_t>{31, 50});
+    CHECK(d["fields/interval_steps"].data == std::vector<double>{1000, 3000});
     CHECK_FALSE(fs::exists(checkpoint_path(out))); // removed once the run is complete
     fs::remove_all(dir);
   }
@@ -211,10 +269,10 @@ TEST_CASE("run layer: run.equilibrate runs unmeasured steps before production, a
   REQUIRE(cal.calibration);
   // From it: equilibrate 700 steps at its Gamma, then production.
   RunOptions o2;
-  const RunResult r = run_scene(parse_scene(base + "[agitation]\ngamma = 1.0\nGamma_from = \"" +
-                                                calibrated + "\"\n",
-                                            {"run.equilibrate=700"}, "from"),
-                                o2);
+  const RunResult r = run_scene(
+      parse_scene(base + "[agitation]\ngamma = 1.0\nGamma_from = \"" + calibrated + "\"\n",
+                  {"run.equilibrate=700"}, "from"),
+      o2);
   CHECK(r.Gamma == cal.calibration->Gamma); // exactly the frozen value
   CHECK(r.Gamma_source == calibrated);
   CHECK(r.first_step == 700);

@@ -8,6 +8,7 @@ namespace granudiff {
 enum class Stream : std::uint32_t {
   kicks = 1,     // agitation kicks: counter (step, disk)
   placement = 2, // random initial placement: counter (attempt, disk)
+  traces = 3,    // the disks of /traces (src/observables/traces.cpp): counter (draw, 0)
 };
 
 } // namespace granudiff

@@ -1,7 +1,10 @@
 #include "src/observables/registry.hpp"
 
 #include "src/observables/collision_times.hpp"
+#include "src/observables/fields.hpp"
+#include "src/observables/pdf.hpp"
 #include "src/observables/thermo.hpp"
+#include "src/observables/traces.hpp"
 #include "src/observables/trajectory.hpp"
 
 namespace granudiff {
@@ -12,6 +15,9 @@ std::vector<std::unique_ptr<Observer>> make_observers(const Scene& s) {
   out.push_back(std::make_unique<ThermoObserver>(s.check_every));
   if (s.trajectory_every > 0)
     out.push_back(std::make_unique<TrajectoryObserver>(s.trajectory_every));
+  if (s.pdf.every > 0 && !s.pdf.lags.empty()) out.push_back(std::make_unique<PdfObserver>(s.pdf));
+  if (s.traces.every > 0) out.push_back(std::make_unique<TracesObserver>(s.traces));
+  if (!s.fields.intervals.empty()) out.push_back(std::make_unique<FieldsObserver>(s.fields));
   if (s.n == 2)
     out.push_back(std::make_unique<CollisionObserver>()); // steppers locate events there
   return out;

@@ -236,6 +236,27 @@ std::vector<double> Reader::numbers(const Key& key, std::size_t count) {
   return out;
 }
 
+std::vector<double> Reader::array(const Key& key, std::optional<std::vector<double>> fallback) {
+  const toml::node* n = node(key.name());
+  const std::string what = "must be an array of numbers";
+  if (!n) {
+    if (!fallback) fallback = declared<std::vector<double>>(key);
+    if (!fallback) throw InputError(key.name(), "(missing)", what);
+    record(key, *fallback);
+    return *fallback;
+  }
+  const toml::array* a = n->as_array();
+  if (!a) throw InputError(key.name(), show_value(*n), what);
+  std::vector<double> out;
+  for (const toml::node& e : *a) {
+    if (auto v = e.value<double>())
+      out.push_back(*v);
+    else
+      throw InputError(key.name(), show_value(*n), what);
+  }
+  return out;
+}
+
 namespace {
 bool zeros_default(const Key& key) {
   const auto* s = std::get_if<std::string>(&key.fallback().value());

@@ -143,6 +143,9 @@ public:
   std::string string(const Key& key, std::optional<std::string> fallback);
   // A flat array of `count` numbers.
   std::vector<double> numbers(const Key& key, std::size_t count);
+  // An array of numbers of any length (the declared default, or `fallback` where given).
+  std::vector<double> array(const Key& key,
+                            std::optional<std::vector<double>> fallback = std::nullopt);
   // An array of `count` pairs [x, y]; a key declared with the default "zeros" gives zeros
   // (recorded as the string "zeros": n pairs of zeros would bloat the record).
   Eigen::Array2Xd points(const Key& key, int count);

@@ -82,6 +82,9 @@ const std::vector<std::pair<std::string, std::string>> kSections = {
     {"integrator", "the stepper"},
     {"neighbours", "the Verlet list"},
     {"run", "steps, seed, output"},
+    {"pdf", "displacement distributions P(d_x, t), P(d_y, t) (run only)"},
+    {"traces", "squared displacements of 50 single disks (run only)"},
+    {"fields", "displacement fields from production start (run only)"},
     {"prepare", "quasistatic compression to system.phi"},
     {"jam", "the jamming point (granudiff jam)"},
 };
@@ -380,6 +383,11 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
              "must be >= 0 (0: no checkpoints)");
   s.equilibrate = in.integer(kEquilibrate);
   in.require(s.equilibrate >= 0, kEquilibrate, double(s.equilibrate), "must be >= 0 steps");
+  if (run) {
+    s.pdf = read_pdf(in, s.steps, s.check_every);
+    s.traces = read_traces(in, s.check_every);
+    s.fields = read_fields(in);
+  }
   if (s.agitation && s.agitation->calibration && s.agitation->calibration->block < s.check_every)
     throw InputError("agitation.calibration_block", std::to_string(s.agitation->calibration->block),
                      "must be at least run.check_every = " + std::to_string(s.check_every) +

@@ -4,7 +4,8 @@
 // its default and meaning: src/scene/scene.cpp ([system], [contact], [agitation], [initial],
 // [neighbours], [run]), integrators/stepper_options.cpp ([integrator]),
 // src/protocols/prepare_params.cpp ([prepare], [jam]), src/protocols/calibration_params.cpp
-// (the calibration keys of [agitation]). `granudiff keys` lists them; README "Scene keys"
+// (the calibration keys of [agitation]), src/observables/pdf.cpp, traces.cpp, fields.cpp
+// ([pdf], [traces], [fields]). `granudiff keys` lists them; README "Scene keys"
 // explains them. Errors throw InputError naming the key, the value and what is allowed.
 #include <Eigen/Core>
 #include <cstdint>
@@ -18,6 +19,7 @@
 #include <toml++/toml.h>
 
 #include "integrators/stepper_options.hpp"
+#include "src/observables/observer_params.hpp"
 #include "src/protocols/calibration_params.hpp"
 #include "src/protocols/prepare_params.hpp"
 
@@ -63,6 +65,10 @@ struct Scene {
   std::int64_t trajectory_every = 0;
   std::int64_t check_every = 100;
   std::int64_t checkpoint_every = 0, equilibrate = 0; // run.checkpoint_every, run.equilibrate
+  // [pdf], [traces], [fields] (run only; src/observables/observer_params.hpp)
+  PdfParams pdf;
+  TracesParams traces;
+  FieldsParams fields;
   // [prepare], [jam]
   PrepareParams prepare;
   JamParams jam;

@@ -1,0 +1,120 @@
+#include "src/observables/fields.hpp"
+
+#include "src/core/box.hpp"
+#include "src/core/errors.hpp"
+#include "src/scene/reader.hpp"
+#include "src/scene/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granudiff {
+
+namespace {
+const Key kFieldsIntervals{"fields.intervals",
+                           {540000.0, 2000000.0},
+                           "lengths in steps of the displacement fields from production start, "
+                           "each capped at run.steps ([]: no /fields)"};
+} // namespace
+
+FieldsParams read_fields(Reader& in) {
+  FieldsParams p;
+  for (double l : in.array(kFieldsIntervals)) {
+    if (!(l > 0 && l == std::floor(l) && l < 9e18))
+      throw InputError(kFieldsIntervals.name(), in.shown(kFieldsIntervals),
+                       "must be positive integers (steps)");
+    p.intervals.push_back(std::int64_t(l));
+  }
+  return p;
+}
+
+bool FieldsObserver::wants(std::int64_t step) const {
+  if (step == first_) return true;
+  return std::find(intervals_.begin(), intervals_.end(), step - first_) != intervals_.end();
+}
+
+void FieldsObserver::begin(const ObserverInfo& info, const io::Group*) {
+  first_ = info.first_step;
+  intervals_.clear();
+  for (std::int64_t l : requested_)
+    intervals_.push_back(std::min(l, info.last_step - info.first_step));
+  lx_ = info.model.box().lx;
+  ly_ = info.model.box().ly;
+  radius_ = info.model.particles().radius;
+  displacement_.resize(intervals_.size());
+  interval_time_.resize(intervals_.size(), 0.0);
+}
+
+void FieldsObserver::observe(const Sample& s) {
+  const Eigen::Array2Xd& r = s.state.position;
+  if (!has_start_) {
+    start_ = r;
+    start_time_ = s.state.time;
+    has_start_ = true;
+  }
+  for (std::size_t k = 0; k < intervals_.size(); ++k) {
+    if (s.state.step - first_ != intervals_[k] || displacement_[k].size() > 0) continue;
+    Eigen::Array2Xd d = r - start_;
+    const Eigen::Array2d com = d.rowwise().mean();
+    d.colwise() -= com;
+    displacement_[k] = std::move(d);
+    interval_time_[k] = s.state.time - start_time_;
+  }
+}
+
+void FieldsObserver::save(Archive& out) const {
+  out.put_int("has_start", has_start_ ? 1 : 0);
+  if (!has_start_) return;
+  out.put_array("start", start_);
+  out.put_real("start_time", start_time_);
+  for (std::size_t k = 0; k < displacement_.size(); ++k)
+    if (displacement_[k].size() > 0) {
+      out.put_array("displacement" + std::to_string(k), displacement_[k]);
+      out.put_real("interval_time" + std::to_string(k), interval_time_[k]);
+    }
+}
+
+void FieldsObserver::load(const Archive& in) {
+  has_start_ = in.get_int("has_start") != 0;
+  if (!has_start_) return;
+  in.get_array("start", start_, 2);
+  start_time_ = in.get_real("start_time");
+  displacement_.assign(requested_.size(), {});
+  interval_time_.assign(requested_.size(), 0.0);
+  for (std::size_t k = 0; k < requested_.size(); ++k)
+    if (in.has("displacement" + std::to_string(k))) {
+      in.get_array("displacement" + std::to_string(k), displacement_[k], 2);
+      interval_time_[k] = in.get_real("interval_time" + std::to_string(k));
+    }
+}
+
+void FieldsObserver::write(const io::Group& g) const {
+  const int n = int(radius_.size());
+  const hsize_t hn = hsize_t(n);
+  std::vector<long long> steps, species(n);
+  std::vector<double> times, radius(radius_.data(), radius_.data() + n), folded(2 * n);
+  for (int i = 0; i < n; ++i)
+    species[i] = i < n / 2 ? 0 : 1;
+  if (has_start_)
+    for (int i = 0; i < n; ++i) {
+      folded[2 * i] = wrap(start_(0, i), lx_);
+      folded[2 * i + 1] = wrap(start_(1, i), ly_);
+    }
+  for (std::size_t k = 0; k < intervals_.size(); ++k) {
+    if (displacement_[k].size() == 0) continue; // the run ended before (cannot happen: capped)
+    steps.push_back(intervals_[k]);
+    times.push_back(interval_time_[k]);
+    const io::Group sub = g.group("interval_" + std::to_string(k));
+    const Eigen::Array2Xd& d = displacement_[k];
+    sub.dataset("position", folded, {hn, 2});
+    sub.dataset("displacement", std::vector<double>(d.data(), d.data() + d.size()), {hn, 2});
+    sub.dataset("species", species);
+    sub.dataset("radius", radius);
+    sub.attribute("interval_steps", (long long)intervals_[k]);
+    sub.attribute("interval_time", interval_time_[k]);
+  }
+  g.dataset("interval_steps", steps);
+  g.dataset("interval_time", times);
+}
+
+} // namespace granudiff

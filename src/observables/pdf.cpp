@@ -1,0 +1,208 @@
+#include "src/observables/pdf.hpp"
+
+#include "src/core/errors.hpp"
+#include "src/scene/reader.hpp"
+#include "src/scene/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granudiff {
+
+namespace {
+
+const Key kPdfEvery{"pdf.every", derived("run.check_every"),
+                    "sampling interval of the displacement PDFs in steps, >= 0 (0: no /pdf)"};
+const Key kPdfLags{"pdf.lags", derived("every x 10, 20, 50, 100, ... up to run.steps"),
+                   "lags in steps: increasing multiples of pdf.every, at most run.steps"};
+
+// The default lags: 10, 20, 50, 100, 200, 500, ... sampling intervals (three a decade), up to
+// the run length.
+std::vector<double> default_lags(std::int64_t every, std::int64_t steps) {
+  std::vector<double> out;
+  for (std::int64_t decade = 10;; decade *= 10)
+    for (int f : {1, 2, 5}) {
+      const std::int64_t lag = every * decade * f;
+      if (lag > steps || lag / f / decade != every) return out;
+      out.push_back(double(lag));
+    }
+}
+
+} // namespace
+
+PdfParams read_pdf(Reader& in, std::int64_t steps, std::int64_t check_every) {
+  PdfParams p;
+  p.every = in.integer(kPdfEvery, check_every);
+  in.require(p.every >= 0, kPdfEvery, double(p.every), "must be >= 0 (0: no /pdf)");
+  if (p.every == 0) return p;
+  const std::vector<double> lags = in.array(kPdfLags, default_lags(p.every, steps));
+  for (double l : lags) {
+    const std::string allowed =
+        "must be increasing multiples of pdf.every = " + std::to_string(p.every) +
+        ", at most run.steps = " + std::to_string(steps);
+    if (!(l > 0 && l == std::floor(l) && l <= double(steps)) || std::int64_t(l) % p.every != 0 ||
+        (!p.lags.empty() && std::int64_t(l) <= p.lags.back()))
+      throw InputError(kPdfLags.name(), in.shown(kPdfLags), allowed);
+    p.lags.push_back(std::int64_t(l));
+  }
+  return p;
+}
+
+std::vector<double> PdfObserver::unit_edges() {
+  const double h = 0.075, a = 0.05 / h;
+  std::vector<double> e(2 * kHalfBins + 1);
+  for (int k = 0; k <= kHalfBins; ++k) {
+    const double u = a * std::sinh(k * h);
+    e[kHalfBins + k] = u;
+    e[kHalfBins - k] = -u;
+  }
+  return e;
+}
+
+PdfObserver::PdfObserver(const PdfParams& params) : every_(params.every) {
+  for (std::int64_t l : params.lags) {
+    Lag lag;
+    lag.steps = l;
+    lag.spacing = every_ * std::max<std::int64_t>(1, l / (every_ * kOrigins));
+    lag.counts_x.assign(2 * kHalfBins, 0);
+    lag.counts_y.assign(2 * kHalfBins, 0);
+    lags_.push_back(std::move(lag));
+  }
+}
+
+bool PdfObserver::wants(std::int64_t step) const {
+  return step >= first_ && (step - first_) % every_ == 0;
+}
+
+void PdfObserver::begin(const ObserverInfo& info, const io::Group*) {
+  first_ = info.first_step;
+  last_ = info.last_step;
+  dt_ = info.scene.integrator.dt;
+  n_ = info.model.particles().size();
+}
+
+void PdfObserver::accumulate(Lag& lag, const Eigen::Array2Xd& d) {
+  if (lag.scale == 0) {
+    const double rms = std::sqrt(d.square().sum() / double(d.size()));
+    lag.scale = rms > 0 && std::isfinite(rms) ? rms : 1.0;
+  }
+  static const std::vector<double> unit = unit_edges();
+  auto bin = [&](double v) -> int { // -1: outside
+    const double u = v / lag.scale;
+    if (!(u >= unit.front() && u < unit.back())) return -1;
+    return int(std::upper_bound(unit.begin(), unit.end(), u) - unit.begin()) - 1;
+  };
+  for (Eigen::Index i = 0; i < d.cols(); ++i) {
+    const int bx = bin(d(0, i)), by = bin(d(1, i));
+    bx < 0 ? ++lag.outside_x : ++lag.counts_x[bx];
+    by < 0 ? ++lag.outside_y : ++lag.counts_y[by];
+  }
+  ++lag.origins;
+}
+
+void PdfObserver::observe(const Sample& s) {
+  const std::int64_t t = s.state.step;
+  const Eigen::Array2Xd& r = s.state.position;
+  for (Lag& lag : lags_) {
+    if (!lag.ring.empty() && lag.ring.front().first + lag.steps == t) {
+      Eigen::Array2Xd d = r - lag.ring.front().second;
+      const Eigen::Array2d com = d.rowwise().mean();
+      d.colwise() -= com;
+      accumulate(lag, d);
+      lag.ring.pop_front();
+    }
+    if ((t - first_) % lag.spacing == 0 && t + lag.steps <= last_) lag.ring.emplace_back(t, r);
+  }
+}
+
+void PdfObserver::save(Archive& out) const {
+  for (std::size_t k = 0; k < lags_.size(); ++k) {
+    const Lag& l = lags_[k];
+    const std::string p = "lag" + std::to_string(k) + ".";
+    std::vector<std::int64_t> steps;
+    std::vector<double> pos;
+    for (const auto& [step, r] : l.ring) {
+      steps.push_back(step);
+      pos.insert(pos.end(), r.data(), r.data() + r.size());
+    }
+    out.put_ints(p + "ring_steps", steps);
+    out.put_reals(p + "ring_positions", pos);
+    out.put_real(p + "scale", l.scale);
+    out.put_ints(p + "counts_x", l.counts_x);
+    out.put_ints(p + "counts_y", l.counts_y);
+    out.put_ints(p + "tallies", {l.outside_x, l.outside_y, l.origins});
+  }
+}
+
+void PdfObserver::load(const Archive& in) {
+  for (std::size_t k = 0; k < lags_.size(); ++k) {
+    Lag& l = lags_[k];
+    const std::string p = "lag" + std::to_string(k) + ".";
+    const auto& steps = in.get_ints(p + "ring_steps");
+    const auto& pos = in.get_reals(p + "ring_positions");
+    const std::size_t per = steps.empty() ? 0 : pos.size() / steps.size();
+    l.ring.clear();
+    for (std::size_t j = 0; j < steps.size(); ++j) {
+      Eigen::Array2Xd r(2, Eigen::Index(per / 2));
+      std::copy(pos.begin() + j * per, pos.begin() + (j + 1) * per, r.data());
+      l.ring.emplace_back(steps[j], std::move(r));
+    }
+    l.scale = in.get_real(p + "scale");
+    l.counts_x = in.get_ints(p + "counts_x");
+    l.counts_y = in.get_ints(p + "counts_y");
+    const auto& t = in.get_ints(p + "tallies");
+    if (t.size() != 3 || l.counts_x.size() != 2 * kHalfBins)
+      throw std::runtime_error("pdf observer: checkpoint of another layout");
+    l.outside_x = t[0], l.outside_y = t[1], l.origins = t[2];
+  }
+}
+
+void PdfObserver::write(const io::Group& g) const {
+  const std::size_t nl = lags_.size(), nb = 2 * kHalfBins;
+  const std::vector<double> unit = unit_edges();
+  std::vector<long long> lag_steps, origins, samples, cx, cy, ox, oy;
+  std::vector<double> lag_time, scale, edges, x, y, iso;
+  double iso_max = 0;
+  for (const Lag& l : lags_) {
+    lag_steps.push_back(l.steps);
+    lag_time.push_back(double(l.steps) * dt_);
+    origins.push_back(l.origins);
+    const double n = double(l.origins) * n_;
+    samples.push_back((long long)n);
+    scale.push_back(l.scale);
+    ox.push_back(l.outside_x);
+    oy.push_back(l.outside_y);
+    double z = 0;
+    for (std::size_t b = 0; b < nb; ++b) {
+      const double w = l.scale * (unit[b + 1] - unit[b]);
+      cx.push_back(l.counts_x[b]);
+      cy.push_back(l.counts_y[b]);
+      x.push_back(n > 0 ? l.counts_x[b] / (n * w) : 0.0);
+      y.push_back(n > 0 ? l.counts_y[b] / (n * w) : 0.0);
+      const double c = double(l.counts_x[b] + l.counts_y[b]);
+      if (c > 0) z = std::max(z, std::abs(double(l.counts_x[b] - l.counts_y[b])) / std::sqrt(c));
+    }
+    for (double u : unit)
+      edges.push_back(u * l.scale);
+    iso.push_back(z);
+    iso_max = std::max(iso_max, z);
+  }
+  g.dataset("lag_steps", lag_steps);
+  g.dataset("lag_time", lag_time);
+  g.dataset("origins", origins);
+  g.dataset("samples", samples);
+  g.dataset("scale", scale);
+  g.dataset("bin_edges", edges, {nl, nb + 1});
+  g.dataset("x", x, {nl, nb});
+  g.dataset("y", y, {nl, nb});
+  g.dataset("counts_x", cx, {nl, nb});
+  g.dataset("counts_y", cy, {nl, nb});
+  g.dataset("outside_x", ox);
+  g.dataset("outside_y", oy);
+  g.dataset("isotropy", iso);
+  g.attribute("every", (long long)every_);
+  g.attribute("origins_per_window", (long long)kOrigins);
+  g.attribute("isotropy_max", iso_max);
+}
+
+} // namespace granudiff
