@@ -112,7 +112,8 @@ void write_attribute(hid_t object, const std::string& name, const std::string& v
 void write_attribute(hid_t object, const std::string& name, const std::vector<double>& values) {
   const hsize_t n = values.size();
   Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "H5Screate_simple");
-  attribute(object, name, H5T_NATIVE_DOUBLE, space.get(), values.data());
+  static const double none = 0; // HDF5 refuses a null buffer, even for no elements
+  attribute(object, name, H5T_NATIVE_DOUBLE, space.get(), values.empty() ? &none : values.data());
 }
 
 void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,

@@ -1,0 +1,166 @@
+// The displacement observers /pdf, /traces, /fields (src/observables/pdf.hpp, traces.hpp,
+// fields.hpp) on a run written to a file. References:
+//  - /pdf of free Langevin disks (Gaussian kicks, 2000 disks in a 2000 x 2000 box, area
+//    fraction 6e-4: a mean free path of ~800 against displacements ~1, collisions negligible) over
+//    one lag equal to the run, hence one time origin and 2000 independent displacements: the
+//    discrete dynamics is linear with Gaussian noise, so each component is exactly Gaussian.
+//    Pearson chi^2 over the bins with >= 5 expected counts, against the Gaussian of the sample
+//    variance, below dof + 5 sqrt(2 dof) (a 5-sigma bound); the histogram's area is 1 - outside /
+//    samples to 1e-12; the isotropy measure below 5 (a bin beyond 5 Poisson errors has probability
+//    6e-7).
+//  - /traces and /fields recomputed from /trajectory (positions at the same steps), to 1e-12
+//    relative (the same differences in another order).
+#include "src/io/hdf5_file.hpp"
+#include "src/observables/pdf.hpp"
+#include "src/observables/traces.hpp"
+#include "src/run/run_scene.hpp"
+#include "src/scene/scene.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+using namespace granudiff;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / ("granudiff_test_displacement_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string run_to_file(const std::string& scene_text, const fs::path& dir) {
+  const std::string out = (dir / "run.h5").string();
+  RunOptions o;
+  o.out = out;
+  run_scene(parse_scene(scene_text, {}, "displacement observers test"), o);
+  return out;
+}
+
+double gaussian_cdf(double x, double s) {
+  return 0.5 * std::erfc(-x / (s * std::sqrt(2.0)));
+}
+
+} // namespace
+
+TEST_CASE("pdf: free Langevin disks give Gaussian P(d_x) and P(d_y), unit area, isotropic",
+          "[observables]") {
+  const fs::path dir = scratch("pdf");
+  const std::string file = run_to_file(
+      "[system]\nn = 2000\nbox = [2000.0, 2000.0]\n"
+      "[agitation]\ngamma = 1.0\nGamma = 4.0\nnoise = \"gaussian\"\n"
+      "[initial]\nplacement = \"random\"\n[run]\nsteps = 2000\nseed = 5\ncheck_every = 100\n"
+      "[pdf]\nevery = 100\nlags = [2000]\n[traces]\nevery = 0\n[fields]\nintervals = []\n",
+      dir);
+  const h5::Handle f = h5::open_file_readonly(file);
+  const auto edges = h5::read_doubles(f.get(), "pdf/bin_edges");
+  REQUIRE(edges.shape == std::vector<hsize_t>{1, 121});
+  const double samples = h5::read_doubles(f.get(), "pdf/samples").data.at(0);
+  CHECK(samples == 2000);
+  CHECK(h5::read_doubles(f.get(), "pdf/origins").data.at(0) == 1);
+  for (const char* c : {"x", "y"}) {
+    INFO("component " << c);
+    const auto p = h5::read_doubles(f.get(), std::string("pdf/") + c);
+    const auto counts = h5::read_doubles(f.get(), std::string("pdf/counts_") + c);
+    const double outside = h5::read_doubles(f.get(), std::string("pdf/outside_") + c).data[0];
+    double area = 0, var = 0;
+    for (std::size_t b = 0; b < 120; ++b) {
+      const double w = edges.data[b + 1] - edges.data[b],
+                   m = 0.5 * (edges.data[b + 1] + edges.data[b]);
+      area += p.data[b] * w;
+      var += counts.data[b] * m * m / samples;
+    }
+    CHECK(area == Approx(1 - outside / samples).margin(1e-12));
+    const double s = std::sqrt(var);
+    double chi2 = 0;
+    int dof = -1; // the variance is fitted
+    for (std::size_t b = 0; b < 120; ++b) {
+      const double e =
+          samples * (gaussian_cdf(edges.data[b + 1], s) - gaussian_cdf(edges.data[b], s));
+      if (e < 5) continue;
+      chi2 += (counts.data[b] - e) * (counts.data[b] - e) / e;
+      ++dof;
+    }
+    INFO("chi2 " << chi2 << " over " << dof << " degrees of freedom");
+    REQUIRE(dof > 20);
+    CHECK(chi2 < dof + 5 * std::sqrt(2.0 * dof));
+  }
+  const double iso = h5::read_doubles(f.get(), "pdf/isotropy").data.at(0);
+  CHECK(iso > 0);
+  CHECK(iso < 5);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("traces and fields equal the displacements recomputed from /trajectory",
+          "[observables]") {
+  const fs::path dir = scratch("traces");
+  const int n = 120;
+  const std::string file = run_to_file(
+      "[system]\nn = 120\nbox = [17.0, 17.0]\n[agitation]\ngamma = 1.0\nGamma = 8.0\n"
+      "[initial]\nplacement = \"random\"\n[run]\nsteps = 2000\nseed = 7\ncheck_every = 50\n"
+      "trajectory_every = 200\n[traces]\nevery = 200\n[fields]\nintervals = [600, 9000]\n",
+      dir);
+  const h5::Handle f = h5::open_file_readonly(file);
+  const auto pos = h5::read_doubles(f.get(), "trajectory/position"); // [F, N, 2]
+  const auto d2 = h5::read_doubles(f.get(), "traces/d2");
+  const auto raw = h5::read_doubles(f.get(), "traces/d2_raw");
+  const auto disk = h5::read_ints(f.get(), "traces/disk");
+  const std::size_t frames = pos.shape.at(0);
+  REQUIRE(frames == 11);
+  REQUIRE(d2.shape == std::vector<hsize_t>{11, 50});
+  REQUIRE(disk.data.size() == 50);
+  CHECK(std::set<long long>(disk.data.begin(), disk.data.end()).size() == 50);
+  auto x = [&](std::size_t fr, std::size_t i, int c) { return pos.data[(fr * n + i) * 2 + c]; };
+  auto com_shift = [&](std::size_t fr, int c) {
+    double s = 0;
+    for (int i = 0; i < n; ++i)
+      s += x(fr, i, c) - x(0, i, c);
+    return s / n;
+  };
+  for (std::size_t fr = 0; fr < frames; ++fr)
+    for (std::size_t k = 0; k < 50; ++k) {
+      const std::size_t i = std::size_t(disk.data[k]);
+      const double dx = x(fr, i, 0) - x(0, i, 0), dy = x(fr, i, 1) - x(0, i, 1);
+      const double cx = dx - com_shift(fr, 0), cy = dy - com_shift(fr, 1);
+      CHECK(raw.data[fr * 50 + k] == Approx(dx * dx + dy * dy).epsilon(1e-12).margin(1e-300));
+      CHECK(d2.data[fr * 50 + k] == Approx(cx * cx + cy * cy).epsilon(1e-12).margin(1e-300));
+    }
+  CHECK(d2.data[50 * 5] > 0); // the disks moved
+  // Field 0 ends at step 600 = frame 3; field 1 (9000) is capped at the run, frame 10.
+  CHECK(h5::read_doubles(f.get(), "fields/interval_steps").data == std::vector<double>{600, 2000});
+  for (auto [name, fr] : {std::pair{"fields/interval_0", 3}, std::pair{"fields/interval_1", 10}}) {
+    INFO(name);
+    const auto d = h5::read_doubles(f.get(), std::string(name) + "/displacement");
+    const auto species = h5::read_ints(f.get(), std::string(name) + "/species");
+    REQUIRE(d.shape == std::vector<hsize_t>{hsize_t(n), 2});
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < 2; ++c)
+        CHECK(d.data[2 * i + c] ==
+              Approx(x(fr, i, c) - x(0, i, c) - com_shift(fr, c)).epsilon(1e-12).margin(1e-13));
+    CHECK(species.data[0] == 0);
+    CHECK(species.data[n - 1] == 1);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("trace disks: min(50, N) distinct disks fixed by the seed", "[observables]") {
+  const auto a = choose_trace_disks(1, 1000), b = choose_trace_disks(1, 1000),
+             c = choose_trace_disks(2, 1000);
+  CHECK(a == b);
+  CHECK(a != c);
+  CHECK(a.size() == 50);
+  CHECK(std::set<int>(a.begin(), a.end()).size() == 50);
+  CHECK(a.front() >= 0);
+  CHECK(a.back() < 1000);
+  CHECK(choose_trace_disks(3, 20) == [] {
+    std::vector<int> all(20);
+    for (int i = 0; i < 20; ++i)
+      all[i] = i;
+    return all;
+  }());
+}
