@@ -2,12 +2,14 @@
 //   granudiff run SCENE.toml [--set section.key=VALUE | --unset section.key]... [--out FILE.h5]
 //   granudiff prepare SCENE.toml [--set ... | --unset ...]... --out PACKING.h5 [--reuse]
 //   granudiff jam SCENE.toml [--set ... | --unset ...]... [--out FILE.h5]
+//   granudiff export RUN.h5 --format xyz|xdmf [--out FILE]   the trajectory for OVITO / ParaView
 //   granudiff keys        every scene key with its default and meaning
 //   granudiff --version
 // Exit status: 0 success, 2 bad input (one line naming key, value and what is allowed; also a
 // compression or a temperature calibration that cannot succeed), 3 numerically unstable run,
 // 1 anything else.
 #include "src/core/errors.hpp"
+#include "src/io/export.hpp"
 #include "src/io/jam_file.hpp"
 #include "src/io/output_file.hpp"
 #include "src/io/packing_file.hpp"
@@ -194,6 +196,25 @@ void add_edit_options(CLI::App* command, std::vector<std::string>& sets,
       ->allow_extra_args(false);
 }
 
+// granudiff export: the writers are in src/io/export.hpp.
+int export_run(const std::string& run_file, const std::string& format, std::string out) {
+  if (!std::filesystem::is_regular_file(run_file))
+    throw InputError("run file", run_file, "must be an existing run file (HDF5)");
+  if (out.empty())
+    out = std::filesystem::path(run_file).replace_extension(format == "xyz" ? ".xyz" : ".xmf");
+  try {
+    if (format == "xyz")
+      io::export_xyz(run_file, out);
+    else
+      io::export_xdmf(run_file, out);
+  } catch (const std::runtime_error& e) { // a run file without a trajectory, or not a run file
+    std::filesystem::remove(out);
+    throw InputError(e.what());
+  }
+  std::printf("granudiff: wrote %s\n", out.c_str());
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -225,6 +246,15 @@ int main(int argc, char** argv) {
   jam_cmd->add_option("scene", scene_path, "scene file (TOML)")->required();
   add_edit_options(jam_cmd, sets, unsets);
   jam_cmd->add_option("--out", out_path, "HDF5 file of the compression curves");
+  std::string export_path, format;
+  CLI::App* export_cmd = app.add_subcommand(
+      "export",
+      "write a run file's trajectory as extended XYZ (OVITO) or an XDMF sidecar (ParaView)");
+  export_cmd->add_option("run", export_path, "run file (HDF5) with a /trajectory")->required();
+  export_cmd->add_option("--format", format, "xyz or xdmf")
+      ->required()
+      ->check(CLI::IsMember({"xyz", "xdmf"}));
+  export_cmd->add_option("--out", out_path, "output file (default: RUN with .xyz or .xmf)");
   CLI::App* keys_cmd =
       app.add_subcommand("keys", "list every scene key with its default and meaning, by section");
   try {
@@ -241,6 +271,7 @@ int main(int argc, char** argv) {
     // --out must name a file in an existing directory: checked before any work, so that a bad
     // --out leaves nothing behind.
     check_output_path(out_path);
+    if (*export_cmd) return export_run(export_path, format, out_path);
     if (*run_cmd) return run(scene_path, edits_of(*run_cmd), out_path, resume, quiet);
     if (*prepare_cmd) return prepare(scene_path, edits_of(*prepare_cmd), out_path, reuse);
     if (*jam_cmd) return jam(scene_path, edits_of(*jam_cmd), out_path);

@@ -178,6 +178,16 @@ double read_double_attribute(hid_t object, const std::string& name) {
   return v;
 }
 
+std::vector<double> read_doubles_attribute(hid_t object, const std::string& name) {
+  Handle attr = open_attribute(object, name);
+  Handle space(H5Aget_space(attr.get()), H5Sclose, "H5Aget_space");
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  if (n < 0) throw std::runtime_error("HDF5 attribute " + name + ": no extent");
+  std::vector<double> v(static_cast<std::size_t>(n));
+  check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, v.data()), "H5Aread");
+  return v;
+}
+
 long long read_int_attribute(hid_t object, const std::string& name) {
   Handle attr = open_attribute(object, name);
   long long v = 0;

@@ -66,6 +66,7 @@ struct IntArray {
 DoubleArray read_doubles(hid_t parent, const std::string& name);
 IntArray read_ints(hid_t parent, const std::string& name);
 double read_double_attribute(hid_t object, const std::string& name);
+std::vector<double> read_doubles_attribute(hid_t object, const std::string& name);
 long long read_int_attribute(hid_t object, const std::string& name);
 std::string read_string_attribute(hid_t object, const std::string& name);
 
