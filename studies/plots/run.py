@@ -1,0 +1,275 @@
+#!/usr/bin/python3
+"""Figures of one granudiff run file: studies/plots/run.py RUN.h5 [--out DIR]
+
+Run with /usr/bin/python3 (Debian's python3-matplotlib, python3-h5py, python3-numpy; scripts/setup
+installs them). Writes PNGs into DIR (default: RUN's directory, figures/):
+  msd.png        <d^2>(t), <d^4>(t) on log axes with the fitted power laws and D (/displacement)
+  alpha2.png     the non-Gaussian parameter alpha_2(t) (/displacement)
+  pdf.png        P(d_x, t) on a log scale with the Gaussian of the same variance, per lag (/pdf)
+  pdf_xy.png     P(d_x, t) and P(d_y, t) superimposed (/pdf)
+  traces.png     the squared displacements of the traced disks (/traces)
+  fields.png     the displacement fields, arrows, small and large disks marked (/fields)
+  packing.png    the final packing, disks to scale coloured by species (/final)
+A figure whose group or attributes are missing is skipped with a message (exit status 0); a
+file that is not a run file is an error.
+"""
+import argparse
+import os
+import sys
+
+try:
+    import numpy as np
+    import h5py
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+except ImportError as e:  # pragma: no cover
+    sys.exit(
+        "run.py: error: %s; run with /usr/bin/python3 (Debian python3-matplotlib, python3-h5py, "
+        "python3-numpy: scripts/setup installs them)" % e
+    )
+
+SPECIES_COLOURS = ("tab:blue", "tab:orange")  # small, large
+
+
+def skip(figure, why):
+    print("run.py: skipping %s: %s" % (figure, why))
+
+
+def save(fig, out, name):
+    path = os.path.join(out, name)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    print("run.py: wrote %s" % path)
+
+
+def attrs(group, names):
+    missing = [n for n in names if n not in group.attrs]
+    if missing:
+        return None, missing
+    return {n: group.attrs[n] for n in names}, []
+
+
+def plot_msd(f, out):
+    if "displacement" not in f:
+        return skip("msd.png", "no /displacement in the file")
+    g = f["displacement"]
+    for d in ("lag_time", "d2", "d4"):
+        if d not in g:
+            return skip("msd.png", "no /displacement/%s" % d)
+    t, d2, d4 = g["lag_time"][()], g["d2"][()], g["d4"][()]
+    keep = (t > 0) & (d2 > 0)
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    if "d2_error" in g:
+        ax.errorbar(t[keep], d2[keep], yerr=g["d2_error"][()][keep], fmt="o", ms=3,
+                    label=r"$\langle d^2 \rangle$")
+    else:
+        ax.plot(t[keep], d2[keep], "o", ms=3, label=r"$\langle d^2 \rangle$")
+    ax.plot(t[keep], d4[keep], "s", ms=3, label=r"$\langle d^4 \rangle$")
+    a, missing = attrs(g, ("D", "D_fit_range"))
+    if a is not None:
+        lo, hi = np.asarray(a["D_fit_range"], float)[:2]
+        tt = np.geomspace(lo, hi, 50)
+        err = " +- %.3g" % g.attrs["D_error"] if "D_error" in g.attrs else ""
+        ax.plot(tt, 4 * a["D"] * tt, "k-", label=r"$4 D t$, D = %.4g%s" % (a["D"], err))
+    else:
+        print("run.py: msd.png without the D line: missing attributes %s" % ", ".join(missing))
+    a, missing = attrs(g, ("A", "eta2", "eta2_fit_range"))
+    if a is not None:
+        lo, hi = np.asarray(a["eta2_fit_range"], float)[:2]
+        tt = np.geomspace(lo, hi, 50)
+        ax.plot(tt, a["A"] * tt ** a["eta2"], "r--",
+                label=r"$A t^{\eta_2}$, $\eta_2$ = %.3g" % a["eta2"])
+    else:
+        print("run.py: msd.png without the eta2 line: missing attributes %s" % ", ".join(missing))
+    if "t_cross" in g.attrs:
+        ax.axvline(float(g.attrs["t_cross"]), color="grey", ls=":", label=r"$t_\times$")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("lag t")
+    ax.set_ylabel("moments of the displacement")
+    ax.legend(fontsize=8)
+    save(fig, out, "msd.png")
+
+
+def plot_alpha2(f, out):
+    if "displacement" not in f or "alpha2" not in f["displacement"]:
+        return skip("alpha2.png", "no /displacement/alpha2 in the file")
+    g = f["displacement"]
+    t, a2 = g["lag_time"][()], g["alpha2"][()]
+    keep = t > 0
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(t[keep], a2[keep], "o-", ms=3)
+    ax.axhline(0, color="grey", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_xlabel("lag t")
+    ax.set_ylabel(r"$\alpha_2(t)$")
+    save(fig, out, "alpha2.png")
+
+
+def pdf_lags(f):
+    if "pdf" not in f:
+        return None
+    g = f["pdf"]
+    for d in ("lag_time", "bin_edges", "x", "y"):
+        if d not in g:
+            return None
+    return g
+
+
+def plot_pdf(f, out):
+    g = pdf_lags(f)
+    if g is None:
+        return skip("pdf.png", "no /pdf (or an incomplete one) in the file")
+    t, edges, px = g["lag_time"][()], g["bin_edges"][()], g["x"][()]
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(t), 1)))
+    umax = 1.0
+    for k in range(len(t)):
+        c = 0.5 * (edges[k, 1:] + edges[k, :-1])
+        w = np.diff(edges[k])
+        if np.sum(px[k] * w) <= 0:
+            continue
+        var = np.sum(px[k] * w * c ** 2) / np.sum(px[k] * w)
+        s = max(np.sqrt(var), 1e-300)
+        keep = px[k] > 0
+        umax = max(umax, float(np.max(np.abs(c[keep] / s))))
+        ax.plot(c[keep] / s, px[k][keep] * s, "o", ms=2.5, color=colours[k],
+                label="t = %.3g" % t[k])
+        u = np.linspace(c[0] / s, c[-1] / s, 400)
+        ax.plot(u, np.exp(-u ** 2 / 2) / np.sqrt(2 * np.pi), "-", lw=0.6, color=colours[k])
+    ax.set_yscale("log")
+    ax.set_ylim(1e-6, 1)
+    ax.set_xlim(-1.15 * umax, 1.15 * umax)
+    ax.set_xlabel(r"$d_x / \sigma$ (relative to the centre of mass)")
+    ax.set_ylabel(r"$\sigma\, P(d_x, t)$; lines: Gaussian of the same variance")
+    ax.legend(fontsize=7, ncol=2)
+    save(fig, out, "pdf.png")
+
+
+def plot_pdf_xy(f, out):
+    g = pdf_lags(f)
+    if g is None:
+        return skip("pdf_xy.png", "no /pdf (or an incomplete one) in the file")
+    t, edges, px, py = g["lag_time"][()], g["bin_edges"][()], g["x"][()], g["y"][()]
+    iso = g["isotropy"][()] if "isotropy" in g else np.full(len(t), np.nan)
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    colours = plt.cm.plasma(np.linspace(0, 0.9, max(len(t), 1)))
+    for k in range(len(t)):
+        c = 0.5 * (edges[k, 1:] + edges[k, :-1])
+        ax.plot(c[px[k] > 0], px[k][px[k] > 0], "-", lw=1, color=colours[k],
+                label="t = %.3g (isotropy %.2g)" % (t[k], iso[k]))
+        ax.plot(c[py[k] > 0], py[k][py[k] > 0], "--", lw=1, color=colours[k])
+    ax.set_xscale("symlog", linthresh=max(float(np.min(np.abs(edges[:, edges.shape[1] // 2 + 1]))), 1e-12))
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$d$ (solid: $d_x$, dashed: $d_y$)")
+    ax.set_ylabel("P(d, t)")
+    ax.legend(fontsize=6)
+    save(fig, out, "pdf_xy.png")
+
+
+def plot_traces(f, out):
+    if "traces" not in f or "d2" not in f["traces"] or "time" not in f["traces"]:
+        return skip("traces.png", "no /traces in the file")
+    g = f["traces"]
+    t, d2 = g["time"][()], g["d2"][()]
+    if len(t) < 2:
+        return skip("traces.png", "fewer than two samples")
+    t = t - t[0]
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for k in range(d2.shape[1]):
+        ax.plot(t[1:], d2[1:, k], lw=0.6)
+    ax.plot(t[1:], d2[1:].mean(axis=1), "k-", lw=2, label="mean of the %d traces" % d2.shape[1])
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$t - t_0$")
+    ax.set_ylabel(r"$|r_i(t) - r_i(t_0)|^2$ (relative to the centre of mass)")
+    ax.legend(fontsize=8)
+    save(fig, out, "traces.png")
+
+
+def box_of(f):
+    if "run" in f and "box" in f["run"].attrs:
+        return np.asarray(f["run"].attrs["box"], float)
+    return None
+
+
+def plot_fields(f, out):
+    if "fields" not in f:
+        return skip("fields.png", "no /fields in the file")
+    g = f["fields"]
+    names = sorted(k for k in g.keys() if k.startswith("interval_") and isinstance(g[k], h5py.Group))
+    if not names:
+        return skip("fields.png", "no field in /fields")
+    box = box_of(f)
+    fig, axes = plt.subplots(1, len(names), figsize=(5 * len(names), 6), squeeze=False)
+    for ax, name in zip(axes[0], names):
+        s = g[name]
+        p, d, sp = s["position"][()], s["displacement"][()], s["species"][()]
+        for species, label in ((0, "small"), (1, "large")):
+            m = sp == species
+            ax.quiver(p[m, 0], p[m, 1], d[m, 0], d[m, 1], angles="xy", scale_units="xy",
+                      scale=1, width=0.002, color=SPECIES_COLOURS[species], label=label)
+        if box is not None:
+            ax.set_xlim(0, box[0])
+            ax.set_ylim(0, box[1])
+        ax.set_aspect("equal")
+        ax.set_title("%s: %d steps, t = %.4g" % (name, s.attrs.get("interval_steps", -1),
+                                                 s.attrs.get("interval_time", np.nan)), fontsize=9)
+        ax.legend(fontsize=7, loc="upper right")
+    save(fig, out, "fields.png")
+
+
+def plot_packing(f, out):
+    if "final" not in f:
+        return skip("packing.png", "no /final in the file")
+    g = f["final"]
+    box = box_of(f)
+    if box is None:
+        return skip("packing.png", "no /run box attribute")
+    p, r = g["position"][()], g["radius"][()]
+    n = len(r)
+    p = np.mod(p, box)
+    fig, ax = plt.subplots(figsize=(5, 5 * box[1] / box[0]))
+    for species in (0, 1):
+        idx = range(0, n // 2) if species == 0 else range(n // 2, n)
+        circles = []
+        for i in idx:
+            for sx in (-1, 0, 1):  # periodic images near the edges
+                for sy in (-1, 0, 1):
+                    x, y = p[i, 0] + sx * box[0], p[i, 1] + sy * box[1]
+                    if -r[i] < x < box[0] + r[i] and -r[i] < y < box[1] + r[i]:
+                        circles.append(Circle((x, y), r[i]))
+        ax.add_collection(PatchCollection(circles, facecolor=SPECIES_COLOURS[species],
+                                          edgecolor="k", linewidth=0.3))
+    ax.set_xlim(0, box[0])
+    ax.set_ylim(0, box[1])
+    ax.set_aspect("equal")
+    ax.set_title("final packing: %d disks (blue small, orange large)" % n, fontsize=9)
+    save(fig, out, "packing.png")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run", help="granudiff run file (HDF5)")
+    ap.add_argument("--out", help="directory for the PNGs (default: RUN's directory/figures)")
+    args = ap.parse_args()
+    out = args.out or os.path.join(os.path.dirname(os.path.abspath(args.run)), "figures")
+    os.makedirs(out, exist_ok=True)
+    try:
+        f = h5py.File(args.run, "r")
+    except OSError as e:
+        sys.exit("run.py: error: cannot open %s: %s" % (args.run, e))
+    with f:
+        if f.attrs.get("kind", b"") not in ("run", b"run"):
+            sys.exit("run.py: error: %s is not a granudiff run file (attribute kind)" % args.run)
+        for plot in (plot_msd, plot_alpha2, plot_pdf, plot_pdf_xy, plot_traces, plot_fields,
+                     plot_packing):
+            plot(f, out)
+
+
+if __name__ == "__main__":
+    main()
