@@ -21,8 +21,9 @@
 // Normalisation: x = counts_x / (samples w), with samples = origins x N the number of values of
 // each component and w the bin width: unit area when nothing fell outside.
 // Isotropy: per lag, max over the bins with counts of |P_x - P_y| / (its Poisson error) =
-// |counts_x - counts_y| / sqrt(counts_x + counts_y); about 3 for isotropic data over 120 bins (x
-// and y of a disk are not independent, so this is a guide, not a test statistic).
+// |counts_x - counts_y| / sqrt(counts_x + counts_y); about 3 for isotropic independent samples
+// over 120 bins. Overlapping origins correlate the counts (the Poisson error then understates
+// the noise), so larger values are not by themselves anisotropy: a guide, not a test statistic.
 // Output: lag_steps [L], lag_time [L] (L dt), origins [L], samples [L], scale [L] (sigma_L),
 // bin_edges [L, 121], x, y [L, 120], counts_x, counts_y [L, 120], outside_x, outside_y [L],
 // isotropy [L]; attributes every, origins_per_window (K), isotropy_max (over lags).
