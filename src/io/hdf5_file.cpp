@@ -112,7 +112,8 @@ void write_attribute(hid_t object, const std::string& name, const std::string& v
 void write_attribute(hid_t object, const std::string& name, const std::vector<double>& values) {
   const hsize_t n = values.size();
   Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "H5Screate_simple");
-  attribute(object, name, H5T_NATIVE_DOUBLE, space.get(), values.data());
+  static const double none = 0; // HDF5 refuses a null buffer, even for no elements
+  attribute(object, name, H5T_NATIVE_DOUBLE, space.get(), values.empty() ? &none : values.data());
 }
 
 void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
@@ -174,6 +175,16 @@ double read_double_attribute(hid_t object, const std::string& name) {
   Handle attr = open_attribute(object, name);
   double v = 0;
   check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v), "H5Aread");
+  return v;
+}
+
+std::vector<double> read_doubles_attribute(hid_t object, const std::string& name) {
+  Handle attr = open_attribute(object, name);
+  Handle space(H5Aget_space(attr.get()), H5Sclose, "H5Aget_space");
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  if (n < 0) throw std::runtime_error("HDF5 attribute " + name + ": no extent");
+  std::vector<double> v(static_cast<std::size_t>(n));
+  check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, v.data()), "H5Aread");
   return v;
 }
 

@@ -4,9 +4,9 @@
 // its default and meaning: src/scene/scene.cpp ([system], [contact], [agitation], [initial],
 // [neighbours], [run]), integrators/stepper_options.cpp ([integrator]),
 // src/protocols/prepare_params.cpp ([prepare], [jam]), src/protocols/calibration_params.cpp
-// (the calibration keys of [agitation]), src/observables/displacement.cpp ([displacement]).
-// `granudiff keys` lists them; README "Scene keys" explains them. Errors throw InputError naming
-// the key, the value and what is allowed.
+// (the calibration keys of [agitation]), src/observables/pdf.cpp, traces.cpp, fields.cpp
+// ([pdf], [traces], [fields]), src/observables/displacement.cpp ([displacement]). `granudiff keys` lists them; README "Scene keys"
+// explains them. Errors throw InputError naming the key, the value and what is allowed.
 #include <Eigen/Core>
 #include <cstdint>
 #include <initializer_list>
@@ -20,6 +20,7 @@
 
 #include "integrators/stepper_options.hpp"
 #include "src/observables/displacement_params.hpp"
+#include "src/observables/observer_params.hpp"
 #include "src/protocols/calibration_params.hpp"
 #include "src/protocols/prepare_params.hpp"
 
@@ -67,6 +68,10 @@ struct Scene {
   std::int64_t checkpoint_every = 0, equilibrate = 0; // run.checkpoint_every, run.equilibrate
   // [displacement] (src/observables/displacement.cpp)
   DisplacementParams displacement;
+  // [pdf], [traces], [fields] (run only; src/observables/observer_params.hpp)
+  PdfParams pdf;
+  TracesParams traces;
+  FieldsParams fields;
   // [prepare], [jam]
   PrepareParams prepare;
   JamParams jam;
