@@ -74,7 +74,12 @@ def plot_msd(f, out):
         lo, hi = np.asarray(a["D_fit_range"], float)[:2]
         tt = np.geomspace(lo, hi, 50)
         err = " +- %.3g" % g.attrs["D_error"] if "D_error" in g.attrs else ""
-        ax.plot(tt, 4 * a["D"] * tt, "k-", label=r"$4 D t$, D = %.4g%s" % (a["D"], err))
+        # The fit is <d^2> = 4 D t + c over the range; c (not stored) is taken here as the mean
+        # offset of the data from 4 D t over the same range, so the line sits on the points.
+        inside = keep & (t >= lo) & (t <= hi)
+        c = float(np.mean(d2[inside] - 4 * a["D"] * t[inside])) if inside.any() else 0.0
+        ax.plot(tt, 4 * a["D"] * tt + c, "k-",
+                label=r"$4 D t + c$, D = %.4g%s" % (a["D"], err))
     else:
         print("run.py: msd.png without the D line: missing attributes %s" % ", ".join(missing))
     a, missing = attrs(g, ("A", "eta2", "eta2_fit_range"))
