@@ -4,15 +4,7 @@
 # trajectory, the XMF parsed with xml.etree and its HDF5 references opened with h5py). OVITO and
 # ParaView are not available here. Usage (from CTest): bash cli_export.sh GRANUDIFF SOURCE_DIR
 set -uo pipefail
-bin=${1:?usage: cli_export.sh GRANUDIFF SOURCE_DIR}
-src=${2:?usage: cli_export.sh GRANUDIFF SOURCE_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() {
-  echo "FAIL: $1"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/harness.sh" cli_export.sh "$@"
 cd "$tmp"
 "$bin" run "$src/studies/scenes/liquid.toml" --set system.n=200 --set system.box=[16.0,29.0] \
   --set run.steps=600 --set run.trajectory_every=200 --out run.h5 --quiet >/dev/null ||

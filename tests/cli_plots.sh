@@ -5,15 +5,7 @@
 # run with a python3 without matplotlib, the script fails with a message naming
 # /usr/bin/python3. Usage (from CTest): bash cli_plots.sh GRANUDIFF SOURCE_DIR
 set -uo pipefail
-bin=${1:?usage: cli_plots.sh GRANUDIFF SOURCE_DIR}
-src=${2:?usage: cli_plots.sh GRANUDIFF SOURCE_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() {
-  echo "FAIL: $1"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/harness.sh" cli_plots.sh "$@"
 cd "$tmp"
 "$bin" run "$src/studies/scenes/liquid.toml" --set system.n=200 --set system.box=[16.0,29.0] \
   --set run.steps=2000 --set run.check_every=20 --set fields.intervals=[500,2000] \

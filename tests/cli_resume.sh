@@ -9,14 +9,7 @@
 # a message saying how to resume. Foreign checkpoints: exit 2, one line, the output untouched.
 set -uo pipefail
 
-bin=${1:?usage: cli_resume.sh GRANUDIFF SOURCE_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() {
-  echo "FAIL: $1"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/harness.sh" cli_resume.sh "$@"
 
 cat >"$tmp/liquid.toml" <<'TOML'
 [system]
