@@ -42,9 +42,9 @@ file(GLOB_RECURSE granudiff_sources CONFIGURE_DEPENDS
 list(FILTER granudiff_sources EXCLUDE REGEX "/src/cli/")
 add_library(granudiff_core STATIC ${granudiff_sources})
 target_include_directories(granudiff_core PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
-target_compile_definitions(granudiff_core PUBLIC
-  GRANUDIFF_VERSION="${PROJECT_VERSION}" GRANUDIFF_GIT_REVISION="${GRANUDIFF_GIT_REVISION}"
-  SUNDIALS_VERSION_STRING="${SUNDIALS_VERSION}")
+# Only version.cpp sees the provenance, so a new revision recompiles one file.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GRANUDIFF_VERSION=\"${PROJECT_VERSION}\";GRANUDIFF_GIT_REVISION=\"${GRANUDIFF_GIT_REVISION}\";SUNDIALS_VERSION_STRING=\"${SUNDIALS_VERSION}\"")
 target_link_libraries(granudiff_core PUBLIC
   Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5 GSL::gsl)
 # Only integrators/arkode/ includes SUNDIALS headers.

@@ -9,6 +9,7 @@
 // compression or a temperature calibration that cannot succeed), 3 numerically unstable run,
 // 1 anything else.
 #include "src/core/errors.hpp"
+#include "src/core/version.hpp"
 #include "src/io/export.hpp"
 #include "src/io/jam_file.hpp"
 #include "src/io/output_file.hpp"
@@ -240,8 +241,8 @@ int export_run(const std::string& run_file, const std::string& format, std::stri
 int main(int argc, char** argv) {
   CLI::App app{"granudiff: agitated frictional granular disks"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("granudiff ") + GRANUDIFF_VERSION + " (git " +
-                                        GRANUDIFF_GIT_REVISION + ")");
+  app.set_version_flag("--version", std::string("granudiff ") + version_number() + " (git " +
+                                        git_revision() + ")");
   std::string scene_path, out_path;
   std::vector<std::string> sets, unsets;
   CLI::App* run_cmd = app.add_subcommand("run", "run a scene");

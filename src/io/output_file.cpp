@@ -1,6 +1,7 @@
 #include "src/io/output_file.hpp"
 
 #include "src/core/errors.hpp"
+#include "src/core/version.hpp"
 
 #include <Eigen/Core>
 #include <H5public.h>
@@ -18,8 +19,8 @@ std::string library_versions() {
   return "hdf5 " + std::to_string(major) + "." + std::to_string(minor) + "." +
          std::to_string(release) + ", eigen " + std::to_string(EIGEN_WORLD_VERSION) + "." +
          std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION) +
-         ", sundials " SUNDIALS_VERSION_STRING ", toml++ " + std::to_string(TOML_LIB_MAJOR) + "." +
-         std::to_string(TOML_LIB_MINOR);
+         ", sundials " + std::string(sundials_version()) + ", toml++ " +
+         std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR);
 }
 
 // One scene value as an attribute (or a dataset when it is a long array).
@@ -54,10 +55,12 @@ void check_output_path(const std::string& path, const std::string& key) {
   if (path.empty()) return;
   std::error_code ec;
   const fs::path out(path);
-  if (fs::is_directory(out, ec)) throw InputError(key, path, "is a directory: must name a file (FILE.h5)");
+  if (fs::is_directory(out, ec))
+    throw InputError(key, path, "is a directory: must name a file (FILE.h5)");
   const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
   if (!fs::is_directory(parent, ec))
-    throw InputError(key, path, "its directory " + parent.string() + " does not exist: create it first");
+    throw InputError(key, path,
+                     "its directory " + parent.string() + " does not exist: create it first");
 }
 
 OutputFile::OutputFile(std::string path, const std::string& kind)
@@ -66,8 +69,8 @@ OutputFile::OutputFile(std::string path, const std::string& kind)
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are reported by h5::check
   file_ = h5::create_file(partial_);
   h5::write_attribute(file_.get(), "schema_version", kSchemaVersion);
-  h5::write_attribute(file_.get(), "granudiff_version", std::string(GRANUDIFF_VERSION));
-  h5::write_attribute(file_.get(), "git_revision", std::string(GRANUDIFF_GIT_REVISION));
+  h5::write_attribute(file_.get(), "granudiff_version", std::string(version_number()));
+  h5::write_attribute(file_.get(), "git_revision", std::string(git_revision()));
   h5::write_attribute(file_.get(), "library_versions", library_versions());
   h5::write_attribute(file_.get(), "kind", kind);
 }

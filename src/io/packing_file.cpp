@@ -2,6 +2,7 @@
 
 #include "src/core/box.hpp"
 #include "src/core/errors.hpp"
+#include "src/core/version.hpp"
 #include "src/io/hdf5_file.hpp"
 #include "src/io/output_file.hpp"
 
@@ -33,7 +34,7 @@ void put(std::ostringstream& out, const toml::node& node) {
 } // namespace
 
 std::string granudiff_version() {
-  return std::string(GRANUDIFF_VERSION) + " (" + GRANUDIFF_GIT_REVISION + ")";
+  return std::string(version_number()) + " (" + git_revision() + ")";
 }
 
 std::string preparation_key(const toml::table& resolved) {
