@@ -27,6 +27,8 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Catch2 2 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+# Threads: the pair loop, the neighbour list and the per-disk updates (README "Threads").
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 # Provenance written into every output file.
@@ -46,7 +48,7 @@ target_include_directories(granudiff_core PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
   "GRANUDIFF_VERSION=\"${PROJECT_VERSION}\";GRANUDIFF_GIT_REVISION=\"${GRANUDIFF_GIT_REVISION}\";SUNDIALS_VERSION_STRING=\"${SUNDIALS_VERSION}\"")
 target_link_libraries(granudiff_core PUBLIC
-  Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5 GSL::gsl)
+  Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5 GSL::gsl OpenMP::OpenMP_CXX)
 # Only integrators/arkode/ includes SUNDIALS headers.
 target_link_libraries(granudiff_core PRIVATE
   SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::nvecmanyvector)

@@ -17,12 +17,26 @@ void EulerMaruyama::step(State& state, Model& model) {
   }
 
   const double gamma = agitation ? agitation->gamma : 0.0;
-  state.position += h * state.velocity; // first: the drift of x uses v^n
-  state.velocity =
-      (1 - gamma * h) * state.velocity + (forces_.force.rowwise() * p.inv_mass.transpose()) * h;
-  state.omega += forces_.torque * p.inv_inertia * h;
+  // Per disk and per pair, each on its own: threaded, the same bits on any thread count.
+  const int n = state.size();
+  const double decay = 1 - gamma * h;
+  double* x = state.position.data();
+  double* v = state.velocity.data();
+  double* w = state.omega.data();
+  const double* force = forces_.force.data();
+  const double* torque = forces_.torque.data();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    for (int c = 2 * i; c < 2 * i + 2; ++c) {
+      x[c] += h * v[c]; // first: the drift of x uses v^n
+      v[c] = decay * v[c] + (force[c] * p.inv_mass[i]) * h;
+    }
+    w[i] += torque[i] * p.inv_inertia[i] * h;
+  }
   if (agitation) add_kicks(*agitation, p, state.step, h, 1.0, state.velocity);
-  for (std::size_t k = 0; k < state.history.size(); ++k)
+  const std::int64_t np = static_cast<std::int64_t>(state.history.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < np; ++k)
     state.history[k] += h * forces_.slip_rate[k];
   state.time += h;
   ++state.step;

@@ -1,15 +1,45 @@
 #pragma once
-// The "B" half kick shared by the Verlet family (verlet, baoab, gjf):
-//   v += (h/2) F / m,   w += (h/2) tau / I.
+// The per-disk updates shared by the Verlet family (verlet, baoab, gjf), one pass over the disks
+// each, threaded (every disk's update is independent, so any thread count gives the same bits):
+//   half_kick:            v += (h/2) F / m,   w += (h/2) tau / I
+//   half_kick_and_drift:  the same, then x += h v (with the kicked v)
 #include "models/model.hpp"
 #include "src/core/particles.hpp"
 #include "src/core/state.hpp"
 
 namespace granudiff {
 
+namespace detail {
+template <bool Drift>
+inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
+  const int n = s.size();
+  const double half = 0.5 * h;
+  double* x = s.position.data();
+  double* v = s.velocity.data();
+  double* w = s.omega.data();
+  const double* force = f.force.data();
+  const double* torque = f.torque.data();
+  const double* inv_mass = p.inv_mass.data();
+  const double* inv_inertia = p.inv_inertia.data();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    v[2 * i] += (force[2 * i] * inv_mass[i]) * half;
+    v[2 * i + 1] += (force[2 * i + 1] * inv_mass[i]) * half;
+    w[i] += torque[i] * inv_inertia[i] * half;
+    if constexpr (Drift) {
+      x[2 * i] += h * v[2 * i];
+      x[2 * i + 1] += h * v[2 * i + 1];
+    }
+  }
+}
+} // namespace detail
+
 inline void half_kick(State& s, const Particles& p, const Forces& f, double h) {
-  s.velocity += (f.force.rowwise() * p.inv_mass.transpose()) * (0.5 * h);
-  s.omega += f.torque * p.inv_inertia * (0.5 * h);
+  detail::kick_pass<false>(s, p, f, h);
+}
+
+inline void half_kick_and_drift(State& s, const Particles& p, const Forces& f, double h) {
+  detail::kick_pass<true>(s, p, f, h);
 }
 
 } // namespace granudiff

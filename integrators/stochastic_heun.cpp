@@ -19,30 +19,72 @@ void StochasticHeun::step(State& state, Model& model) {
 
   const double gamma = agitation ? agitation->gamma : 0.0;
   if (agitation) set_kicks(*agitation, p, state.step, h, 1.0, kick_);
-  drift_ = start_.force.rowwise() * p.inv_mass.transpose() - gamma * state.velocity;
+  drift_.resize(2, n);
+  predictor_.position.resize(2, n);
+  predictor_.velocity.resize(2, n);
+  predictor_.omega.resize(n);
+  const double* inv_mass = p.inv_mass.data();
+  const double* inv_inertia = p.inv_inertia.data();
+  const double* kick = agitation ? kick_.data() : nullptr;
 
-  // Predictor, on a copy that shares the step's pair list.
+  // Predictor, on a copy that shares the step's pair list. Every loop below updates each disk
+  // (or pair) on its own: threaded, the same bits on any thread count.
   predictor_.time = state.time + h;
   predictor_.step = state.step + 1;
-  predictor_.position = state.position + h * state.velocity;
-  predictor_.velocity = state.velocity + h * drift_;
-  if (agitation) predictor_.velocity += kick_;
-  predictor_.omega = state.omega + h * start_.torque * p.inv_inertia;
+  {
+    const double* x = state.position.data();
+    const double* v = state.velocity.data();
+    const double* w = state.omega.data();
+    const double* force = start_.force.data();
+    const double* torque = start_.torque.data();
+    double* drift = drift_.data();
+    double* px = predictor_.position.data();
+    double* pv = predictor_.velocity.data();
+    double* pw = predictor_.omega.data();
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      for (int c = 2 * i; c < 2 * i + 2; ++c) {
+        drift[c] = force[c] * inv_mass[i] - gamma * v[c];
+        px[c] = x[c] + h * v[c];
+        pv[c] = v[c] + h * drift[c];
+        if (kick) pv[c] += kick[c];
+      }
+      pw[i] = w[i] + h * torque[i] * inv_inertia[i];
+    }
+  }
   predictor_.pairs = state.pairs;
-  predictor_.history.resize(state.history.size());
-  for (std::size_t k = 0; k < state.history.size(); ++k)
+  predictor_.pair_index = state.pair_index;
+  const std::int64_t np = static_cast<std::int64_t>(state.history.size());
+  predictor_.history.resize(np);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < np; ++k)
     predictor_.history[k] = state.history[k] + h * start_.slip_rate[k];
   model.evaluate(predictor_, 0.0, predicted_); // projects s~ on the predicted cap
   ++evaluations_;
 
   // Corrector: from the step's start, averaging the two drifts, with the same kick.
   const double half = 0.5 * h;
-  state.position += half * (state.velocity + predictor_.velocity);
-  state.velocity += half * (drift_ + predicted_.force.rowwise() * p.inv_mass.transpose() -
-                            gamma * predictor_.velocity);
-  if (agitation) state.velocity += kick_;
-  state.omega += half * (start_.torque + predicted_.torque) * p.inv_inertia;
-  for (std::size_t k = 0; k < state.history.size(); ++k)
+  {
+    double* x = state.position.data();
+    double* v = state.velocity.data();
+    double* w = state.omega.data();
+    const double* drift = drift_.data();
+    const double* pv = predictor_.velocity.data();
+    const double* force = predicted_.force.data();
+    const double* torque = start_.torque.data();
+    const double* ptorque = predicted_.torque.data();
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      for (int c = 2 * i; c < 2 * i + 2; ++c) {
+        x[c] += half * (v[c] + pv[c]);
+        v[c] += half * (drift[c] + force[c] * inv_mass[i] - gamma * pv[c]);
+        if (kick) v[c] += kick[c];
+      }
+      w[i] += half * (torque[i] + ptorque[i]) * inv_inertia[i];
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < np; ++k)
     state.history[k] += half * (start_.slip_rate[k] + predicted_.slip_rate[k]);
   state.time += h;
   ++state.step;

@@ -10,8 +10,7 @@ void VerletKick::step(State& state, Model& model) {
     model.evaluate(state, 0.0, forces_);
     ++evaluations_;
   }
-  half_kick(state, model.particles(), forces_, dt_);
-  state.position += dt_ * state.velocity;
+  half_kick_and_drift(state, model.particles(), forces_, dt_);
   model.refresh_pairs(state);
   model.evaluate(state, dt_, forces_);
   ++evaluations_;

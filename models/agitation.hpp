@@ -76,7 +76,10 @@ enum class KickOutput { accumulate, assign, impulse };
 template <KickOutput Mode>
 inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::int64_t step,
                       double amplitude, double decay, Eigen::Array2Xd& out) {
-  for (int i = 0; i < out.cols(); ++i) {
+  const int n = static_cast<int>(out.cols());
+  // Threaded: every kick is keyed by (step, disk) alone, so any thread count gives the same bits.
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
     const auto r = a.unit_kick(step, i);
     const double scale = Mode == KickOutput::impulse ? amplitude : amplitude * inv_mass[i];
     if constexpr (Mode == KickOutput::accumulate) {

@@ -3,6 +3,11 @@
 // turn on (friction, normal damping, periodicity), so the loop never branches on a feature the
 // scene turned off. Pair sources: a fixed single pair for two-disk scenes (no cell list), else a
 // Verlet list (models/neighbour_list.hpp).
+//
+// Threads (OpenMP) and determinism: the pair terms are computed in parallel into per-pair
+// arrays, then each disk sums its own pairs in list order (src/core/pair_index.hpp); the virial
+// is summed in fixed blocks of pairs, then over the blocks in order. No sum depends on the
+// thread count, so every count gives the same bits.
 #include "models/contact_law.hpp"
 #include "models/model.hpp"
 #include "models/neighbour_list.hpp"
@@ -26,6 +31,10 @@ public:
       state.pairs = {{0, 1}};
       if constexpr (Law::has_history) state.history.assign(1, 0.0);
     }
+    // Pairs set from outside (a file, a copy) get their index here; the list builds its own.
+    const PairIndex& index = state.pair_index;
+    if (!index.matches(state.size(), state.pairs.size(), index.fingerprint))
+      build_pair_index(state.pairs, state.size(), state.pair_index);
   }
 
   void set_box(const Box& box) override {
@@ -44,62 +53,132 @@ public:
 
   void evaluate(const State& state, double h, Forces& out) const override {
     const int n = state.size();
-    out.force.setZero(2, n);
-    out.torque.setZero(n);
+    const std::size_t np = state.pairs.size();
+    out.force.resize(2, n);
+    out.torque.resize(n);
     if constexpr (Law::has_history) {
-      out.history.assign(state.pairs.size(), 0.0);
-      out.slip_rate.assign(state.pairs.size(), 0.0);
+      out.history.resize(np);
+      out.slip_rate.resize(np);
     }
+    out.pair_terms.resize(np);
+    const PairIndex* index = nullptr; // the state's, or one of our own (set between the loops)
+    const std::size_t blocks = (np + kBlock - 1) / kBlock;
+    out.block_sums.resize(blocks);
+
+    const double* x = state.position.data();
+    const double* v = state.velocity.data();
+    const double* w = state.omega.data();
+    const double* radius = particles_.radius.data();
+    const Pair* pairs = state.pairs.data();
+    const double* history = state.history.data();
+    PairTerms* terms = out.pair_terms.data();
+    double* history_out = out.history.data();
+    double* slip_out = out.slip_rate.data();
+    const double lx = box_.lx, ly = box_.ly, inv_lx = 1 / lx, inv_ly = 1 / ly;
+
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (std::size_t b = 0; b < blocks; ++b) {
+        BlockSums sums;
+        const std::size_t end = std::min(np, (b + 1) * kBlock);
+        for (std::size_t k = b * kBlock; k < end; ++k) {
+          const int i = pairs[k].i, j = pairs[k].j;
+          sums.fingerprint += pair_fingerprint(k, i, j);
+          double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+          if constexpr (Periodic) {
+            dx -= lx * round_to_integer(dx * inv_lx);
+            dy -= ly * round_to_integer(dy * inv_ly);
+          }
+          const double reach = radius[i] + radius[j];
+          const double r2 = dx * dx + dy * dy;
+          if (r2 >= reach * reach) { // not touching: no force, history 0 (erased)
+            terms[k] = PairTerms{};
+            if constexpr (Law::has_history) history_out[k] = 0, slip_out[k] = 0;
+            continue;
+          }
+          ContactGeometry g;
+          g.r = std::sqrt(r2);
+          const double inv_r = 1 / g.r;
+          g.nx = dx * inv_r;
+          g.ny = dy * inv_r;
+          g.delta = reach - g.r;
+          g.sqrt_delta = std::sqrt(g.delta);
+          const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
+          g.vn = dvx * g.nx + dvy * g.ny;
+          double s_trial = 0;
+          if constexpr (Law::has_history) {
+            g.li = radius[i] - 0.5 * g.delta;
+            g.lj = radius[j] - 0.5 * g.delta;
+            g.vt = (-dvx * g.ny + dvy * g.nx) - (g.li * w[i] + g.lj * w[j]);
+            s_trial = history[k] + h * g.vt;
+          }
+          const PairForce f = law_.evaluate(g, s_trial);
+          // F on i = fn n + ft t with t = (-n_y, n_x); the opposite on j.
+          PairTerms& t = terms[k];
+          t.fx = f.fn * g.nx - f.ft * g.ny;
+          t.fy = f.fn * g.ny + f.ft * g.nx;
+          if constexpr (Law::has_history) {
+            history_out[k] = f.history;
+            slip_out[k] = g.vt;
+            // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
+            // give tau = -l F_t (same sign on the two disks).
+            t.torque_i = -g.li * f.ft;
+            t.torque_j = -g.lj * f.ft;
+          }
+          sums.virial += g.r * f.fn;
+          ++sums.contacts;
+          sums.max_overlap = std::max(sums.max_overlap, g.delta / reach);
+        }
+        out.block_sums[b] = sums;
+      }
+
+#pragma omp single
+      {
+        std::uint64_t print = 0;
+        for (const BlockSums& sums : out.block_sums)
+          print += sums.fingerprint;
+        index = &state.pair_index;
+        if (!index->matches(n, np, print)) { // an index not built for these pairs
+          build_pair_index(state.pairs, n, out.own_index);
+          index = &out.own_index;
+        }
+      }
+
+      // Each disk sums its pairs in list order: as j (minus), then as i (plus).
+      const std::int32_t* row = index->row_start.data();
+      const std::int32_t* col = index->column_start.data();
+      const std::int32_t* col_pair = index->column_pair.data();
+      double* force = out.force.data();
+      double* torque = out.torque.data();
+#pragma omp for schedule(static)
+      for (int d = 0; d < n; ++d) {
+        double fx = 0, fy = 0, tz = 0;
+        for (int c = col[d]; c < col[d + 1]; ++c) {
+          const PairTerms& t = terms[col_pair[c]];
+          fx -= t.fx;
+          fy -= t.fy;
+          if constexpr (Law::has_history) tz += t.torque_j;
+        }
+        for (int k = row[d]; k < row[d + 1]; ++k) {
+          const PairTerms& t = terms[k];
+          fx += t.fx;
+          fy += t.fy;
+          if constexpr (Law::has_history) tz += t.torque_i;
+        }
+        force[2 * d] = fx;
+        force[2 * d + 1] = fy;
+        torque[d] = tz;
+      }
+    }
+
     out.virial = 0;
     out.contacts = 0;
     out.max_overlap = 0;
-    const auto& x = state.position;
-    const auto& v = state.velocity;
-    const auto& w = state.omega;
-    const auto& radius = particles_.radius;
-
-    for (std::size_t k = 0; k < state.pairs.size(); ++k) {
-      const Pair& p = state.pairs[k];
-      const int i = p.i, j = p.j;
-      const auto [dx, dy] = separation<Periodic>(box_, x, i, j);
-      const double reach = radius[i] + radius[j];
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= reach * reach) continue; // not touching: history stays 0 (erased)
-
-      ContactGeometry g;
-      g.r = std::sqrt(r2);
-      g.nx = dx / g.r;
-      g.ny = dy / g.r;
-      g.delta = reach - g.r;
-      g.sqrt_delta = std::sqrt(g.delta);
-      const double dvx = v(0, i) - v(0, j), dvy = v(1, i) - v(1, j);
-      g.vn = dvx * g.nx + dvy * g.ny;
-      double s_trial = 0;
-      if constexpr (Law::has_history) {
-        g.li = radius[i] - 0.5 * g.delta;
-        g.lj = radius[j] - 0.5 * g.delta;
-        g.vt = (-dvx * g.ny + dvy * g.nx) - (g.li * w[i] + g.lj * w[j]);
-        s_trial = state.history[k] + h * g.vt;
-      }
-      const PairForce f = law_.evaluate(g, s_trial);
-      // F on i = fn n + ft t with t = (-n_y, n_x); the opposite on j.
-      const double fx = f.fn * g.nx - f.ft * g.ny;
-      const double fy = f.fn * g.ny + f.ft * g.nx;
-      out.force(0, i) += fx;
-      out.force(1, i) += fy;
-      out.force(0, j) -= fx;
-      out.force(1, j) -= fy;
-      if constexpr (Law::has_history) {
-        out.history[k] = f.history;
-        out.slip_rate[k] = g.vt;
-        // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both give
-        // tau = -l F_t (same sign on the two disks).
-        out.torque[i] -= g.li * f.ft;
-        out.torque[j] -= g.lj * f.ft;
-      }
-      out.virial += g.r * f.fn;
-      ++out.contacts;
-      out.max_overlap = std::max(out.max_overlap, g.delta / reach);
+    for (const BlockSums& s : out.block_sums) {
+      out.virial += s.virial;
+      out.contacts += s.contacts;
+      out.max_overlap = std::max(out.max_overlap, s.max_overlap);
     }
     note_overlap(out.max_overlap);
   }
@@ -129,6 +208,8 @@ public:
   }
 
 private:
+  // Pairs per block of the virial sum: fixed, so the sum's order is the same on any thread count.
+  static constexpr std::size_t kBlock = 512;
   Law law_;
   std::optional<NeighbourList> list_;
 };

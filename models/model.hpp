@@ -25,6 +25,20 @@
 
 namespace granudiff {
 
+// One listed pair's contribution, written by the pair loop and summed per disk afterwards:
+// the force on i (its opposite on j) and the torques on i and j.
+struct PairTerms {
+  double fx = 0, fy = 0, torque_i = 0, torque_j = 0;
+};
+
+// Partial sums over one fixed block of pairs (the virial's sum order is the blocks').
+struct BlockSums {
+  double virial = 0;
+  int contacts = 0;
+  double max_overlap = 0;
+  std::uint64_t fingerprint = 0; // of the block's pairs (src/core/pair_index.hpp)
+};
+
 struct Forces {
   Eigen::Array2Xd force;         // on each disk
   Eigen::ArrayXd torque;         // about +z
@@ -33,6 +47,11 @@ struct Forces {
   double virial = 0;             // sum over contacts of r_ij . F_ij (for the pressure)
   int contacts = 0;              // touching pairs
   double max_overlap = 0;        // largest delta / (R_i + R_j)
+  // Scratch of the evaluation (not results): per-pair terms, per-block sums, and a pair index
+  // for a state whose own does not match its pairs.
+  std::vector<PairTerms> pair_terms;
+  std::vector<BlockSums> block_sums;
+  PairIndex own_index;
 };
 
 class Model {

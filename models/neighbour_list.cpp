@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace granudiff {
 
@@ -11,8 +14,16 @@ NeighbourList::NeighbourList(const Box& box, Eigen::ArrayXd radius, double skin)
     : box_(box), radius_(std::move(radius)), skin_(skin), max_radius_(radius_.maxCoeff()) {}
 
 bool NeighbourList::refresh(State& state, bool keep_history) {
-  if (reference_.cols() == state.size()) {
-    const double moved2 = (state.position - reference_).matrix().colwise().squaredNorm().maxCoeff();
+  const int n = state.size();
+  if (reference_.cols() == n) {
+    const double* x = state.position.data();
+    const double* x0 = reference_.data();
+    double moved2 = 0; // a maximum: the same on any thread count
+#pragma omp parallel for schedule(static) reduction(max : moved2)
+    for (int i = 0; i < n; ++i) {
+      const double dx = x[2 * i] - x0[2 * i], dy = x[2 * i + 1] - x0[2 * i + 1];
+      moved2 = std::max(moved2, dx * dx + dy * dy);
+    }
     if (moved2 <= 0.25 * skin_ * skin_) return false;
   }
   rebuild(state, keep_history);
@@ -37,6 +48,7 @@ void NeighbourList::rebuild(State& state, bool keep_history) {
     state.history = std::move(history);
   }
   state.pairs = std::move(fresh);
+  build_pair_index(state.pairs, state.size(), state.pair_index);
   reference_ = state.position;
   ++builds_;
 }
@@ -95,29 +107,50 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) con
     return k;
   };
 
-  std::vector<Pair> pairs;
-  pairs.reserve(static_cast<std::size_t>(3) * n);
-  std::vector<int> partners;
-  for (int i = 0; i < n; ++i) {
-    const int cx = cell[i] % ncx, cy = cell[i] / ncx;
-    int xs[3], ys[3];
-    const int nxs = axis_neighbours(cx, ncx, box_.periodic, xs);
-    const int nys = axis_neighbours(cy, ncy, box_.periodic, ys);
-    partners.clear();
-    for (int a = 0; a < nxs; ++a)
-      for (int b = 0; b < nys; ++b) {
-        const int c = xs[a] + ncx * ys[b];
-        for (int k = start[c]; k < start[c + 1]; ++k) {
-          const int j = members[k];
-          if (j <= i) continue;
-          const double cut = radius_[i] + radius_[j] + skin_;
-          if (separation(box_, position, i, j).r2() < cut * cut) partners.push_back(j);
+  // Threads take contiguous ranges of i and their lists are joined in order: the list is the
+  // same, sorted by (i, j), on any thread count.
+  std::vector<std::vector<Pair>> parts;
+#pragma omp parallel
+  {
+#ifdef _OPENMP
+    const int threads = omp_get_num_threads(), me = omp_get_thread_num();
+#else
+    const int threads = 1, me = 0;
+#endif
+#pragma omp single
+    parts.resize(threads);
+    std::vector<Pair>& pairs = parts[me];
+    pairs.reserve(static_cast<std::size_t>(3) * n / threads + 16);
+    std::vector<int> partners;
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      const int cx = cell[i] % ncx, cy = cell[i] / ncx;
+      int xs[3], ys[3];
+      const int nxs = axis_neighbours(cx, ncx, box_.periodic, xs);
+      const int nys = axis_neighbours(cy, ncy, box_.periodic, ys);
+      partners.clear();
+      for (int a = 0; a < nxs; ++a)
+        for (int b = 0; b < nys; ++b) {
+          const int c = xs[a] + ncx * ys[b];
+          for (int k = start[c]; k < start[c + 1]; ++k) {
+            const int j = members[k];
+            if (j <= i) continue;
+            const double cut = radius_[i] + radius_[j] + skin_;
+            if (separation(box_, position, i, j).r2() < cut * cut) partners.push_back(j);
+          }
         }
-      }
-    std::sort(partners.begin(), partners.end());
-    for (int j : partners)
-      pairs.push_back({i, j});
+      std::sort(partners.begin(), partners.end());
+      for (int j : partners)
+        pairs.push_back({i, j});
+    }
   }
+  std::size_t total = 0;
+  for (const auto& part : parts)
+    total += part.size();
+  std::vector<Pair> pairs;
+  pairs.reserve(total);
+  for (const auto& part : parts)
+    pairs.insert(pairs.end(), part.begin(), part.end());
   return pairs;
 }
 

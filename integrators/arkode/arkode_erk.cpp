@@ -272,6 +272,7 @@ struct ArkodeErk::Impl : ErkCore {
     bool dirty = needs_reset || replaced || builds != builds_seen;
     if (replaced || builds != builds_seen) {
       scratch.pairs = s.pairs;
+      scratch.pair_index = s.pair_index;
       builds_seen = builds;
     }
     const bool strang_kick = agitation && options.splitting == "strang";

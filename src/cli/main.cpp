@@ -9,6 +9,7 @@
 // compression or a temperature calibration that cannot succeed), 3 numerically unstable run,
 // 1 anything else.
 #include "src/core/errors.hpp"
+#include "src/core/threads.hpp"
 #include "src/core/version.hpp"
 #include "src/io/export.hpp"
 #include "src/io/jam_file.hpp"
@@ -87,7 +88,8 @@ void print_summary(const Scene& s, const RunResult& r) {
               "equilibration %.3g, production %.3g)%s\n",
               w.total(), w.prepare, w.calibration, w.equilibration, w.production,
               r.resumed_at >= 0 ? ", over the interrupted and the resumed run" : "");
-  std::printf("  particle-steps per second    %.3g (production)\n", r.particle_steps_per_second);
+  std::printf("  particle-steps per second    %.3g (production, %d threads)\n",
+              r.particle_steps_per_second, thread_count());
   std::printf("  neighbour-list builds        %ld\n", r.neighbour_builds);
 }
 

@@ -11,10 +11,18 @@ struct Box {
   bool periodic = true;
 };
 
+// x rounded to the nearest integer, ties to even: the same value as std::nearbyint in the
+// default rounding mode, for |x| < 2^51, without its library call (the build targets baseline
+// x86-64, which has no rounding instruction). Adding 1.5 * 2^52 leaves no fraction bits.
+inline double round_to_integer(double x) {
+  constexpr double shift = 0x1.8p52;
+  return (x + shift) - shift;
+}
+
 template <bool Periodic> inline void minimum_image(const Box& box, double& dx, double& dy) {
   if constexpr (Periodic) {
-    dx -= box.lx * std::nearbyint(dx / box.lx);
-    dy -= box.ly * std::nearbyint(dy / box.ly);
+    dx -= box.lx * round_to_integer(dx / box.lx);
+    dy -= box.ly * round_to_integer(dy / box.ly);
   }
 }
 

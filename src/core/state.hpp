@@ -2,6 +2,8 @@
 // The live state of a run: plain data, advanced by a Stepper.
 // Positions are unwrapped (never folded into the box), so displacements are differences of
 // positions. Positions, velocities and spins refer to the same instant at every step boundary.
+#include "src/core/pair_index.hpp"
+
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -25,6 +27,10 @@ struct State {
   // along t = z x n (n from j to i) accumulated since first contact; zero whenever the disks
   // do not touch. Empty in a frictionless scene, which keeps no history.
   std::vector<double> history;
+  // Per-disk index of `pairs` (src/core/pair_index.hpp), built with them by the neighbour list;
+  // the pair loop checks its fingerprint and builds its own when it does not match the pairs
+  // (pairs read from a file or copied alone), so it is a cache, never a second truth.
+  PairIndex pair_index;
 
   int size() const { return static_cast<int>(position.cols()); }
 };

@@ -1,9 +1,11 @@
 #include "src/io/output_file.hpp"
 
 #include "src/core/errors.hpp"
+#include "src/core/threads.hpp"
 #include "src/core/version.hpp"
 
 #include <Eigen/Core>
+#include <H5Apublic.h>
 #include <H5public.h>
 #include <cstdio>
 #include <filesystem>
@@ -73,6 +75,7 @@ OutputFile::OutputFile(std::string path, const std::string& kind)
   h5::write_attribute(file_.get(), "git_revision", std::string(git_revision()));
   h5::write_attribute(file_.get(), "library_versions", library_versions());
   h5::write_attribute(file_.get(), "kind", kind);
+  h5::write_attribute(file_.get(), "threads", static_cast<long long>(thread_count()));
 }
 
 OutputFile OutputFile::resume(std::string path, const std::string& checkpoint) {
@@ -85,6 +88,9 @@ OutputFile OutputFile::resume(std::string path, const std::string& checkpoint) {
                              std::filesystem::copy_options::overwrite_existing);
   out.file_ = h5::open_file_readwrite(out.partial_);
   h5::delete_link(out.file_.get(), "checkpoint");
+  // The thread count of the resumed leg (the bits do not depend on it).
+  if (H5Aexists(out.file_.get(), "threads") > 0) H5Adelete(out.file_.get(), "threads");
+  h5::write_attribute(out.file_.get(), "threads", static_cast<long long>(thread_count()));
   return out;
 }
 
