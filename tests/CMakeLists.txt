@@ -11,8 +11,10 @@ foreach(source ${test_sources})
   add_executable(${name} ${source} $<TARGET_OBJECTS:catch_main>)
   target_link_libraries(${name} PRIVATE granudiff_core Catch2::Catch2 GSL::gsl)
   # --warn NoAssertions: a test case that asserts nothing fails (it could not have failed).
+  # OMP_WAIT_POLICY=passive: ctest -j runs tests side by side, more threads than cores, where
+  # spinning waits stall (README "Threads"); the results do not depend on it.
   catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS --warn NoAssertions
-                       PROPERTIES TIMEOUT 600)
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=passive)
 endforeach()
 
 # Command-line behaviour (exit status, messages, no partial files), driven by a shell script.
@@ -20,4 +22,5 @@ file(GLOB cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
 foreach(script ${cli_scripts})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:granudiff> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 endforeach()

@@ -8,6 +8,9 @@
 set -uo pipefail
 
 source "$(dirname "$0")/harness.sh" cli_threads.sh "$@"
+# The suite runs tests side by side on few cores: spinning waits would stall the 2-thread runs
+# (README "Threads"). The bits do not depend on the wait policy.
+export OMP_WAIT_POLICY=passive
 
 cat >"$tmp/scene.toml" <<'TOML'
 [system]
