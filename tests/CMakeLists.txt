@@ -21,3 +21,10 @@ foreach(script ${cli_scripts})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:granudiff> ${CMAKE_SOURCE_DIR})
 endforeach()
+
+# The LAMMPS peer side by side (studies/peers/lammps/compare --quick --check): two-disk impacts and
+# a short agitated N = 2000 run; SKIPPED (exit 77) when lmp (Debian package lammps) is missing.
+add_test(NAME peer_lammps COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/studies/peers/lammps/compare
+                                  --quick --check)
+set_tests_properties(peer_lammps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT
+                     "GRANUDIFF=$<TARGET_FILE:granudiff>;GRANUDIFF_BENCH_CACHE=${CMAKE_BINARY_DIR}/bench")

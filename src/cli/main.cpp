@@ -3,6 +3,8 @@
 //   granudiff prepare SCENE.toml [--set ... | --unset ...]... --out PACKING.h5 [--reuse]
 //   granudiff jam SCENE.toml [--set ... | --unset ...]... [--out FILE.h5]
 //   granudiff export RUN.h5 --format xyz|xdmf [--out FILE]   the trajectory for OVITO / ParaView
+//   granudiff export FILE.h5 --format lammps [--out FILE.data] a packing or final state for LAMMPS
+//   granudiff tile PACKING.h5 --copies AxB --out OUT.h5        A x B copies side by side
 //   granudiff keys        every scene key with its default and meaning
 //   granudiff --version
 // Exit status: 0 success, 2 bad input (one line naming key, value and what is allowed; also a
@@ -11,11 +13,13 @@
 #include "src/core/errors.hpp"
 #include "src/core/version.hpp"
 #include "src/io/export.hpp"
+#include "src/io/export_lammps.hpp"
 #include "src/io/jam_file.hpp"
 #include "src/io/output_file.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/protocols/jam.hpp"
+#include "src/protocols/tile.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/run/signals.hpp"
 #include "src/scene/scene.hpp"
@@ -222,17 +226,41 @@ int export_run(const std::string& run_file, const std::string& format, std::stri
   if (!std::filesystem::is_regular_file(run_file))
     throw InputError("run file", run_file, "must be an existing run file (HDF5)");
   if (out.empty())
-    out = std::filesystem::path(run_file).replace_extension(format == "xyz" ? ".xyz" : ".xmf");
+    out = std::filesystem::path(run_file).replace_extension(format == "xyz"      ? ".xyz"
+                                                            : format == "lammps" ? ".data"
+                                                                                 : ".xmf");
   try {
-    if (format == "xyz")
+    if (format == "lammps")
+      io::export_lammps(run_file, out);
+    else if (format == "xyz")
       io::export_xyz(run_file, out);
     else
       io::export_xdmf(run_file, out);
+  } catch (const InputError&) { // lammps: not a packing nor a run file
+    std::filesystem::remove(out);
+    throw;
   } catch (const std::runtime_error& e) { // a run file without a trajectory, or not a run file
     std::filesystem::remove(out);
     throw InputError(e.what());
   }
   std::printf("granudiff: wrote %s\n", out.c_str());
+  return 0;
+}
+
+// granudiff tile: src/protocols/tile.hpp.
+int tile(const std::string& source, const std::string& copies, const std::string& out) {
+  const auto [ax, by] = parse_copies(copies);
+  std::string kind;
+  const PackingRecord p = read_start(source, kind, "packing");
+  if (!recorded_periodic(source))
+    throw InputError("packing", "\"" + source + "\"",
+                     "was not periodic (system.periodic = false): only periodic packings tile");
+  const PackingRecord t = tile_packing(p, ax, by);
+  write_tiled_packing(out, t, source, ax, by, p.position.cols(), p.preparation_key);
+  std::printf("granudiff tile: %ld disks (%d x %d copies of %ld), box %.6g x %.6g, phi %.6f, "
+              "%zu contacts -> %s\n",
+              (long)t.position.cols(), ax, by, (long)p.position.cols(), t.lx, t.ly, t.phi,
+              t.pairs.size(), out.c_str());
   return 0;
 }
 
@@ -271,11 +299,21 @@ int main(int argc, char** argv) {
   CLI::App* export_cmd = app.add_subcommand(
       "export",
       "write a run file's trajectory as extended XYZ (OVITO) or an XDMF sidecar (ParaView)");
-  export_cmd->add_option("run", export_path, "run file (HDF5) with a /trajectory")->required();
-  export_cmd->add_option("--format", format, "xyz or xdmf")
+  export_cmd
+      ->add_option("run", export_path,
+                   "run file (HDF5) with a /trajectory (lammps: a packing or a run file)")
+      ->required();
+  export_cmd->add_option("--format", format, "xyz, xdmf or lammps")
       ->required()
-      ->check(CLI::IsMember({"xyz", "xdmf"}));
-  export_cmd->add_option("--out", out_path, "output file (default: RUN with .xyz or .xmf)");
+      ->check(CLI::IsMember({"xyz", "xdmf", "lammps"}));
+  export_cmd->add_option("--out", out_path, "output file (default: RUN with .xyz, .xmf or .data)");
+  std::string tile_path, copies;
+  CLI::App* tile_cmd = app.add_subcommand(
+      "tile",
+      "A x B copies of a periodic packing side by side (large packings without compression)");
+  tile_cmd->add_option("packing", tile_path, "packing file (HDF5) or run file")->required();
+  tile_cmd->add_option("--copies", copies, "AxB: copies along x and y, A, B >= 1")->required();
+  tile_cmd->add_option("--out", out_path, "tiled packing file (HDF5)")->required();
   CLI::App* keys_cmd =
       app.add_subcommand("keys", "list every scene key with its default and meaning, by section");
   try {
@@ -293,6 +331,7 @@ int main(int argc, char** argv) {
     // --out leaves nothing behind.
     check_output_path(out_path);
     if (*export_cmd) return export_run(export_path, format, out_path);
+    if (*tile_cmd) return tile(tile_path, copies, out_path);
     if (*run_cmd) return run(scene_path, edits_of(*run_cmd), out_path, resume, quiet);
     if (*prepare_cmd) return prepare(scene_path, edits_of(*prepare_cmd), out_path, reuse);
     if (*jam_cmd) return jam(scene_path, edits_of(*jam_cmd), out_path);

@@ -207,3 +207,35 @@ PackingRecord read_start(const std::string& path, std::string& kind, const std::
 }
 
 } // namespace granudiff
+
+namespace granudiff {
+
+void write_tiled_packing(const std::string& path, const PackingRecord& t, const std::string& source,
+                         int ax, int by, long long source_n, const std::string& source_key) {
+  OutputFile out(path, "packing");
+  {
+    h5::Handle src = h5::open_file_readonly(source);
+    const io::Group root = out.root();
+    for (const char* name : {"parameters", "compression"})
+      if (h5::exists(src.get(), name))
+        h5::check(H5Ocopy(src.get(), name, root.id(), name, H5P_DEFAULT, H5P_DEFAULT),
+                  "copy group");
+  }
+  write_packing_group(out.group("packing"), t);
+  const io::Group g = out.group("tiling");
+  g.attribute("source", source);
+  g.attribute("copies", std::vector<double>{double(ax), double(by)});
+  g.attribute("source_n", source_n);
+  g.attribute("source_preparation_key", source_key);
+  out.finish();
+}
+
+bool recorded_periodic(const std::string& path) {
+  h5::Handle file = h5::open_file_readonly(path);
+  if (!h5::exists(file.get(), "parameters")) return true;
+  h5::Handle g = h5::open_group(file.get(), "parameters");
+  if (H5Aexists(g.get(), "system.periodic") <= 0) return true;
+  return h5::read_int_attribute(g.get(), "system.periodic") != 0;
+}
+
+} // namespace granudiff

@@ -72,3 +72,19 @@ std::string granudiff_version();
 std::string preparation_key(const toml::table& resolved);
 
 } // namespace granudiff
+
+namespace granudiff {
+
+// A tiled packing (granudiff tile, src/protocols/tile.hpp): /packing as above; /parameters and
+// /compression copied from `source` (the base packing's preparation, where it has them); and the
+// provenance /tiling, attributes source (path as given), copies [A, B], source_n,
+// source_preparation_key.
+void write_tiled_packing(const std::string& path, const PackingRecord& tiled,
+                         const std::string& source, int copies_x, int copies_y, long long source_n,
+                         const std::string& source_key);
+
+// Whether the scene recorded in a packing or run file's /parameters was periodic
+// (system.periodic; true when the file does not record it: packings are always periodic).
+bool recorded_periodic(const std::string& path);
+
+} // namespace granudiff

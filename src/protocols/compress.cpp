@@ -6,6 +6,7 @@
 #include "src/core/errors.hpp"
 #include "src/observables/elastic_energy.hpp"
 #include "src/protocols/placement.hpp"
+#include "src/protocols/reorder.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -168,6 +169,8 @@ PreparedPacking prepare_packing(const Scene& scene,
     return true;
   });
   out.record = packing.record();
+  // Curve order for cache locality (src/protocols/reorder.hpp); the measures are invariant.
+  order_along_curve(out.record);
   out.record.compression_steps = steps;
   out.record.relaxation_steps = relax_total;
   return out;
