@@ -12,6 +12,7 @@
 //    of the same terms, so P = virial / (2 A B Lx Ly) agrees to rounding (1e-12 relative);
 //  - every listed pair of the tiled file touches and every touching pair is listed (brute force
 //    over all pairs), and each carries its original's history.
+#include "models/contact_geometry.hpp"
 #include "src/core/errors.hpp"
 #include "src/protocols/reorder.hpp"
 #include "src/protocols/tile.hpp"
@@ -59,7 +60,7 @@ TEST_CASE("tile: A x B copies of a jammed packing have its phi, z, pressure and,
   const double h = 5e-4; // a step's slip enters the trial histories
   const Forces fb = forces_of(base_scene, base, h, sb);
   const double fmax = base_scene.kn * std::pow(2 * 0.7 * base.max_overlap, 1.5) + 10.0;
-  for (const auto [ax, by] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{2, 3}, std::pair{3, 2}}) {
+  for (const auto& [ax, by] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{2, 3}, std::pair{3, 2}}) {
     DYNAMIC_SECTION("copies " << ax << "x" << by) {
       const PackingRecord t = tile_packing(base, ax, by);
       const int n = 64, nt = n * ax * by;

@@ -45,7 +45,7 @@ std::vector<int> curve_order(const PackingRecord& p, double cell) {
   }
   std::vector<int> new_index(n);
   const int half = n / 2;
-  for (const auto [begin, end] : {std::pair{0, half}, std::pair{half, n}}) {
+  for (const auto& [begin, end] : {std::pair{0, half}, std::pair{half, n}}) {
     std::vector<int> old(end - begin); // old indices of this block, in curve order
     std::iota(old.begin(), old.end(), begin);
     std::stable_sort(old.begin(), old.end(), [&](int a, int b) { return key[a] < key[b]; });
