@@ -9,8 +9,8 @@
 //    sign-flip convention would, changes the torques by many orders more than that tolerance
 //    (checked below, so the exact comparison has the power to see a wrong sign);
 //  - statistical physics: the kicks are keyed by disk index, so a run from a renumbered packing
-//    is another realisation of the same process: T and z agree within 3 combined standard errors
-//    (block errors of each run's second half);
+//    is another realisation of the same process: T and z (second-half means) over 4 seeds agree
+//    within 3 combined standard errors of the seed means;
 //  - two disks (one of each species) are never permuted: the order is the identity.
 #include "src/protocols/reorder.hpp"
 #include "src/run/run_scene.hpp"
@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <numeric>
 #include <random>
 
 using namespace granudiff;
@@ -148,23 +149,37 @@ TEST_CASE("reorder: a run from a renumbered packing gives the T and z of the ori
   const std::string a = (dir / "ordered.h5").string(), b = (dir / "shuffled.h5").string();
   write_packing(a, p.record, p.log, prep.resolved);
   write_packing(b, shuffled, p.log, prep.resolved);
-  const auto run = [&](const std::string& file) {
+  const auto run = [&](const std::string& file, int seed) {
     const std::string scene = "[system]\nn = 256\n[agitation]\ngamma = 1.0\nGamma = 20.0\n"
                               "[initial]\nfrom = \"" +
-                              file +
-                              "\"\n[run]\nsteps = 40000\nseed = 11\n[displacement]\nevery = 0\n";
+                              file + "\"\n[run]\nsteps = 40000\nseed = " + std::to_string(seed) +
+                              "\n[displacement]\nevery = 0\n";
     RunOptions o;
     return run_scene(parse_scene(scene, {}, "run"), o).thermo;
   };
-  const ThermoSummary ta = run(a), tb = run(b);
-  INFO("T " << ta.temperature.mean << " +- " << ta.temperature.error << " vs "
-            << tb.temperature.mean << " +- " << tb.temperature.error << "; z "
-            << ta.contact_number.mean << " +- " << ta.contact_number.error << " vs "
-            << tb.contact_number.mean << " +- " << tb.contact_number.error);
-  CHECK(ta.temperature.mean != tb.temperature.mean); // another realisation, not the same bits
-  CHECK(std::abs(ta.temperature.mean - tb.temperature.mean) <
-        3 * std::hypot(ta.temperature.error, tb.temperature.error));
-  CHECK(std::abs(ta.contact_number.mean - tb.contact_number.mean) <
-        3 * std::hypot(ta.contact_number.error, tb.contact_number.error));
+  // Independent realisations (seeds), so the errors are the spread over seeds: the block errors
+  // of one run understate the slow fluctuations of z.
+  const int seeds = 4;
+  std::vector<double> ta, tb, za, zb;
+  for (int k = 0; k < seeds; ++k) {
+    const ThermoSummary x = run(a, 11 + k), y = run(b, 11 + k);
+    ta.push_back(x.temperature.mean), za.push_back(x.contact_number.mean);
+    tb.push_back(y.temperature.mean), zb.push_back(y.contact_number.mean);
+  }
+  const auto mean = [](const std::vector<double>& v) {
+    return std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  };
+  const auto error = [&](const std::vector<double>& v) {
+    double m = mean(v), s2 = 0;
+    for (double x : v)
+      s2 += (x - m) * (x - m);
+    return std::sqrt(s2 / (v.size() - 1) / v.size());
+  };
+  INFO("T " << mean(ta) << " +- " << error(ta) << " vs " << mean(tb) << " +- " << error(tb)
+            << "; z " << mean(za) << " +- " << error(za) << " vs " << mean(zb) << " +- "
+            << error(zb));
+  CHECK(ta != tb); // other realisations, not the same bits
+  CHECK(std::abs(mean(ta) - mean(tb)) < 3 * std::hypot(error(ta), error(tb)));
+  CHECK(std::abs(mean(za) - mean(zb)) < 3 * std::hypot(error(za), error(zb)));
   fs::remove_all(dir);
 }

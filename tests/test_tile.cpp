@@ -60,7 +60,8 @@ TEST_CASE("tile: A x B copies of a jammed packing have its phi, z, pressure and,
   const double h = 5e-4; // a step's slip enters the trial histories
   const Forces fb = forces_of(base_scene, base, h, sb);
   const double fmax = base_scene.kn * std::pow(2 * 0.7 * base.max_overlap, 1.5) + 10.0;
-  for (const auto& [ax, by] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{2, 3}, std::pair{3, 2}}) {
+  for (const auto& [ax, by] :
+       {std::pair{1, 1}, std::pair{2, 1}, std::pair{2, 3}, std::pair{3, 2}}) {
     DYNAMIC_SECTION("copies " << ax << "x" << by) {
       const PackingRecord t = tile_packing(base, ax, by);
       const int n = 64, nt = n * ax * by;

@@ -75,8 +75,10 @@ private:
 void compress(Packing& packing, double phi_target,
               const std::function<bool(const CompressionStep&)>& on_step);
 
-// The whole preparation of `granudiff prepare`: place, compress to system.phi, and report every
-// step to `progress` (may be empty).
+// The whole preparation of `granudiff prepare`: place, compress to system.phi, report every
+// step to `progress` (may be empty), and renumber the disks of each species block along a
+// space-filling curve (src/protocols/reorder.hpp; the run layer's in-process preparation goes
+// through here too, so both give the same packing).
 struct PreparedPacking {
   PackingRecord record;
   CompressionLog log;
