@@ -2,7 +2,9 @@
 
 #include "src/core/errors.hpp"
 
+#include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace granudiff {
@@ -73,8 +75,12 @@ std::string clean(std::string v) {
 }
 } // namespace
 
+double checkpoint_dt(const std::string& checkpoint_scene) {
+  return toml::parse(checkpoint_scene)["integrator"]["dt"].value_or(NAN);
+}
+
 void require_same_scene(const std::string& checkpoint_scene, const toml::table& resolved,
-                        const std::string& path) {
+                        const std::string& path, const std::set<std::string>& may_differ) {
   if (checkpoint_scene == scene_text(resolved)) return;
   toml::table old;
   try {
@@ -82,7 +88,10 @@ void require_same_scene(const std::string& checkpoint_scene, const toml::table& 
   } catch (const toml::parse_error&) {
     throw InputError("--resume", path, "holds a scene that cannot be read");
   }
-  const auto a = flatten(old), b = flatten(resolved);
+  auto a = flatten(old), b = flatten(resolved);
+  for (const std::string& k : may_differ)
+    a.erase(k), b.erase(k);
+  if (a == b) return;
   std::string key, was = "(absent)", now = "(absent)";
   for (const auto& [k, v] : a) {
     const auto it = b.find(k);

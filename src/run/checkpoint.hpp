@@ -4,6 +4,7 @@
 #include "src/core/archive.hpp"
 #include "src/core/state.hpp"
 
+#include <set>
 #include <string>
 #include <toml++/toml.h>
 
@@ -16,8 +17,12 @@ State load_state(const Archive& archive);
 std::string scene_text(const toml::table& resolved);
 
 // InputError naming --resume and the first key whose value differs, when the checkpoint's scene
-// text is not that of `resolved`.
+// text is not that of `resolved`; the keys in `may_differ` ("integrator.dt") are not compared.
 void require_same_scene(const std::string& checkpoint_scene, const toml::table& resolved,
-                        const std::string& checkpoint_path);
+                        const std::string& checkpoint_path,
+                        const std::set<std::string>& may_differ = {});
+
+// integrator.dt of a checkpoint's scene text.
+double checkpoint_dt(const std::string& checkpoint_scene);
 
 } // namespace granudiff

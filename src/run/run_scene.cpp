@@ -12,6 +12,7 @@
 #include "src/run/checkpoint.hpp"
 #include "src/run/progress.hpp"
 #include "src/run/signals.hpp"
+#include "src/run/stability.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -63,6 +64,9 @@ private:
   std::optional<OutputFile> out_;
   std::string checkpoint_;
   std::optional<Calibration> cal_;
+  std::optional<StabilityGuard> guard_;
+  // (step, dt before, dt after) of every resume that changed integrator.dt, in order.
+  std::vector<double> dt_changes_;
   std::vector<std::unique_ptr<Observer>> observers_;
   std::vector<ContactEvent> events_;
   std::vector<double> mass_;
@@ -103,6 +107,7 @@ void Runner::start_fresh() {
   }
   seconds_.prepare = std::chrono::duration<double>(Clock::now() - stage_clock_).count();
   stage_clock_ = Clock::now();
+  guard_.emplace(sim_);
   const auto& ag = scene_.agitation;
   if (ag && !ag->Gamma_from.empty()) {
     sim_.model->set_kick_strength(read_calibrated_Gamma(ag->Gamma_from, "agitation.Gamma_from"));
@@ -128,6 +133,8 @@ void Runner::resume(const CheckpointContent& c) {
   sim_.model->load(c.parts.at("model"));
   sim_.stepper->load(c.parts.at("stepper"));
   if (sim_.model->agitation()) sim_.model->set_kick_strength(run.get_real("Gamma"));
+  guard_.emplace(sim_, run.has("energy_reference") ? run.get_real("energy_reference") : -1.0);
+  if (run.has("dt_changes")) dt_changes_ = run.get_reals("dt_changes");
   const auto& t = run.get_reals("seconds");
   seconds_ = {t.at(0), t.at(1), t.at(2), t.at(3)};
   const auto& s = run.get_ints("stage");
@@ -142,8 +149,22 @@ void Runner::resume(const CheckpointContent& c) {
     cal_.emplace(*ag.calibration, ag.gamma, scene_.mass, scene_.integrator.dt, scene_.check_every);
     cal_->load(c.parts.at("calibration"));
   }
-  out_.emplace(OutputFile::resume(o_.out, checkpoint_));
   resumed_at_ = sim_.state.step;
+  const double dt_before = checkpoint_dt(c.scene);
+  if (dt_before != scene_.integrator.dt) {
+    // Lag times of /displacement and /pdf are lag steps x dt: one dt per production.
+    if (stage_ == production && (scene_.displacement.every > 0 || scene_.pdf.every > 0))
+      throw InputError("integrator.dt", fmt("%.10g", scene_.integrator.dt),
+                       "may differ from the checkpoint's " + fmt("%.10g", dt_before) +
+                           " only before production or without /displacement and /pdf (their "
+                           "lag times are steps x dt); the checkpoint " +
+                           checkpoint_ +
+                           " is in production: start a new run from it with initial.from");
+    dt_changes_.insert(dt_changes_.end(), {double(resumed_at_), dt_before, scene_.integrator.dt});
+    log(fmt("granudiff: integrator.dt changed from %.10g to %.10g at step %.0f", dt_before,
+            scene_.integrator.dt, double(resumed_at_)));
+  }
+  out_.emplace(OutputFile::resume(o_.out, checkpoint_));
   if (stage_ == production) {
     observers_ = make_observers(scene_);
     for (auto& extra : o_.extra_observers)
@@ -213,16 +234,19 @@ void Runner::step_once() {
   sim_.stepper->step(sim_.state, *sim_.model);
   events_ = sim_.stepper->take_events();
   const std::int64_t s = sim_.state.step;
-  bool check = s % scene_.check_every == 0 || s == stage_last_;
+  const bool checkpoint = out_ && scene_.checkpoint_every > 0 && s % scene_.checkpoint_every == 0;
+  // A checkpoint is only written after a passing check, so that an unstable run can be resumed
+  // from its last checkpoint with a smaller dt.
+  bool check = s % scene_.check_every == 0 || s == stage_last_ || checkpoint;
   if (stage_ == calibrate) {
     if (cal_->after_step(sim_.state, mass_, o_.log))
       check = true; // the end of the stage
     else
       sim_.model->set_kick_strength(cal_->Gamma());
   }
-  if (check) check_stable(sim_, s);
+  if (check) guard_->check(sim_, s);
   if (stage_ == production) observe();
-  if (out_ && scene_.checkpoint_every > 0 && s % scene_.checkpoint_every == 0) save_checkpoint();
+  if (checkpoint) save_checkpoint();
   if (const int signal = pending_signal()) stop_for_signal(signal);
   if (s == o_.interrupt_at) stop_for_signal(SIGTERM);
   if (check) {
@@ -248,6 +272,8 @@ void Runner::save_checkpoint() {
   run.put_reals("seconds", {seconds_.prepare, seconds_.calibration, seconds_.equilibration,
                             seconds_.production});
   run.put_ints("stage", {stage_, stage_last_, first_, last_, prepared_});
+  run.put_real("energy_reference", guard_->reference_energy());
+  if (!dt_changes_.empty()) run.put_reals("dt_changes", dt_changes_);
   if (cal_) cal_->save(c.parts["calibration"]);
   if (stage_ == production)
     for (const auto& ob : observers_)
@@ -278,7 +304,7 @@ RunResult Runner::run() {
   const SignalGuard guard;
   if (o_.resume && std::filesystem::exists(checkpoint_)) {
     const CheckpointContent c = read_checkpoint(checkpoint_);
-    require_same_scene(c.scene, scene_.resolved, checkpoint_);
+    require_same_scene(c.scene, scene_.resolved, checkpoint_, {"integrator.dt"});
     resume(c);
   } else {
     if (o_.resume) log("granudiff: no checkpoint " + checkpoint_ + ": starting from the beginning");
@@ -362,6 +388,21 @@ RunResult Runner::finish() {
     timing.attribute("production_seconds", seconds_.production);
     timing.attribute("particle_steps_per_second", r.particle_steps_per_second);
     out_->write_counters(sim_.stepper->counters());
+    if (!dt_changes_.empty()) {
+      const io::Group g = out_->group("resumes");
+      std::vector<long long> step;
+      std::vector<double> before, after;
+      for (std::size_t k = 0; k + 2 < dt_changes_.size(); k += 3) {
+        step.push_back(static_cast<long long>(dt_changes_[k]));
+        before.push_back(dt_changes_[k + 1]);
+        after.push_back(dt_changes_[k + 2]);
+      }
+      g.dataset("step", step);
+      g.dataset("dt_before", before);
+      g.dataset("dt_after", after);
+      g.attribute("meaning", std::string("resumes that changed integrator.dt: the absolute step "
+                                         "from which dt_after applies"));
+    }
     if (r.calibration) {
       const CalibrationResult& c = *r.calibration;
       const io::Group g = out_->group("calibration");
@@ -415,10 +456,11 @@ CalibrationResult Runner::calibrate_only(Simulation& sim) {
     mass_.push_back(sc.mass);
   Calibration cal(*ag.calibration, ag.gamma, sc.mass, sc.integrator.dt, sc.check_every);
   sim.model->set_kick_strength(cal.Gamma());
+  StabilityGuard guard(sim);
   while (true) {
     sim.stepper->step(sim.state, *sim.model);
     const bool done = cal.after_step(sim.state, mass_, o_.log);
-    if (done || sim.state.step % sc.check_every == 0) check_stable(sim, sim.state.step);
+    if (done || sim.state.step % sc.check_every == 0) guard.check(sim, sim.state.step);
     if (done) break;
     sim.model->set_kick_strength(cal.Gamma());
   }

@@ -14,8 +14,6 @@
 namespace granudiff {
 
 namespace {
-constexpr double kUnstableOverlap = 0.2; // delta / (R_i + R_j) beyond which Hertz is meaningless
-
 std::string show(double v) {
   std::ostringstream s;
   s.precision(10);
@@ -132,20 +130,6 @@ Simulation restore_simulation(const Scene& scene, const Box& box, State state) {
   sim.model = make_model(scene, box);
   sim.stepper = make_stepper(scene.integrator);
   return sim;
-}
-
-void check_stable(const Simulation& sim, std::int64_t step) {
-  const Scene& sc = sim.scene;
-  const State& s = sim.state;
-  if (!s.position.allFinite() || !s.velocity.allFinite() || !s.omega.allFinite())
-    throw UnstableRun("unstable run: non-finite positions or velocities at step " +
-                      std::to_string(step) + "; reduce integrator.dt (now " +
-                      show(sc.integrator.dt) + ")");
-  const double peak = sim.model->take_peak_overlap();
-  if (peak > kUnstableOverlap)
-    throw UnstableRun("unstable run: overlap " + show(peak) + " (R_i + R_j) by step " +
-                      std::to_string(step) + " exceeds 0.2; reduce integrator.dt (now " +
-                      show(sc.integrator.dt) + ") or the agitation");
 }
 
 } // namespace granudiff

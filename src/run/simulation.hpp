@@ -28,8 +28,6 @@ Simulation build_simulation(const Scene& scene, const PackingRecord* start = nul
 // The same from a state saved in a checkpoint, exactly: no list refresh, no checks.
 Simulation restore_simulation(const Scene& scene, const Box& box, State state);
 
-// Throws UnstableRun (naming `step`) for non-finite positions, velocities or spins, or an overlap
-// above 20% of R_i + R_j met by any force evaluation since the last check.
-void check_stable(const Simulation& sim, std::int64_t step);
+// The stability check of a run: src/run/stability.hpp.
 
 } // namespace granudiff

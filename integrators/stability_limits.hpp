@@ -1,0 +1,66 @@
+#pragma once
+// Where each stepper breaks, as a fraction of the Hertz collision time (README "Stability").
+//
+// Hertz head-on impact, m_eff x'' = -Kn x^{3/2} (x the overlap, m_eff = m_i m_j / (m_i + m_j)),
+// at relative normal speed v0. Energy, (1/2) m_eff v0^2 = (2/5) Kn delta_max^{5/2}, gives
+//   delta_max = (5 m_eff v0^2 / (4 Kn))^{2/5},
+// and the contact lasts t_c = 2 int_0^delta_max dx / sqrt(v0^2 - (4 Kn / (5 m_eff)) x^{5/2})
+//   = 2 (delta_max / v0) int_0^1 du / sqrt(1 - u^{5/2})
+//   = 2 sqrt(pi) Gamma(7/5) / Gamma(9/10) delta_max / v0 = 2.94321 delta_max / v0
+//   = 3.2180 (m_eff / Kn)^{2/5} v0^{-1/5}          (0.0185 at Kn = 2e5, m_eff = 0.5, v0 = 1).
+// The stiffest point of the contact, dF/dx = (3/2) Kn delta_max^{1/2}, has
+// omega_max = sqrt(1.5 Kn delta_max^{1/2} / m_eff), and the linear Verlet limit 2 / omega_max is
+// 2 sqrt(0.8 / 1.5) / 2.94321 = 0.4963 t_c at any v0 (Kn and m_eff cancel).
+//
+// kStepperLimit: the largest stable dt / t_c measured by `studies/stability/run` on head-on
+// two-disk impacts at relative speed 40 (undamped contact, mu = 0.1: no tangential load), where
+// "unstable" is exit status 3 of a run (non-finite values, an overlap above 20% of R_i + R_j, or
+// the total energy of a scene without energy input grown past kEnergyGrowth times its start).
+// The run layer suggests kSuggestedFraction of the limit (src/run/stability.cpp).
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+
+namespace granudiff {
+
+// t_c / (delta_max / v0), the Hertz collision time in units of delta_max / v0 (derived above).
+constexpr double kHertzTimeFactor = 2.94321;
+
+inline double hertz_max_overlap(double kn, double m_eff, double v0) {
+  return std::pow(5.0 * m_eff * v0 * v0 / (4.0 * kn), 0.4);
+}
+
+inline double hertz_collision_time(double kn, double m_eff, double v0) {
+  return kHertzTimeFactor * hertz_max_overlap(kn, m_eff, v0) / v0;
+}
+
+// A scene without energy input whose total energy exceeds this factor times its starting value
+// gains energy numerically (the bounded oscillation of a stable stepper stays far below it).
+constexpr double kEnergyGrowth = 4.0;
+
+// Largest stable dt / t_c per stepper (measured; regenerate with
+// `studies/stability/run --quick` and copy the two-disk v = 40 column of
+// studies/stability/limits.csv).
+struct StepperLimit {
+  std::string_view stepper;
+  double fraction;
+};
+inline constexpr StepperLimit kStepperLimit[] = {
+    {"verlet", 0.50}, {"heun", 0.50}, {"euler", 0.50},
+    {"baoab", 0.50},  {"gjf", 0.50},  {"arkode", 0.50},
+};
+
+// The suggestion after an unstable run: this fraction of the measured limit.
+constexpr double kSuggestedFraction = 0.5;
+
+// The measured limit of `stepper` (the smallest of the table for an unknown name).
+inline double stepper_limit_fraction(std::string_view stepper) {
+  double smallest = 1e300;
+  for (const StepperLimit& l : kStepperLimit) {
+    if (l.stepper == stepper) return l.fraction;
+    smallest = std::min(smallest, l.fraction);
+  }
+  return smallest;
+}
+
+} // namespace granudiff

@@ -1,0 +1,178 @@
+#include "src/run/stability.hpp"
+
+#include "integrators/stability_limits.hpp"
+#include "models/contact_geometry.hpp"
+#include "src/core/errors.hpp"
+#include "src/observables/elastic_energy.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace granudiff {
+
+namespace {
+constexpr double kUnstableOverlap = 0.2; // delta / (R_i + R_j) beyond which Hertz is meaningless
+
+std::string show(double v, int digits = 4) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+// v rounded down to two significant digits (a dt to type).
+double round_down(double v) {
+  const double scale = std::pow(10.0, std::floor(std::log10(v)) - 1);
+  return std::floor(v / scale) * scale;
+}
+
+// One listed pair as the message describes it.
+struct PairView {
+  int i = -1, j = -1;
+  double overlap = 0;     // delta / (R_i + R_j), 0 when apart
+  double vn = 0;          // relative normal speed |v_n|
+  double impact = 0;      // v0 of the Hertz impact with this pair's energy of normal motion
+  double max_overlap = 0; // delta_max(v0) / (R_i + R_j)
+  double m_eff = 0;
+};
+
+// The listed pair with the largest Hertz overlap its normal motion leads to: the kinetic energy of
+// the relative normal motion plus the elastic energy, (1/2) m_eff v0^2 = (1/2) m_eff v_n^2 +
+// (2/5) Kn delta^{5/2}, read as an impact at v0 (integrators/stability_limits.hpp).
+PairView worst_pair(const Simulation& sim) {
+  const State& s = sim.state;
+  const Particles& p = sim.model->particles();
+  const double kn = sim.scene.kn;
+  PairView worst;
+  for (const Pair& q : s.pairs) {
+    const Separation d = separation(sim.model->box(), s.position, q.i, q.j);
+    const double r = std::sqrt(d.r2()), sum = p.radius[q.i] + p.radius[q.j];
+    const double nx = d.dx / r, ny = d.dy / r;
+    const double vn = (s.velocity(0, q.i) - s.velocity(0, q.j)) * nx +
+                      (s.velocity(1, q.i) - s.velocity(1, q.j)) * ny;
+    const double delta = std::max(0.0, sum - r);
+    const double m_eff = p.mass[q.i] * p.mass[q.j] / (p.mass[q.i] + p.mass[q.j]);
+    const double v0 = std::sqrt(vn * vn + 0.8 * kn * std::pow(delta, 2.5) / m_eff);
+    const double reach = v0 > 0 ? hertz_max_overlap(kn, m_eff, v0) / sum : 0;
+    if (reach > worst.max_overlap) worst = {q.i, q.j, delta / sum, std::abs(vn), v0, reach, m_eff};
+  }
+  return worst;
+}
+
+// The two fastest disks, as "disks 3 (speed 20.1) and 7 (speed 19.8)".
+std::string fastest_disks(const State& s) {
+  const Eigen::ArrayXd speed = s.velocity.colwise().norm().transpose();
+  int a = -1, b = -1;
+  for (int k = 0; k < speed.size(); ++k) {
+    if (!std::isfinite(speed[k])) continue;
+    if (a < 0 || speed[k] > speed[a]) {
+      b = a, a = k;
+    } else if (b < 0 || speed[k] > speed[b]) {
+      b = k;
+    }
+  }
+  if (a < 0) return "no disk with a finite speed";
+  std::string out = "disk " + std::to_string(a) + " (speed " + show(speed[a]) + ")";
+  if (b >= 0)
+    out =
+        "disks " + out.substr(5) + " and " + std::to_string(b) + " (speed " + show(speed[b]) + ")";
+  return out;
+}
+
+std::string describe(const PairView& w) {
+  return "disks " + std::to_string(w.i) + " and " + std::to_string(w.j) + " (overlap " +
+         show(w.overlap, 3) + " (R_i + R_j), relative normal speed " + show(w.vn) + ")";
+}
+} // namespace
+
+double total_energy(const Simulation& sim) {
+  const State& s = sim.state;
+  const Particles& p = sim.model->particles();
+  const double kinetic = 0.5 * (s.velocity.colwise().squaredNorm().transpose() * p.mass).sum();
+  const double rotational = 0.5 * (s.omega.square() / p.inv_inertia).sum();
+  const double kt = sim.scene.frictional() ? sim.scene.kt : 0.0;
+  return kinetic + rotational + elastic_energy(s, *sim.model, sim.scene.kn, kt);
+}
+
+StabilityGuard::StabilityGuard(const Simulation& sim, double reference_energy)
+    : conservative_(!sim.scene.agitation) {
+  if (conservative_)
+    reference_energy_ = reference_energy >= 0 ? reference_energy : total_energy(sim);
+  note_speeds(sim);
+}
+
+void StabilityGuard::note_speeds(const Simulation& sim) {
+  const double v = sim.state.velocity.colwise().norm().maxCoeff();
+  if (std::isfinite(v)) fastest_ = std::max(fastest_, v);
+  // A standing overlap delta is as stiff as the deepest point of an impact with delta_max = delta.
+  const PairView w = worst_pair(sim);
+  if (w.i >= 0 && std::isfinite(w.impact)) fastest_ = std::max(fastest_, 0.5 * w.impact);
+}
+
+void StabilityGuard::check(const Simulation& sim, std::int64_t step) {
+  const Scene& sc = sim.scene;
+  const State& s = sim.state;
+  const double dt = sc.integrator.dt;
+  const std::string& stepper = sc.integrator.name;
+  const double m_eff = 0.5 * sim.model->particles().mass.minCoeff();
+  const double fraction = stepper_limit_fraction(stepper);
+  const std::string at = " by step " + std::to_string(step) + " (stepper " + stepper +
+                         ", integrator.dt = " + show(dt, 10) + ")";
+
+  // The dt to suggest: from the collision time at the largest relative speed seen.
+  auto suggestion = [&](const std::string& cause) {
+    const double v = 2 * fastest_;
+    std::string text = cause;
+    double suggest = 0.5 * dt;
+    if (v > 0) {
+      const double tc = hertz_collision_time(sc.kn, m_eff, v);
+      suggest = std::min(suggest, round_down(kSuggestedFraction * fraction * tc));
+      text += "; at the largest relative speed seen, " + show(v) +
+              ", the Hertz collision time is t_c = " + show(tc) + " and " + stepper +
+              " is stable up to about " + show(fraction, 3) + " t_c = " + show(fraction * tc);
+    }
+    return text + ": use integrator.dt = " + show(suggest) +
+           " (a run with run.checkpoint_every continues from its last checkpoint with --resume "
+           "--set integrator.dt=" +
+           show(suggest) + ")";
+  };
+
+  if (!s.position.allFinite() || !s.velocity.allFinite() || !s.omega.allFinite())
+    throw UnstableRun(suggestion("unstable run: non-finite positions or velocities" + at));
+
+  const double peak = sim.model->take_peak_overlap();
+  if (peak > kUnstableOverlap) {
+    const PairView w = worst_pair(sim);
+    const std::string what =
+        "unstable run: overlap " + show(peak, 3) + " (R_i + R_j)" + at + " exceeds 0.2";
+    if (w.i >= 0 && w.impact > 0 &&
+        dt <= fraction * hertz_collision_time(sc.kn, w.m_eff, w.impact)) {
+      // The step resolves this impact (the stepper's measured limit at its speed): the overlap is
+      // the model's own, whatever the dt.
+      const double deepest = std::max(peak, w.max_overlap);
+      const double kn_needed = sc.kn * std::pow(deepest / kUnstableOverlap, 2.5);
+      throw UnstableRun(what + ": " + describe(w) + " meet at an impact speed of " +
+                        show(w.impact) +
+                        ", whose undamped Hertz overlap delta_max = " + show(w.max_overlap, 3) +
+                        " (R_i + R_j) is beyond the model: its contact cannot hold this impact at "
+                        "any dt; raise contact.kn (above " +
+                        show(kn_needed, 3) + ") or lower the speed");
+    }
+    throw UnstableRun(suggestion(what + (w.i >= 0 ? ", at " + describe(w) : std::string()) +
+                                 ", fastest " + fastest_disks(s)));
+  }
+
+  if (conservative_ && reference_energy_ > 0) {
+    const double e = total_energy(sim);
+    if (e > kEnergyGrowth * reference_energy_) {
+      const PairView w = worst_pair(sim);
+      throw UnstableRun(suggestion(
+          "unstable run: the total energy grew from " + show(reference_energy_) + " to " + show(e) +
+          at + " in a scene without energy input (no [agitation]), fastest " + fastest_disks(s) +
+          (w.i >= 0 && w.overlap > 0 ? ", deepest contact " + describe(w) : "")));
+    }
+  }
+  note_speeds(sim);
+}
+
+} // namespace granudiff
