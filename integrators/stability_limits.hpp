@@ -6,17 +6,17 @@
 //   delta_max = (5 m_eff v0^2 / (4 Kn))^{2/5},
 // and the contact lasts t_c = 2 int_0^delta_max dx / sqrt(v0^2 - (4 Kn / (5 m_eff)) x^{5/2})
 //   = 2 (delta_max / v0) int_0^1 du / sqrt(1 - u^{5/2})
-//   = 2 sqrt(pi) Gamma(7/5) / Gamma(9/10) delta_max / v0 = 2.94321 delta_max / v0
+//   = 2 sqrt(pi) Gamma(7/5) / Gamma(9/10) delta_max / v0 = 2.943275 delta_max / v0
 //   = 3.2180 (m_eff / Kn)^{2/5} v0^{-1/5}          (0.0185 at Kn = 2e5, m_eff = 0.5, v0 = 1).
 // The stiffest point of the contact, dF/dx = (3/2) Kn delta_max^{1/2}, has
 // omega_max = sqrt(1.5 Kn delta_max^{1/2} / m_eff), and the linear Verlet limit 2 / omega_max is
 // 2 sqrt(0.8 / 1.5) / 2.94321 = 0.4963 t_c at any v0 (Kn and m_eff cancel).
 //
-// kStepperLimit: the largest stable dt / t_c measured by `studies/stability/run` on head-on
-// two-disk impacts at relative speed 40 (undamped contact, mu = 0.1: no tangential load), where
-// "unstable" is exit status 3 of a run (non-finite values, an overlap above 20% of R_i + R_j, or
-// the total energy of a scene without energy input grown past kEnergyGrowth times its start).
-// The run layer suggests kSuggestedFraction of the limit (src/run/stability.cpp).
+// kStepperLimit: the largest stable dt / t_c measured by `studies/stability/run` on repeated
+// head-on two-disk impacts (periodic box), where "unstable" is exit status 3 of a run
+// (non-finite values, an overlap above 20% of R_i + R_j, or the total energy of a scene without
+// energy input grown past kEnergyGrowth times its start). The run layer suggests
+// kSuggestedFraction of the limit, lowered by damping_factor (src/run/stability.cpp).
 #include <algorithm>
 #include <cmath>
 #include <string_view>
@@ -24,7 +24,7 @@
 namespace granudiff {
 
 // t_c / (delta_max / v0), the Hertz collision time in units of delta_max / v0 (derived above).
-constexpr double kHertzTimeFactor = 2.94321;
+constexpr double kHertzTimeFactor = 2.943275;
 
 inline double hertz_max_overlap(double kn, double m_eff, double v0) {
   return std::pow(5.0 * m_eff * v0 * v0 / (4.0 * kn), 0.4);
@@ -38,20 +38,33 @@ inline double hertz_collision_time(double kn, double m_eff, double v0) {
 // gains energy numerically (the bounded oscillation of a stable stepper stays far below it).
 constexpr double kEnergyGrowth = 4.0;
 
-// Largest stable dt / t_c per stepper (measured; regenerate with
-// `studies/stability/run --quick` and copy the two-disk v = 40 column of
-// studies/stability/limits.csv).
+// Largest stable dt / t_c per stepper: the smallest over the head-on scenes at relative speed 40
+// with gamma_n = 0 and 5, at Kn = 2e5 and 2e7 (the stable end of the bisection bracket).
+// Measured by `studies/stability/run --quick` (studies/stability/limits-quick.csv). The
+// non-symplectic steppers (heun, euler) gain energy at every impact, so theirs are for the
+// study's 3 time units (~13 impacts) and shrink for longer conservative runs.
 struct StepperLimit {
   std::string_view stepper;
   double fraction;
 };
 inline constexpr StepperLimit kStepperLimit[] = {
-    {"verlet", 0.50}, {"heun", 0.50}, {"euler", 0.50},
-    {"baoab", 0.50},  {"gjf", 0.50},  {"arkode", 0.50},
+    {"verlet", 0.357}, {"heun", 0.116}, {"euler", 0.0053},
+    {"baoab", 0.357},  {"gjf", 0.357},  {"arkode", 0.875},
 };
 
-// The suggestion after an unstable run: this fraction of the measured limit.
-constexpr double kSuggestedFraction = 0.5;
+// The suggestion after an unstable run: this fraction of the measured limit. At 0.5 x verlet's
+// limit the energy of repeated elastic impacts random-walks by tens of per cent (the error of a
+// 4-step impact depends on where in a step contact begins); at 0.25 it stays within a per cent
+// (tests/test_stability.cpp).
+constexpr double kSuggestedFraction = 0.25;
+
+// Linear damped Verlet is stable for omega h < 2 (sqrt(1 + zeta^2) - zeta): the factor by which
+// normal damping (ratio zeta at the stiffest point of the impact) lowers the undamped limit.
+inline double damping_factor(double gamma_n, double kn, double m_eff, double v0) {
+  const double omega = std::sqrt(1.5 * kn * std::sqrt(hertz_max_overlap(kn, m_eff, v0)) / m_eff);
+  const double zeta = gamma_n / (2 * m_eff * omega);
+  return std::sqrt(1 + zeta * zeta) - zeta;
+}
 
 // The measured limit of `stepper` (the smallest of the table for an unknown name).
 inline double stepper_limit_fraction(std::string_view stepper) {

@@ -8,8 +8,9 @@
 // judge must bracket 2 / omega_max within its resolution (0.1%) plus the finite-difference error
 // (1e-6 relative).
 // Reference 2, a correct run does not trip: the elastic head-on impacts of the study (relative
-// speed 40, repeated across a periodic box) at the dt the guard suggests, and the perturbed
-// packing just below its limit, run long without a trip.
+// speed 40, repeated across a periodic box, ~90 impacts) at the dt the guard suggests keep their
+// energy within the linear shadow-energy bound 1 / (1 - (omega_max dt / 2)^2) (1.03 there), far
+// below the trip factor 4; the perturbed packing at 0.98 of its limit runs 40000 steps untripped.
 #include "integrators/stability_limits.hpp"
 #include "src/core/errors.hpp"
 #include "src/protocols/compress.hpp"
@@ -83,10 +84,10 @@ TEST_CASE("verlet's limit on a jammed packing at rest is the linear 2 / omega_ma
   const Simulation sim = build_simulation(scene, &prepared.record);
   const double limit = 2 / omega_max(sim);
   INFO("2 / omega_max = " << limit);
-  double lo = 0.97 * limit, hi = 1.03 * limit;
+  double lo = 0.95 * limit, hi = 1.04 * limit;
   REQUIRE_FALSE(trips(prepared.record, lo, 4000));
   REQUIRE(trips(prepared.record, hi, 4000));
-  for (int k = 0; k < 6; ++k) { // resolution 0.06 / 64 < 0.1%
+  for (int k = 0; k < 7; ++k) { // resolution 0.09 / 128 < 0.1%
     const double mid = 0.5 * (lo + hi);
     (trips(prepared.record, mid, 4000) ? hi : lo) = mid;
   }
@@ -119,7 +120,11 @@ TEST_CASE("repeated elastic impacts at the suggested dt do not trip the energy c
       largest = std::max(largest, total_energy(sim));
     }
   }
-  INFO("dt " << dt << ", largest energy / start " << largest / e0);
-  // A symplectic stepper's energy oscillates, boundedly: far below the trip factor.
-  CHECK(largest < 2 * e0);
+  // The shadow energy of linear Verlet: the measured energy of an oscillation at omega h stays
+  // within 1 / (1 - (omega h / 2)^2) of the conserved one; omega = omega_max of the impact.
+  const double omega = std::sqrt(1.5 * kn * std::sqrt(hertz_max_overlap(kn, m_eff, v)) / m_eff),
+               x = omega * dt / 2;
+  INFO("dt " << dt << ", largest energy / start " << largest / e0 << ", linear bound "
+             << 1 / (1 - x * x));
+  CHECK(largest < e0 / (1 - x * x));
 }

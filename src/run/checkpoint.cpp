@@ -76,7 +76,7 @@ std::string clean(std::string v) {
 } // namespace
 
 double checkpoint_dt(const std::string& checkpoint_scene) {
-  return toml::parse(checkpoint_scene)["integrator"]["dt"].value_or(NAN);
+  return toml::parse(checkpoint_scene)["integrator"]["dt"].value_or(std::nan(""));
 }
 
 void require_same_scene(const std::string& checkpoint_scene, const toml::table& resolved,

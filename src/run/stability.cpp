@@ -126,10 +126,11 @@ void StabilityGuard::check(const Simulation& sim, std::int64_t step) {
     double suggest = 0.5 * dt;
     if (v > 0) {
       const double tc = hertz_collision_time(sc.kn, m_eff, v);
-      suggest = std::min(suggest, round_down(kSuggestedFraction * fraction * tc));
+      const double limit = fraction * damping_factor(sc.gamma_n, sc.kn, m_eff, v) * tc;
+      suggest = std::min(suggest, round_down(kSuggestedFraction * limit));
       text += "; at the largest relative speed seen, " + show(v) +
               ", the Hertz collision time is t_c = " + show(tc) + " and " + stepper +
-              " is stable up to about " + show(fraction, 3) + " t_c = " + show(fraction * tc);
+              " is stable up to about " + show(limit / tc, 3) + " t_c = " + show(limit);
     }
     return text + ": use integrator.dt = " + show(suggest) +
            " (a run with run.checkpoint_every continues from its last checkpoint with --resume "
@@ -146,7 +147,8 @@ void StabilityGuard::check(const Simulation& sim, std::int64_t step) {
     const std::string what =
         "unstable run: overlap " + show(peak, 3) + " (R_i + R_j)" + at + " exceeds 0.2";
     if (w.i >= 0 && w.impact > 0 &&
-        dt <= fraction * hertz_collision_time(sc.kn, w.m_eff, w.impact)) {
+        dt <= fraction * damping_factor(sc.gamma_n, sc.kn, w.m_eff, w.impact) *
+                  hertz_collision_time(sc.kn, w.m_eff, w.impact)) {
       // The step resolves this impact (the stepper's measured limit at its speed): the overlap is
       // the model's own, whatever the dt.
       const double deepest = std::max(peak, w.max_overlap);

@@ -11,7 +11,8 @@
 // impact whose Hertz overlap passes 0.2 (R_i + R_j) at any dt: raise Kn or lower the speed) or
 // numerical, and then suggests a dt: kSuggestedFraction x the stepper's measured limit x the
 // Hertz collision time at the largest relative speed seen (twice the largest disk speed of any
-// check that passed).
+// check that passed, or the impact as deep as the deepest standing overlap), lowered by the
+// linear damping factor sqrt(1 + zeta^2) - zeta (integrators/stability_limits.hpp).
 #include "src/run/simulation.hpp"
 
 #include <cstdint>

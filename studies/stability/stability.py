@@ -147,7 +147,7 @@ def main():
                    packing("packing T=50", p83, 1447.0),
                    packing("packing phi=0.88", p88, 43.4,
                            extra=["--set", "system.phi=" + phi88(p88)])]
-    iterations = 6 if quick else 7
+    iterations = 8
     rows = []
     with tempfile.TemporaryDirectory(dir=scratch_root) as scratch:
         for scene in scenes:
