@@ -48,8 +48,8 @@ struct StepperLimit {
   double fraction;
 };
 inline constexpr StepperLimit kStepperLimit[] = {
-    {"verlet", 0.357}, {"heun", 0.116}, {"euler", 0.0053},
-    {"baoab", 0.357},  {"gjf", 0.357},  {"arkode", 0.875},
+    {"verlet", 0.384}, {"heun", 0.123}, {"euler", 0.00546},
+    {"baoab", 0.384},  {"gjf", 0.384},  {"arkode", 0.901},
 };
 
 // The suggestion after an unstable run: this fraction of the measured limit. At 0.5 x verlet's

@@ -28,6 +28,9 @@ Simulation build_simulation(const Scene& scene, const PackingRecord* start = nul
 // The same from a state saved in a checkpoint, exactly: no list refresh, no checks.
 Simulation restore_simulation(const Scene& scene, const Box& box, State state);
 
-// The stability check of a run: src/run/stability.hpp.
+// Throws UnstableRun (naming `step`) for non-finite positions, velocities or spins, or an overlap
+// above 20% of R_i + R_j met by any force evaluation since the last check: the stateless part of
+// a run's check (src/run/stability.hpp, which also watches the energy; defined there).
+void check_stable(const Simulation& sim, std::int64_t step);
 
 } // namespace granudiff

@@ -177,4 +177,8 @@ void StabilityGuard::check(const Simulation& sim, std::int64_t step) {
   note_speeds(sim);
 }
 
+void check_stable(const Simulation& sim, std::int64_t step) {
+  StabilityGuard(sim).check(sim, step);
+}
+
 } // namespace granudiff

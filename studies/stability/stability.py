@@ -6,13 +6,14 @@ overlap above 0.2 (R_i + R_j), or, in a scene without [agitation], the total ene
 kEnergyGrowth = 4 times its start: src/run/stability.hpp). The limit is also given as a fraction
 of the Hertz collision time t_c at the scene's largest impact speed (integrators/
 stability_limits.hpp): the head-on speed for the two-disk scenes, else twice the largest disk
-speed of the last stable run's trajectory, or the speed of the impact as deep as the largest
+speed of a run at a quarter of the largest stable dt, or the speed of the impact as deep as the largest
 standing overlap when that is larger (the run layer's own measure). Linear theory, where it
 exists: damped velocity Verlet on a linear spring of frequency omega and damping ratio zeta is
 stable for omega h < 2 (sqrt(1 + zeta^2) - zeta); taken at the stiffest point of the Hertz
 impact, omega_max = sqrt(1.5 Kn delta_max^{1/2} / m_eff), zeta = gamma_n / (2 m_eff omega_max).
 
 Usage: studies/stability/run [--quick]   (writes studies/stability/limits.csv, stability.png)
+       studies/stability/run --table studies/stability/limits.csv   (the README's table)
 """
 import csv
 import math
@@ -27,6 +28,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 BIN = os.environ.get("GRANUDIFF", os.path.join(ROOT, "build", "granudiff"))
 HERTZ_TIME_FACTOR = 2.943275  # t_c / (delta_max / v0) = 2 sqrt(pi) Gamma(7/5) / Gamma(9/10)
 STEPPERS = ["verlet", "heun", "euler", "baoab", "gjf", "arkode"]
+FAILURES = []  # runs that ended with an exit status other than 0 and 3, counted as unstable
 QUIET = ["--set", "pdf.every=0", "--set", "displacement.every=0", "--set", "traces.every=0",
          "--set", "fields.intervals=[]", "--quiet"]
 
@@ -72,7 +74,11 @@ def run(scene, stepper, dt, out, trajectory=False):
         cmd += ["--set", f"run.trajectory_every={max(1, steps // 10)}"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode not in (0, 3):
-        sys.exit(f"stability: {' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
+        # Another failure at this dt (a stepper error): the dt is not usable; recorded.
+        last = (p.stderr.strip().splitlines() or ["(no message)"])[-1]
+        FAILURES.append("%s %s dt=%.6g: exit %d: %s" % (scene["name"], stepper, dt, p.returncode,
+                                                       last))
+        print("  failure:", FAILURES[-1], flush=True)
     return p.returncode == 0, p.stderr.strip()
 
 
@@ -121,7 +127,30 @@ def impact_speed(scene, stepper, dt, scratch):
     return max(2 * speed, standing)
 
 
+def markdown(path):
+    """The README's table from a limits CSV: largest stable dt (and / t_c) per scene and stepper."""
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    scenes = list(dict.fromkeys(r["scene"] for r in rows))
+    print("| scene | v | t_c | linear Verlet (zeta) | " + " | ".join(STEPPERS) + " |")
+    print("| --- " * (4 + len(STEPPERS)) + "|")
+    for s in scenes:
+        cells = {r["stepper"]: r for r in rows if r["scene"] == s}
+        first = cells[STEPPERS[0]]
+        tc = float(first["t_c"])
+        theory = float(first["verlet_linear_limit"])
+        lin = ("%.3g (%.2f t_c, %.2f)" % (theory, theory / tc, float(first["zeta"]))
+               if math.isfinite(theory) else "-")
+        out = ["%.3g (%.3g)" % (float(cells[k]["dt_stable"]), float(cells[k]["fraction_stable"]))
+               for k in STEPPERS]
+        print("| %s | %.3g | %.3g | %s | %s |" % (s, float(first["impact_speed"]), tc, lin,
+                                                 " | ".join(out)))
+
+
 def main():
+    if sys.argv[1:2] == ["--table"]:
+        markdown(sys.argv[2])
+        return
     quick = "--quick" in sys.argv[1:]
     here = os.path.dirname(os.path.abspath(__file__))
     scratch_root = os.path.join(ROOT, "build", "stability")
@@ -153,7 +182,8 @@ def main():
         for scene in scenes:
             for stepper in STEPPERS:
                 lo, hi = largest_stable(scene, stepper, iterations, scratch)
-                v = impact_speed(scene, stepper, lo, scratch) if math.isfinite(lo) else math.nan
+                # Speeds from a run well inside the stable range (near the limit a run heats up).
+                v = impact_speed(scene, stepper, lo / 4, scratch) if math.isfinite(lo) else math.nan
                 tc = collision_time(scene["kn"], 0.5, v)
                 theory, zeta = (verlet_linear_limit(scene["kn"], 0.5, v, scene["gamma_n"])
                                 if scene["kind"] == "two-disk" else (math.nan, math.nan))
@@ -171,6 +201,10 @@ def main():
         for r in rows:
             w.writerow({k: ("%.6g" % v if isinstance(v, float) else v) for k, v in r.items()})
     plot(rows, os.path.join(here, "stability-quick.png" if quick else "stability.png"))
+    if FAILURES:
+        print("runs that failed otherwise (exit status not 0 or 3), counted as unstable:")
+        for f in FAILURES:
+            print("  " + f)
 
 
 def phi88(path):
