@@ -29,7 +29,8 @@ Simulation build_simulation(const Scene& scene, const PackingRecord* start = nul
 Simulation restore_simulation(const Scene& scene, const Box& box, State state);
 
 // Throws UnstableRun (naming `step`) for non-finite positions, velocities or spins, or an overlap
-// above 20% of R_i + R_j met by any force evaluation since the last check.
+// above 20% of R_i + R_j met by any force evaluation since the last check: the stateless part of
+// a run's check (src/run/stability.hpp, which also watches the energy; defined there).
 void check_stable(const Simulation& sim, std::int64_t step);
 
 } // namespace granudiff
