@@ -1,0 +1,131 @@
+"""Time-step and stepper error on the seed's agitated packing (N = 1000, mu = 0.1), at phi = 0.83
+(jammed at rest: our phi_J = 0.821) and 0.80 (below it).
+
+Per phi: one calibration (verlet, dt = 5e-4, T = 1.5, seed S0) fixes Gamma; per seed s: a
+packing prepared in-process and aged at that Gamma (verlet, dt = 5e-4, AGE time units) whose
+final state starts every stepper run. Each run: EQUIL unmeasured time units at its own dt, then
+PROD measured. Reference: heun at the smallest dt. Errors of T, P, z and <d^2> at three lags
+relative to the reference, per seed (the same seed gives every stepper at one dt the same kicks:
+common random numbers; a different dt draws different kicks), then averaged over the seeds; the
+statistical error of a difference is sqrt(e_run^2 + e_ref^2) from the runs' block errors,
+combined over seeds. A discretisation error is claimed only where it exceeds 2 of those.
+"""
+import csv
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import granudiff_run as gd  # noqa: E402
+
+SCENE = "studies/scenes/agitated.toml"
+QUANTITIES = ["temperature", "pressure", "contact_number"]
+LAGS = [0.05, 0.2, 0.5]
+
+
+def plan(quick):
+    if quick:
+        return dict(phis=[0.80], seeds=[1], n=300, age=10.0, equil=1.0, prod=4.0,
+                    steppers=["verlet", "heun"], dts=[1e-3, 5e-4], ref_dt=2.5e-4, cal_warmup=5000)
+    return dict(phis=[0.83, 0.80], seeds=[1, 2], n=1000, age=30.0, equil=2.0, prod=8.0,
+                steppers=["verlet", "baoab", "heun", "gjf", "arkode"], dts=[1e-3, 5e-4],
+                ref_dt=2.5e-4, cal_warmup=40000)
+
+
+def common(p, phi):
+    return {"system.n": p["n"], "system.phi": phi, "pdf.every": 0, "traces.every": 0,
+            "fields.intervals": []}
+
+
+def calibrate(p, phi, scratch):
+    out = os.path.join(scratch, f"cal-{phi}.h5")
+    if not os.path.exists(out):
+        gd.run(SCENE, dict(common(p, phi), **{"run.steps": 2000, "run.seed": 1000,
+                                               "agitation.calibration_warmup": p["cal_warmup"]}), out)
+    with gd.open_run(out) as f:
+        return float(f["/run"].attrs["Gamma"])
+
+
+def aged(p, phi, seed, gamma_big, scratch):
+    out = os.path.join(scratch, f"aged-{phi}-{seed}.h5")
+    if not os.path.exists(out):
+        gd.run(SCENE, dict(common(p, phi), **{"agitation.Gamma": gamma_big, "run.seed": seed,
+                                               "run.steps": int(p["age"] / 5e-4)}), out,
+               unset=["agitation.temperature"])
+    return out
+
+
+def measure(p, phi, start, seed, gamma_big, stepper, dt, scratch):
+    out = os.path.join(scratch, "pk.h5")
+    sets = {"initial.from": start, "system.n": p["n"], "agitation.Gamma": gamma_big,
+            "run.seed": seed, "integrator.stepper": stepper, "integrator.dt": dt,
+            "run.equilibrate": int(round(p["equil"] / dt)), "run.steps": int(round(p["prod"] / dt)),
+            "run.check_every": max(1, int(round(0.01 / dt))), "pdf.every": 0, "traces.every": 0,
+            "fields.intervals": []}
+    gd.run(SCENE, sets, out, unset=["agitation.temperature", "system.phi"])
+    with gd.open_run(out) as f:
+        s = f["/summary"].attrs
+        row = {q: float(s[q]) for q in QUANTITIES}
+        row["temperature_error"] = float(s["temperature_error"])
+        row["pressure_error"] = float(s["pressure_error"])
+        z = f["/thermo/contact_number"][:]
+        z = z[len(z) // 2:]
+        blocks = np.array_split(z, 8)
+        row["contact_number_error"] = float(np.std([b.mean() for b in blocks], ddof=1) / np.sqrt(8))
+        lag = f["/displacement/lag_time"][:]
+        d2, d2e = f["/displacement/d2"][:], f["/displacement/d2_error"][:]
+        for k, t in enumerate(LAGS):
+            i = int(np.argmin(np.abs(lag - t)))
+            row[f"d2_{k}"], row[f"d2_{k}_error"], row[f"lag{k}"] = float(d2[i]), float(d2e[i]), float(lag[i])
+        row.update(gd.cost(f))
+        if "/integrator" in f and "rhs_evaluations" in f["/integrator"].attrs:
+            row["force_evaluations"] = float(f["/integrator"].attrs["rhs_evaluations"])
+    os.remove(out)
+    return row
+
+
+KEYS = QUANTITIES + [f"d2_{k}" for k in range(len(LAGS))]
+
+
+def study(outdir, scratch, quick=False):
+    p = plan(quick)
+    raw = []
+    for phi in p["phis"]:
+        gamma_big = calibrate(p, phi, scratch)
+        for seed in p["seeds"]:
+            start = aged(p, phi, seed, gamma_big, scratch)
+            runs = [("heun", p["ref_dt"], True)] + [(s, dt, False) for s in p["steppers"] for dt in p["dts"]]
+            for stepper, dt, is_ref in runs:
+                m = measure(p, phi, start, seed, gamma_big, stepper, dt, scratch)
+                raw.append(dict(phi=phi, seed=seed, Gamma=gamma_big, stepper=stepper, dt=dt,
+                                reference=int(is_ref), **m))
+    with open(os.path.join(outdir, "packing_runs.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(raw[0]))
+        w.writeheader()
+        w.writerows(raw)
+    # Errors against the reference, per seed, then over seeds.
+    rows = []
+    for phi in p["phis"]:
+        for stepper in p["steppers"]:
+            for dt in p["dts"]:
+                row = dict(phi=phi, label=stepper, stepper=stepper, dt=dt, rtol="")
+                runs = [r for r in raw if r["phi"] == phi and r["stepper"] == stepper
+                        and r["dt"] == dt and not r["reference"]]
+                refs = {r["seed"]: r for r in raw if r["phi"] == phi and r["reference"]}
+                row["force_evaluations"] = np.mean([r["force_evaluations"] for r in runs])
+                row["production_seconds"] = np.mean([r["production_seconds"] for r in runs])
+                for key in KEYS:
+                    diffs = [(r[key] - refs[r["seed"]][key]) / refs[r["seed"]][key] for r in runs]
+                    errs = [np.hypot(r[key + "_error"], refs[r["seed"]][key + "_error"])
+                            / refs[r["seed"]][key] for r in runs]
+                    row[f"bias_{key}"] = float(np.mean(diffs))
+                    row[f"err_{key}"] = abs(float(np.mean(diffs)))
+                    row[f"err_{key}_sigma"] = float(np.sqrt(np.sum(np.square(errs)))) / len(errs)
+                    row[f"significant_{key}"] = int(row[f"err_{key}"] > 2 * row[f"err_{key}_sigma"])
+                rows.append(row)
+    with open(os.path.join(outdir, "packing.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    return rows, p

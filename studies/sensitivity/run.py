@@ -1,0 +1,178 @@
+#!/usr/bin/python3
+"""Sensitivity of D(phi, T) and of the Arrhenius barrier Delta(phi) to the stepper and dt
+(README "Sensitivity study"). A resumable driver:
+
+  /usr/bin/python3 studies/sensitivity/run.py [--plan full|quick] [--results DIR] [--max-jobs K]
+                                              [--estimate]
+
+The job list is every (seed, phi, stepper, dt, T) of the plan, cheapest first within a seed.
+Each finished run appends one row of small results (T, D, its block error, the upper-bound flag,
+P, z, costs; never trajectories) to DIR/runs.csv; a rerun skips the jobs already there. The
+calibration of each (phi, T) (verlet, dt = 5e-4, one seed) is done once and kept in
+DIR/calibration.csv: every run of that state point uses its Gamma (a fixed SDE), and reports
+its own measured T. --estimate prints the projected CPU time of what is left and exits.
+"""
+import argparse
+import csv
+import os
+import resource
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))
+import granudiff_run as gd  # noqa: E402
+
+SCENE = "studies/scenes/agitated.toml"
+# Relative cost per step (force evaluations per step on an agitated frictional packing).
+COST = {"verlet": 1.0, "baoab": 1.0, "heun": 2.0, "arkode": 10.0}
+
+PLANS = {
+    # phi below our phi_J = 0.821 where the diffusive regime is reached within the run: at
+    # N = 256 and T = 1.16 the log slope of <d^2> over [0.9, 9] is 0.94 at phi = 0.70 and 0.83 at
+    # 0.75, so the runs are long enough that the fit decade (ending at run / 16) lies beyond 10.
+    "full": dict(n=256, phis={0.70: 400.0, 0.75: 800.0}, temperatures=[1.16, 1.5, 2.08],
+                 steppers=["verlet", "baoab", "heun", "arkode"], dts=[2e-3, 1e-3, 5e-4],
+                 seeds=[1, 2, 3], equilibrate=20.0, cal_warmup=20000),
+    # The suite's reduced version (tests/cli_study_sensitivity.sh): a dilute fast state point.
+    "quick": dict(n=64, phis={0.5: 40.0}, temperatures=[1.16, 2.08], steppers=["verlet", "heun"],
+                  dts=[2e-3, 1e-3], seeds=[1, 2], equilibrate=2.0, cal_warmup=2000),
+}
+
+RUN_FIELDS = ["phi", "T_target", "seed", "stepper", "dt", "Gamma", "T", "T_error", "D",
+              "D_error", "D_upper_bound", "slope", "slope_error", "D_fit_t0", "D_fit_t1",
+              "pressure", "contact_number", "force_evaluations", "production_seconds",
+              "cpu_seconds", "t_run"]
+
+
+def jobs(plan):
+    out = []
+    for seed in plan["seeds"]:
+        for phi, t_run in plan["phis"].items():
+            for stepper in plan["steppers"]:
+                for dt in plan["dts"]:
+                    for temp in plan["temperatures"]:
+                        out.append(dict(seed=seed, phi=phi, stepper=stepper, dt=dt, T_target=temp,
+                                        t_run=t_run))
+    # cheapest first within a seed, so that whole comparable sets appear early
+    out.sort(key=lambda j: (j["seed"], COST[j["stepper"]] / j["dt"] * j["t_run"], j["phi"]))
+    return out
+
+
+def key(j):
+    return (float(j["phi"]), float(j["T_target"]), int(j["seed"]), j["stepper"], float(j["dt"]))
+
+
+def read_csv(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def append_csv(path, fields, row):
+    new = not os.path.exists(path)
+    with open(path, "a", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=fields)
+        if new:
+            w.writeheader()
+        w.writerow(row)
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+def child_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def base_sets(plan, phi):
+    return {"system.n": plan["n"], "system.phi": phi, "pdf.every": 0, "traces.every": 0,
+            "fields.intervals": []}
+
+
+def calibration(plan, phi, temp, results, scratch):
+    path = os.path.join(results, "calibration.csv")
+    for r in read_csv(path):
+        if float(r["phi"]) == phi and float(r["T_target"]) == temp and int(r["n"]) == plan["n"]:
+            return float(r["Gamma"])
+    out = os.path.join(scratch, "cal.h5")
+    c0 = child_cpu()
+    gd.run(SCENE, dict(base_sets(plan, phi), **{"agitation.temperature": temp, "run.seed": 1000,
+                                                "run.steps": 2000,
+                                                "agitation.calibration_warmup": plan["cal_warmup"]}),
+           out)
+    with gd.open_run(out) as f:
+        gamma_big = float(f["/run"].attrs["Gamma"])
+        t_cal = float(f["/calibration"].attrs["temperature"])
+    os.remove(out)
+    append_csv(path, ["phi", "T_target", "n", "Gamma", "T_calibration", "cpu_seconds"],
+               dict(phi=phi, T_target=temp, n=plan["n"], Gamma=gamma_big, T_calibration=t_cal,
+                    cpu_seconds=round(child_cpu() - c0, 2)))
+    return gamma_big
+
+
+def run_job(plan, j, gamma_big, scratch):
+    dt = j["dt"]
+    out = os.path.join(scratch, "run.h5")
+    sets = dict(base_sets(plan, j["phi"]), **{
+        "agitation.Gamma": gamma_big, "run.seed": j["seed"], "integrator.stepper": j["stepper"],
+        "integrator.dt": dt, "run.equilibrate": int(round(plan["equilibrate"] / dt)),
+        "run.steps": int(round(j["t_run"] / dt)), "run.check_every": max(1, int(round(0.05 / dt)))})
+    c0 = child_cpu()
+    try:
+        gd.run(SCENE, sets, out, unset=["agitation.temperature"])
+    except gd.Unstable as e:
+        return dict(j, Gamma=gamma_big, T="unstable", cpu_seconds=round(child_cpu() - c0, 2),
+                    D=str(e)[:80])
+    with gd.open_run(out) as f:
+        s, d = f["/summary"].attrs, f["/displacement"].attrs
+        row = dict(j, Gamma=gamma_big, T=float(s["temperature"]), T_error=float(s["temperature_error"]),
+                   D=float(d["D"]), D_error=float(d["D_error"]), D_upper_bound=int(d["D_upper_bound"]),
+                   slope=float(d["slope"]), slope_error=float(d["slope_error"]),
+                   D_fit_t0=float(d["D_fit_range"][0]), D_fit_t1=float(d["D_fit_range"][1]),
+                   pressure=float(s["pressure"]), contact_number=float(s["contact_number"]),
+                   **gd.cost(f))
+    os.remove(out)
+    row["cpu_seconds"] = round(child_cpu() - c0, 2)
+    return row
+
+
+def estimate(plan, left, rate=2.0e6):
+    """CPU seconds at `rate` particle-steps per second of verlet (measured on this machine:
+    2.0e6 to 2.5e6 at N = 256 on a shared core), scaled by the cost per step."""
+    steps = sum(COST[j["stepper"]] * (j["t_run"] + plan["equilibrate"]) / j["dt"] for j in left)
+    return steps * plan["n"] / rate
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--plan", choices=PLANS, default="full")
+    ap.add_argument("--results", default=os.path.join(HERE, "results"))
+    ap.add_argument("--max-jobs", type=int, default=0, help="stop after K new runs (0: all)")
+    ap.add_argument("--estimate", action="store_true")
+    a = ap.parse_args()
+    plan = PLANS[a.plan]
+    os.makedirs(a.results, exist_ok=True)
+    runs_csv = os.path.join(a.results, "runs.csv")
+    done = {key(r) for r in read_csv(runs_csv)}
+    left = [j for j in jobs(plan) if key(j) not in done]
+    print(f"{len(done)} runs done, {len(left)} left; projected CPU of what is left: "
+          f"{estimate(plan, left) / 3600:.1f} h", flush=True)
+    if a.estimate:
+        return
+    with tempfile.TemporaryDirectory() as scratch:
+        for k, j in enumerate(left):
+            if a.max_jobs and k >= a.max_jobs:
+                break
+            gamma_big = calibration(plan, j["phi"], j["T_target"], a.results, scratch)
+            row = run_job(plan, j, gamma_big, scratch)
+            append_csv(runs_csv, RUN_FIELDS, {f: row.get(f, "") for f in RUN_FIELDS})
+            print(f"[{k + 1}/{len(left)}] phi {j['phi']} T* {j['T_target']} seed {j['seed']} "
+                  f"{j['stepper']} dt {j['dt']}: T {row['T']} D {row.get('D')} "
+                  f"(upper bound {row.get('D_upper_bound', '')}) cpu {row['cpu_seconds']} s",
+                  flush=True)
+
+
+if __name__ == "__main__":
+    main()
