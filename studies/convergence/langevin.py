@@ -4,7 +4,7 @@ gamma = 1, Gamma = 6) against the exact Ornstein-Uhlenbeck results (README "Agit
   <d^2>(t) = 4 (T / (m gamma)) (t - (1 - exp(-gamma t)) / gamma)   (2D, stationary start).
 T is the run's second-half mean with its block error (/summary); <d^2> is /displacement/d2_raw
 (no centre-of-mass removal: the disks are independent) with its block error, at the grid lags
-nearest to 1, 4 and 16. Every stepper at one dt sees the same kicks (same seed: common random
+nearest to 1, 2 and 5. Every stepper at one dt sees the same kicks (same seed: common random
 numbers), uniform and Gaussian noise.
 """
 import csv
@@ -18,7 +18,7 @@ import granudiff_run as gd  # noqa: E402
 
 GAMMA_BIG, GAMMA, MASS = 6.0, 1.0, 1.0
 T_EXACT = GAMMA_BIG / (4 * MASS * GAMMA)
-LAGS = [1.0, 4.0, 16.0]
+LAGS = [1.0, 2.0, 5.0]  # below run / 16, where the block errors hold
 EQUILIBRATE = 10.0  # 10 / gamma: the start from rest is forgotten to exp(-20) in <v^2>
 
 

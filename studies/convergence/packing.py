@@ -29,7 +29,7 @@ def plan(quick):
         return dict(phis=[0.80], seeds=[1], n=300, age=10.0, equil=1.0, prod=4.0,
                     steppers=["verlet", "heun"], dts=[1e-3, 5e-4], ref_dt=2.5e-4, cal_warmup=5000)
     return dict(phis=[0.83, 0.80], seeds=[1, 2], n=1000, age=30.0, equil=2.0, prod=8.0,
-                steppers=["verlet", "baoab", "heun", "gjf", "arkode"], dts=[1e-3, 5e-4],
+                steppers=["verlet", "baoab", "heun", "arkode"], dts=[1e-3, 5e-4],
                 ref_dt=2.5e-4, cal_warmup=40000)
 
 
@@ -85,6 +85,11 @@ def measure(p, phi, start, seed, gamma_big, stepper, dt, scratch):
     return row
 
 
+def pairs(p):
+    """(stepper, dt) of the plan; arkode (10 force evaluations a step here) at the largest dt only."""
+    return [(s, dt) for s in p["steppers"] for dt in p["dts"] if s != "arkode" or dt == p["dts"][0]]
+
+
 KEYS = QUANTITIES + [f"d2_{k}" for k in range(len(LAGS))]
 
 
@@ -95,7 +100,7 @@ def study(outdir, scratch, quick=False):
         gamma_big = calibrate(p, phi, scratch)
         for seed in p["seeds"]:
             start = aged(p, phi, seed, gamma_big, scratch)
-            runs = [("heun", p["ref_dt"], True)] + [(s, dt, False) for s in p["steppers"] for dt in p["dts"]]
+            runs = [("heun", p["ref_dt"], True)] + [(s, dt, False) for s, dt in pairs(p)]
             for stepper, dt, is_ref in runs:
                 m = measure(p, phi, start, seed, gamma_big, stepper, dt, scratch)
                 raw.append(dict(phi=phi, seed=seed, Gamma=gamma_big, stepper=stepper, dt=dt,
@@ -107,8 +112,7 @@ def study(outdir, scratch, quick=False):
     # Errors against the reference, per seed, then over seeds.
     rows = []
     for phi in p["phis"]:
-        for stepper in p["steppers"]:
-            for dt in p["dts"]:
+        for stepper, dt in pairs(p):
                 row = dict(phi=phi, label=stepper, stepper=stepper, dt=dt, rtol="")
                 runs = [r for r in raw if r["phi"] == phi and r["stepper"] == stepper
                         and r["dt"] == dt and not r["reference"]]
@@ -121,7 +125,12 @@ def study(outdir, scratch, quick=False):
                             / refs[r["seed"]][key] for r in runs]
                     row[f"bias_{key}"] = float(np.mean(diffs))
                     row[f"err_{key}"] = abs(float(np.mean(diffs)))
-                    row[f"err_{key}_sigma"] = float(np.sqrt(np.sum(np.square(errs)))) / len(errs)
+                    # block errors understate the slow wandering of T and P near jamming: with
+                    # several seeds the scatter of the differences over seeds is used if larger
+                    sigma = float(np.sqrt(np.sum(np.square(errs)))) / len(errs)
+                    if len(diffs) > 1:
+                        sigma = max(sigma, float(np.std(diffs, ddof=1) / np.sqrt(len(diffs))))
+                    row[f"err_{key}_sigma"] = sigma
                     row[f"significant_{key}"] = int(row[f"err_{key}"] > 2 * row[f"err_{key}_sigma"])
                 rows.append(row)
     with open(os.path.join(outdir, "packing.csv"), "w", newline="") as fh:

@@ -29,14 +29,20 @@ COST = {"verlet": 1.0, "baoab": 1.0, "heun": 2.0, "arkode": 10.0}
 
 PLANS = {
     # phi below our phi_J = 0.821 where the diffusive regime is reached within the run: at
-    # N = 256 and T = 1.16 the log slope of <d^2> over [0.9, 9] is 0.94 at phi = 0.70 and 0.83 at
-    # 0.75, so the runs are long enough that the fit decade (ending at run / 16) lies beyond 10.
-    "full": dict(n=256, phis={0.70: 400.0, 0.75: 800.0}, temperatures=[1.16, 1.5, 2.08],
+    # N = 256 and T = 1.16 the log slope of <d^2> is 0.54 over [0.5, 5] at phi = 0.80 (still 0.5
+    # at t = 28), 0.83 over [0.9, 9] at 0.75, 0.94 over [2, 21] at 0.70: the run lengths put the
+    # fit decade (ending at run / 16) at [10, 100] for 0.70 and [20, 200] for 0.75.
+    "full": dict(scene=SCENE, free=False, n=256, phis={0.70: 1600.0, 0.75: 3200.0}, temperatures=[1.16, 1.5, 2.08],
                  steppers=["verlet", "baoab", "heun", "arkode"], dts=[2e-3, 1e-3, 5e-4],
                  seeds=[1, 2, 3], equilibrate=20.0, cal_warmup=20000),
-    # The suite's reduced version (tests/cli_study_sensitivity.sh): a dilute fast state point.
-    "quick": dict(n=64, phis={0.5: 40.0}, temperatures=[1.16, 2.08], steppers=["verlet", "heun"],
-                  dts=[2e-3, 1e-3], seeds=[1, 2], equilibrate=2.0, cal_warmup=2000),
+    # The suite's reduced version (tests/cli_study_sensitivity.sh): free Langevin disks
+    # (studies/scenes/free-langevin.toml, phi recorded as 0), where Gamma = 4 m gamma T gives T
+    # and D = T / (m gamma) exactly in the continuum, so the Arrhenius fit of ln(D / sqrt(T))
+    # must return the free-gas Delta (README "Sensitivity study"). Long runs (fit decade [5, 50])
+    # keep the exp(-gamma t) curvature of <d^2> out of the D fit.
+    "quick": dict(scene="studies/scenes/free-langevin.toml", free=True, n=200, phis={0.0: 800.0},
+                  temperatures=[1.16, 1.5, 2.08], steppers=["verlet", "heun"], dts=[0.2, 0.05],
+                  seeds=[1, 2], equilibrate=10.0, cal_warmup=0),
 }
 
 RUN_FIELDS = ["phi", "T_target", "seed", "stepper", "dt", "Gamma", "T", "T_error", "D",
@@ -87,18 +93,24 @@ def child_cpu():
 
 
 def base_sets(plan, phi):
-    return {"system.n": plan["n"], "system.phi": phi, "pdf.every": 0, "traces.every": 0,
-            "fields.intervals": []}
+    sets = {"system.n": plan["n"], "pdf.every": 0, "traces.every": 0, "fields.intervals": []}
+    if plan["free"]:
+        sets.update({"neighbours.skin": 20.0, "displacement.points_per_decade": 4})
+    else:
+        sets["system.phi"] = phi
+    return sets
 
 
 def calibration(plan, phi, temp, results, scratch):
+    if plan["free"]:
+        return 4 * temp  # free disk, m = gamma = 1: T = Gamma / (4 m gamma) (README "Agitation")
     path = os.path.join(results, "calibration.csv")
     for r in read_csv(path):
         if float(r["phi"]) == phi and float(r["T_target"]) == temp and int(r["n"]) == plan["n"]:
             return float(r["Gamma"])
     out = os.path.join(scratch, "cal.h5")
     c0 = child_cpu()
-    gd.run(SCENE, dict(base_sets(plan, phi), **{"agitation.temperature": temp, "run.seed": 1000,
+    gd.run(plan["scene"], dict(base_sets(plan, phi), **{"agitation.temperature": temp, "run.seed": 1000,
                                                 "run.steps": 2000,
                                                 "agitation.calibration_warmup": plan["cal_warmup"]}),
            out)
@@ -121,7 +133,7 @@ def run_job(plan, j, gamma_big, scratch):
         "run.steps": int(round(j["t_run"] / dt)), "run.check_every": max(1, int(round(0.05 / dt)))})
     c0 = child_cpu()
     try:
-        gd.run(SCENE, sets, out, unset=["agitation.temperature"])
+        gd.run(plan["scene"], sets, out, unset=[] if plan["free"] else ["agitation.temperature"])
     except gd.Unstable as e:
         return dict(j, Gamma=gamma_big, T="unstable", cpu_seconds=round(child_cpu() - c0, 2),
                     D=str(e)[:80])
@@ -138,11 +150,18 @@ def run_job(plan, j, gamma_big, scratch):
     return row
 
 
-def estimate(plan, left, rate=2.0e6):
-    """CPU seconds at `rate` particle-steps per second of verlet (measured on this machine:
-    2.0e6 to 2.5e6 at N = 256 on a shared core), scaled by the cost per step."""
-    steps = sum(COST[j["stepper"]] * (j["t_run"] + plan["equilibrate"]) / j["dt"] for j in left)
-    return steps * plan["n"] / rate
+def work(plan, j):
+    """Verlet-equivalent particle-steps of a job (cost per step times steps times N)."""
+    return COST[j["stepper"]] * (float(j["t_run"]) + plan["equilibrate"]) / float(j["dt"]) * plan["n"]
+
+
+def estimate(plan, left, done_rows):
+    """CPU seconds of the jobs left, at the rate of the finished runs (particle-steps per CPU
+    second, verlet-equivalent), else at 1e7 per second (verlet, N = 256, one core)."""
+    cpu = sum(float(r["cpu_seconds"]) for r in done_rows if r["cpu_seconds"])
+    w = sum(work(plan, r) for r in done_rows if r["cpu_seconds"])
+    rate = w / cpu if cpu > 0 else 1e7
+    return sum(work(plan, j) for j in left) / rate
 
 
 def main():
@@ -155,10 +174,12 @@ def main():
     plan = PLANS[a.plan]
     os.makedirs(a.results, exist_ok=True)
     runs_csv = os.path.join(a.results, "runs.csv")
-    done = {key(r) for r in read_csv(runs_csv)}
+    done_rows = read_csv(runs_csv)
+    done = {key(r) for r in done_rows}
     left = [j for j in jobs(plan) if key(j) not in done]
     print(f"{len(done)} runs done, {len(left)} left; projected CPU of what is left: "
-          f"{estimate(plan, left) / 3600:.1f} h", flush=True)
+          f"{estimate(plan, left, done_rows) / 3600:.1f} h (CPU so far "
+          f"{sum(float(r['cpu_seconds'] or 0) for r in done_rows) / 3600:.2f} h)", flush=True)
     if a.estimate:
         return
     with tempfile.TemporaryDirectory() as scratch:

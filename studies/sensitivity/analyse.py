@@ -1,0 +1,193 @@
+#!/usr/bin/python3
+"""Tables and figures of the sensitivity study from DIR/runs.csv (studies/sensitivity/run.py).
+
+  /usr/bin/python3 studies/sensitivity/analyse.py [--results DIR]
+
+Writes DIR/state_points.csv (D per phi, T*, stepper, dt: mean over seeds), DIR/barriers.csv
+(Delta per phi, stepper, dt), DIR/table.md and DIR/arrhenius.png, DIR/bias.png.
+
+Arrhenius barrier (the seed's Eq. dxib: D ~ sigma sqrt(T/m) exp(-Delta(phi)/T)
+(phi_J - phi)^(nu theta)): at fixed phi, Delta = -slope of ln(D / sqrt(T)) against 1/T, a
+weighted straight line (weights from the errors of ln D). Fitting ln D instead would add the
+sqrt(T) prefactor's 1/2 ln T to the barrier, i.e. bias Delta by about T/2. T is the runs' own
+measured T (m <v^2> / 2, README; the seed's T is read as m <v^2>), D the run file's D (2D
+Einstein fit, /displacement) with its block error; runs whose D is flagged an upper bound are
+counted and kept out of the fits.
+
+Errors: per (phi, T*, stepper, dt) the mean of D over seeds, its error the larger of the seeds'
+standard error and the combined block errors. The bias of a stepper at dt is the mean over T* of
+D / D_ref - 1 against the reference (heun at the smallest dt); "within" when |bias| < 2 sigma.
+"""
+import argparse
+import csv
+import os
+from collections import defaultdict
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def load(path):
+    rows = []
+    with open(path, newline="") as fh:
+        for r in csv.DictReader(fh):
+            if r["T"] == "unstable":
+                continue
+            for k in ["phi", "T_target", "dt", "T", "T_error", "D", "D_error", "cpu_seconds"]:
+                r[k] = float(r[k])
+            r["seed"], r["D_upper_bound"] = int(r["seed"]), int(r["D_upper_bound"])
+            rows.append(r)
+    return rows
+
+
+def state_points(rows):
+    groups = defaultdict(list)
+    for r in rows:
+        groups[(r["phi"], r["T_target"], r["stepper"], r["dt"])].append(r)
+    out = []
+    for (phi, tt, stepper, dt), rs in sorted(groups.items()):
+        good = [r for r in rs if not r["D_upper_bound"]]
+        d = np.array([r["D"] for r in good])
+        de = np.array([r["D_error"] for r in good])
+        t = np.array([r["T"] for r in rs])
+        n = len(good)
+        if n:
+            block = np.sqrt(np.sum(de**2)) / n
+            sem = np.std(d, ddof=1) / np.sqrt(n) if n > 1 else np.nan
+            d_err = np.nanmax([block, sem])
+        out.append(dict(phi=phi, T_target=tt, stepper=stepper, dt=dt, seeds=len(rs),
+                        upper_bounds=len(rs) - n, T=t.mean(),
+                        T_error=np.std(t, ddof=1) / np.sqrt(len(t)) if len(t) > 1 else rs[0]["T_error"],
+                        D=d.mean() if n else np.nan, D_error=d_err if n else np.nan))
+    return out
+
+
+def arrhenius(points):
+    """Weighted fit of ln(D / sqrt(T)) = a - Delta / T; returns Delta, its error, a."""
+    pts = [p for p in points if np.isfinite(p["D"])]
+    if len(pts) < 2:
+        return np.nan, np.nan, np.nan
+    x = np.array([1 / p["T"] for p in pts])
+    y = np.array([np.log(p["D"] / np.sqrt(p["T"])) for p in pts])
+    s = np.array([p["D_error"] / p["D"] for p in pts])
+    w = 1 / s**2
+    a_mat = np.vstack([np.ones_like(x), x]).T
+    cov = np.linalg.inv(a_mat.T @ (w[:, None] * a_mat))
+    coef = cov @ (a_mat.T @ (w * y))
+    return -coef[1], np.sqrt(cov[1, 1]), coef[0]
+
+
+def analyse(results):
+    rows = load(os.path.join(results, "runs.csv"))
+    points = state_points(rows)
+    with open(os.path.join(results, "state_points.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(points[0]))
+        w.writeheader()
+        w.writerows(points)
+    barriers = []
+    for phi in sorted({p["phi"] for p in points}):
+        at_phi = [p for p in points if p["phi"] == phi]
+        heun_dts = sorted({p["dt"] for p in at_phi if p["stepper"] == "heun"})
+        ref = {p["T_target"]: p for p in at_phi if p["stepper"] == "heun" and heun_dts and p["dt"] == heun_dts[0]}
+        for stepper in sorted({p["stepper"] for p in at_phi}):
+            for dt in sorted({p["dt"] for p in at_phi if p["stepper"] == stepper}):
+                sel = [p for p in at_phi if p["stepper"] == stepper and p["dt"] == dt]
+                delta, delta_err, _ = arrhenius(sel)
+                bias, sig = [], []
+                for p in sel:
+                    r = ref.get(p["T_target"])
+                    if r is None or r is p or not np.isfinite(p["D"] * r["D"]):
+                        continue
+                    bias.append(p["D"] / r["D"] - 1)
+                    sig.append(np.hypot(p["D_error"] / r["D"], p["D"] * r["D_error"] / r["D"] ** 2))
+                b = float(np.mean(bias)) if bias else np.nan
+                sb = float(np.sqrt(np.sum(np.square(sig)))) / len(sig) if sig else np.nan
+                barriers.append(dict(phi=phi, stepper=stepper, dt=dt, temperatures=len(sel),
+                                     upper_bounds=sum(p["upper_bounds"] for p in sel),
+                                     Delta=delta, Delta_error=delta_err, D_bias=b, D_bias_error=sb,
+                                     within=("reference" if not bias and stepper == "heun" else
+                                             int(abs(b) < 2 * sb) if bias else "")))
+    with open(os.path.join(results, "barriers.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(barriers[0]))
+        w.writeheader()
+        w.writerows(barriers)
+    cpu = sum(r["cpu_seconds"] for r in rows)
+    with open(os.path.join(results, "table.md"), "w") as fh:
+        fh.write(f"{len(rows)} runs, CPU {cpu / 3600:.2f} h\n\n")
+        fh.write("| phi | stepper | dt | T points | D upper bounds | Delta | D bias vs heun (smallest dt) | within 2 sigma |\n")
+        fh.write("| --- | --- | --- | --- | --- | --- | --- | --- |\n")
+        for b in barriers:
+            fh.write(f"| {b['phi']:g} | {b['stepper']} | {b['dt']:g} | {b['temperatures']} | "
+                     f"{b['upper_bounds']} | {b['Delta']:.3f} +- {b['Delta_error']:.3f} | "
+                     f"{b['D_bias']:+.4f} +- {b['D_bias_error']:.4f} | {b['within']} |\n")
+        fh.write("\nLargest dt from which on each stepper's D bias stays within 2 sigma:\n\n")
+        for phi in sorted({b["phi"] for b in barriers}):
+            for stepper in sorted({b["stepper"] for b in barriers if b["phi"] == phi}):
+                bs = sorted([b for b in barriers if b["phi"] == phi and b["stepper"] == stepper],
+                            key=lambda b: b["dt"])
+                ok = None
+                for b in bs:
+                    if b["within"] in (1, "reference"):
+                        ok = b["dt"]
+                    else:
+                        break
+                fh.write(f"- phi {phi:g}, {stepper}: {('dt <= %g' % ok) if ok else 'none of the dt measured'}\n")
+    plots(results, points, barriers)
+    return points, barriers, cpu
+
+
+def plots(results, points, barriers):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    phis = sorted({p["phi"] for p in points})
+    fig, axes = plt.subplots(1, len(phis), figsize=(6 * len(phis), 4.5), squeeze=False)
+    for ax, phi in zip(axes[0], phis):
+        for stepper in sorted({p["stepper"] for p in points}):
+            for dt in sorted({p["dt"] for p in points if p["stepper"] == stepper}):
+                sel = [p for p in points if p["phi"] == phi and p["stepper"] == stepper
+                       and p["dt"] == dt and np.isfinite(p["D"])]
+                if not sel:
+                    continue
+                x = [1 / p["T"] for p in sel]
+                y = [np.log(p["D"] / np.sqrt(p["T"])) for p in sel]
+                ax.errorbar(x, y, yerr=[p["D_error"] / p["D"] for p in sel], marker="o", ms=3,
+                            capsize=2, label=f"{stepper} dt {dt:g}")
+        ax.set_xlabel("1 / T")
+        ax.set_ylabel("ln(D / sqrt(T))")
+        ax.set_title(f"phi = {phi:g}")
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(os.path.join(results, "arrhenius.png"), dpi=110)
+    plt.close(fig)
+    fig, axes = plt.subplots(1, len(phis), figsize=(6 * len(phis), 4.5), squeeze=False)
+    for ax, phi in zip(axes[0], phis):
+        for stepper in sorted({b["stepper"] for b in barriers}):
+            sel = [b for b in barriers if b["phi"] == phi and b["stepper"] == stepper
+                   and np.isfinite(b["D_bias"])]
+            if sel:
+                ax.errorbar([b["dt"] for b in sel], [b["D_bias"] for b in sel],
+                            yerr=[2 * b["D_bias_error"] for b in sel], marker="o", capsize=3,
+                            label=stepper)
+        ax.axhline(0, color="k", lw=0.5)
+        ax.set_xscale("log")
+        ax.set_xlabel("dt")
+        ax.set_ylabel("D / D_ref - 1 (bars: 2 sigma)")
+        ax.set_title(f"phi = {phi:g}, reference heun at the smallest dt")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(results, "bias.png"), dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--results", default=os.path.join(HERE, "results"))
+    a = ap.parse_args()
+    points, barriers, cpu = analyse(a.results)
+    print(open(os.path.join(a.results, "table.md")).read())
+
+
+if __name__ == "__main__":
+    main()

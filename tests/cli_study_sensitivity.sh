@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The sensitivity study's reduced version (studies/sensitivity/run.py --plan quick: free Langevin
+# disks, N = 200, T* = 1.16, 1.5, 2.08, verlet and heun at dt = 0.2 and 0.05, two seeds) and
+# what it must get right:
+#   - bookkeeping: a run stopped after 5 jobs and restarted finishes the job list with every job
+#     exactly once; a third start finds nothing left and appends nothing;
+#   - physics: free disks have D = T / (m gamma) (Einstein; heun's D is exact, README "Steppers"):
+#     heun's D at every T within 3 sigma of its measured T; the Arrhenius fit of ln(D / sqrt(T))
+#     against 1/T (the seed's Eq. dxib) then must give the free-gas barrier, the same fit applied
+#     to ln(sqrt(T)), within 3 sigma; verlet's D bias at dt = 0.2 (about gamma dt, README) is
+#     resolved (beyond 2 sigma) and heun's is not.
+source "$(dirname "$0")/harness.sh" cli_study_sensitivity "$@"
+py=/usr/bin/python3
+drv=$src/studies/sensitivity/run.py
+GRANUDIFF=$bin "$py" "$drv" --plan quick --results "$tmp" --max-jobs 5 > "$tmp/log1" 2>&1 || fail "first start"
+[[ $(($(wc -l < "$tmp/runs.csv") - 1)) == 5 ]] || fail "5 jobs expected after --max-jobs 5"
+GRANUDIFF=$bin "$py" "$drv" --plan quick --results "$tmp" > "$tmp/log2" 2>&1 || fail "second start"
+grep -q "^5 runs done, 19 left" "$tmp/log2" || fail "second start did not skip the 5 done: $(head -1 "$tmp/log2")"
+GRANUDIFF=$bin "$py" "$drv" --plan quick --results "$tmp" > "$tmp/log3" 2>&1 || fail "third start"
+grep -q "^24 runs done, 0 left" "$tmp/log3" || fail "third start: $(head -1 "$tmp/log3")"
+"$py" "$src/studies/sensitivity/analyse.py" --results "$tmp" > "$tmp/table" || fail "analyse.py"
+for f in arrhenius.png bias.png table.md barriers.csv state_points.csv; do
+  [[ -s $tmp/$f ]] || fail "$f not written"
+done
+"$py" - "$tmp" "$src" <<'PY' || fail "assertions on the quick study"
+import csv, sys
+import numpy as np
+sys.path.insert(0, sys.argv[2] + "/studies/sensitivity")
+import analyse
+out = sys.argv[1]
+bad = []
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok: bad.append(what)
+runs = list(csv.DictReader(open(out + "/runs.csv")))
+keys = [(r["phi"], r["T_target"], r["seed"], r["stepper"], r["dt"]) for r in runs]
+check(len(keys) == 24 and len(set(keys)) == 24, f"{len(keys)} rows, {len(set(keys))} distinct jobs")
+pts = [p for p in csv.DictReader(open(out + "/state_points.csv"))]
+heun = [p for p in pts if p["stepper"] == "heun" and float(p["dt"]) == 0.05]
+for p in heun:
+    d, e, t = float(p["D"]), float(p["D_error"]), float(p["T"])
+    check(abs(d - t) < 3 * e, f"heun D {d:.4f} vs T/(m gamma) {t:.4f} +- {e:.4f}")
+sel = [dict(T=float(p["T"]), D=float(p["D"]), D_error=float(p["D_error"])) for p in heun]
+delta, err, _ = analyse.arrhenius(sel)
+free = analyse.arrhenius([dict(p, D=p["T"]) for p in sel])[0]  # D = T exactly
+check(abs(delta - free) < 3 * err, f"heun Delta {delta:.3f} +- {err:.3f} vs free gas {free:.3f}")
+bar = {(b["stepper"], float(b["dt"])): b for b in csv.DictReader(open(out + "/barriers.csv"))}
+check(bar[("verlet", 0.2)]["within"] == "0", f"verlet dt 0.2 D bias {float(bar[('verlet', 0.2)]['D_bias']):+.3f} resolved")
+check(bar[("heun", 0.2)]["within"] == "1", f"heun dt 0.2 D bias {float(bar[('heun', 0.2)]['D_bias']):+.4f} within")
+sys.exit(1 if bad else 0)
+PY
+exit $((failures > 0))
