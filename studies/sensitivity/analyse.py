@@ -11,8 +11,11 @@ Arrhenius barrier (the seed's Eq. dxib: D ~ sigma sqrt(T/m) exp(-Delta(phi)/T)
 weighted straight line (weights from the errors of ln D). Fitting ln D instead would add the
 sqrt(T) prefactor's 1/2 ln T to the barrier, i.e. bias Delta by about T/2. T is the runs' own
 measured T (m <v^2> / 2, README; the seed's T is read as m <v^2>), D the run file's D (2D
-Einstein fit, /displacement) with its block error; runs whose D is flagged an upper bound are
-counted and kept out of the fits.
+Einstein fit, /displacement) with its block error; runs whose D is flagged an upper bound (log
+slope of <d^2> over the fit decade below 1 by 2 errors) are counted in the tables. They are kept
+in the fits: all runs of a phi have the same fit decade, so D is the same observable for every
+stepper and dt, and its differences between steppers are still measured (at phi = 0.70 and
+T* = 1.16 the slope over [10, 100] is 0.989 +- 0.004: flagged, close to diffusive).
 
 Errors: per (phi, T*, stepper, dt) the mean of D over seeds, its error the larger of the seeds'
 standard error and the combined block errors. The bias of a stepper at dt is the mean over T* of
@@ -47,7 +50,7 @@ def state_points(rows):
         groups[(r["phi"], r["T_target"], r["stepper"], r["dt"])].append(r)
     out = []
     for (phi, tt, stepper, dt), rs in sorted(groups.items()):
-        good = [r for r in rs if not r["D_upper_bound"]]
+        good = rs
         d = np.array([r["D"] for r in good])
         de = np.array([r["D_error"] for r in good])
         t = np.array([r["T"] for r in rs])
@@ -57,7 +60,7 @@ def state_points(rows):
             sem = np.std(d, ddof=1) / np.sqrt(n) if n > 1 else np.nan
             d_err = np.nanmax([block, sem])
         out.append(dict(phi=phi, T_target=tt, stepper=stepper, dt=dt, seeds=len(rs),
-                        upper_bounds=len(rs) - n, T=t.mean(),
+                        upper_bounds=sum(r["D_upper_bound"] for r in rs), T=t.mean(),
                         T_error=np.std(t, ddof=1) / np.sqrt(len(t)) if len(t) > 1 else rs[0]["T_error"],
                         D=d.mean() if n else np.nan, D_error=d_err if n else np.nan))
     return out
