@@ -113,26 +113,26 @@ def study(outdir, scratch, quick=False):
     rows = []
     for phi in p["phis"]:
         for stepper, dt in pairs(p):
-                row = dict(phi=phi, label=stepper, stepper=stepper, dt=dt, rtol="")
-                runs = [r for r in raw if r["phi"] == phi and r["stepper"] == stepper
-                        and r["dt"] == dt and not r["reference"]]
-                refs = {r["seed"]: r for r in raw if r["phi"] == phi and r["reference"]}
-                row["force_evaluations"] = np.mean([r["force_evaluations"] for r in runs])
-                row["production_seconds"] = np.mean([r["production_seconds"] for r in runs])
-                for key in KEYS:
-                    diffs = [(r[key] - refs[r["seed"]][key]) / refs[r["seed"]][key] for r in runs]
-                    errs = [np.hypot(r[key + "_error"], refs[r["seed"]][key + "_error"])
-                            / refs[r["seed"]][key] for r in runs]
-                    row[f"bias_{key}"] = float(np.mean(diffs))
-                    row[f"err_{key}"] = abs(float(np.mean(diffs)))
-                    # block errors understate the slow wandering of T and P near jamming: with
-                    # several seeds the scatter of the differences over seeds is used if larger
-                    sigma = float(np.sqrt(np.sum(np.square(errs)))) / len(errs)
-                    if len(diffs) > 1:
-                        sigma = max(sigma, float(np.std(diffs, ddof=1) / np.sqrt(len(diffs))))
-                    row[f"err_{key}_sigma"] = sigma
-                    row[f"significant_{key}"] = int(row[f"err_{key}"] > 2 * row[f"err_{key}_sigma"])
-                rows.append(row)
+            row = dict(phi=phi, label=stepper, stepper=stepper, dt=dt, rtol="")
+            runs = [r for r in raw if r["phi"] == phi and r["stepper"] == stepper
+                    and r["dt"] == dt and not r["reference"]]
+            refs = {r["seed"]: r for r in raw if r["phi"] == phi and r["reference"]}
+            row["force_evaluations"] = np.mean([r["force_evaluations"] for r in runs])
+            row["production_seconds"] = np.mean([r["production_seconds"] for r in runs])
+            for key in KEYS:
+                diffs = [(r[key] - refs[r["seed"]][key]) / refs[r["seed"]][key] for r in runs]
+                errs = [np.hypot(r[key + "_error"], refs[r["seed"]][key + "_error"])
+                        / refs[r["seed"]][key] for r in runs]
+                row[f"bias_{key}"] = float(np.mean(diffs))
+                row[f"err_{key}"] = abs(float(np.mean(diffs)))
+                # block errors understate the slow wandering of T and P near jamming: with
+                # several seeds the scatter of the differences over seeds is used if larger
+                sigma = float(np.sqrt(np.sum(np.square(errs)))) / len(errs)
+                if len(diffs) > 1:
+                    sigma = max(sigma, float(np.std(diffs, ddof=1) / np.sqrt(len(diffs))))
+                row[f"err_{key}_sigma"] = sigma
+                row[f"significant_{key}"] = int(row[f"err_{key}"] > 2 * row[f"err_{key}_sigma"])
+            rows.append(row)
     with open(os.path.join(outdir, "packing.csv"), "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
