@@ -135,7 +135,11 @@ def analyse(results):
                         ok = b["dt"]
                     else:
                         break
-                fh.write(f"- phi {phi:g}, {stepper}: {('dt <= %g' % ok) if ok else 'none of the dt measured'}\n")
+                if all(b["within"] == "" for b in bs):
+                    verdict = "no reference (heun at the smallest dt) yet"
+                else:
+                    verdict = ("dt <= %g" % ok) if ok else "none of the dt measured"
+                fh.write(f"- phi {phi:g}, {stepper}: {verdict}\n")
     plots(results, points, barriers)
     return points, barriers, cpu
 
