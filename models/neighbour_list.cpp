@@ -1,6 +1,7 @@
 #include "models/neighbour_list.hpp"
 
 #include "models/contact_geometry.hpp"
+#include "src/core/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -54,6 +55,11 @@ void NeighbourList::rebuild(State& state, bool keep_history) {
 }
 
 std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) const {
+  // A blow-up between two stability checks reaches the list first: non-finite positions have no
+  // cell (indexing one would be undefined behaviour), so stop here as the check would.
+  if (!position.allFinite())
+    throw UnstableRun("unstable run: non-finite positions at a neighbour-list rebuild; reduce "
+                      "integrator.dt");
   const int n = static_cast<int>(position.cols());
   const double range = 2 * max_radius_ + skin_;
   // Cell coordinates: folded into the box when periodic, else relative to the bounding box.

@@ -4,14 +4,16 @@
 // < R_i + R_j + skin (minimum image when periodic), sorted by (i, j). Exact equality of the
 // pair sets (both use the same separation and the same strict inequality).
 #include "models/neighbour_list.hpp"
-#include "src/scene/scene.hpp"
+#include "src/core/errors.hpp"
 #include "src/run/simulation.hpp"
+#include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -348,4 +350,28 @@ TEST_CASE("neighbour list: agitated dense run (phi = 0.6) never misses a contact
         CHECK(min_contacts > 5); // dense: contacts throughout
       }
     }
+}
+
+// A blow-up between two stability checks reaches the list rebuild with non-finite positions;
+// a cell index from NaN is undefined behaviour (it crashed the mu = 10 packing at dt = 0.03,
+// studies/stability). Reference: the run layer's contract, exit 3 = UnstableRun.
+TEST_CASE("neighbour list: a rebuild with non-finite positions is an UnstableRun, not a crash",
+          "[neighbours]") {
+  for (const bool periodic : {true, false}) {
+    DYNAMIC_SECTION((periodic ? "periodic" : "open")) {
+      const Box box{14, 14, periodic};
+      const int n = 40;
+      std::mt19937_64 rng(11);
+      State s;
+      s.position = random_positions(n, 0, box.lx, 0, box.ly, rng);
+      NeighbourList list(box, binary_radii(n), 0.3);
+      list.rebuild(s, true);
+      // A disk thrown to infinity has moved past skin / 2: refresh rebuilds, and must refuse.
+      s.position(0, 7) = std::numeric_limits<double>::infinity();
+      CHECK_THROWS_AS(list.refresh(s, true), UnstableRun);
+      // NaN compares false (refresh's max ignores it); a forced rebuild must still refuse.
+      s.position(0, 7) = std::numeric_limits<double>::quiet_NaN();
+      CHECK_THROWS_AS(list.rebuild(s, true), UnstableRun);
+    }
+  }
 }
