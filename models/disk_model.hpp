@@ -11,6 +11,7 @@
 #include "models/contact_law.hpp"
 #include "models/model.hpp"
 #include "models/neighbour_list.hpp"
+#include "src/core/threads.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -39,6 +40,8 @@ public:
 
   void set_box(const Box& box) override {
     box_ = box;
+    inv_lx_ = 1 / box.lx;
+    inv_ly_ = 1 / box.ly;
     if (list_) list_->set_box(box);
   }
   void save(Archive& out) const override {
@@ -60,21 +63,143 @@ public:
       out.history.resize(np);
       out.slip_rate.resize(np);
     }
-    out.pair_terms.resize(np);
-    const PairIndex* index = nullptr; // the state's, or one of our own (set between the loops)
     const std::size_t blocks = (np + kBlock - 1) / kBlock;
     out.block_sums.resize(blocks);
+    if (thread_count() == 1)
+      evaluate_serial(state, h, out);
+    else
+      evaluate_threaded(state, h, out);
 
+    out.virial = 0;
+    out.contacts = 0;
+    out.max_overlap = 0;
+    for (const BlockSums& s : out.block_sums) {
+      out.virial += s.virial;
+      out.contacts += s.contacts;
+      out.max_overlap = std::max(out.max_overlap, s.max_overlap);
+    }
+    note_overlap(out.max_overlap);
+  }
+
+  void event_functions(const State& state, std::vector<double>& out) const override {
+    out.assign(2 * state.pairs.size(), 1.0);
+    const auto& x = state.position;
+    const auto& v = state.velocity;
+    const auto& radius = particles_.radius;
+    for (std::size_t k = 0; k < state.pairs.size(); ++k) {
+      const Pair& p = state.pairs[k];
+      const auto [dx, dy] = separation<Periodic>(box_, x, p.i, p.j);
+      ContactGeometry g{};
+      g.r = std::sqrt(dx * dx + dy * dy);
+      out[2 * k] = g.r - (radius[p.i] + radius[p.j]);
+      if constexpr (Law::can_clamp) {
+        // Continued to separated pairs with delta_+ = 0 (the damping term alone), so that
+        // neither onset nor release is a sign change of this function.
+        g.nx = dx / g.r;
+        g.ny = dy / g.r;
+        g.delta = std::max(0.0, -out[2 * k]);
+        g.sqrt_delta = std::sqrt(g.delta);
+        g.vn = (v(0, p.i) - v(0, p.j)) * g.nx + (v(1, p.i) - v(1, p.j)) * g.ny;
+        out[2 * k + 1] = law_.unclamped_normal(g);
+      }
+    }
+  }
+
+private:
+  // The terms of listed pair k, or nothing when it does not touch (then its history and slip
+  // rate are written 0, the erased history). Returns true when it touches.
+  bool pair_term(const State& state, double h, std::size_t k, int i, int j, Forces& out,
+                 PairTerms& t, BlockSums& sums) const {
     const double* x = state.position.data();
+    const double* radius = particles_.radius.data();
+    double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+    if constexpr (Periodic) {
+      dx -= box_.lx * round_to_integer(dx * inv_lx_);
+      dy -= box_.ly * round_to_integer(dy * inv_ly_);
+    }
+    const double reach = radius[i] + radius[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= reach * reach) {
+      if constexpr (Law::has_history) out.history[k] = 0, out.slip_rate[k] = 0;
+      return false;
+    }
     const double* v = state.velocity.data();
     const double* w = state.omega.data();
-    const double* radius = particles_.radius.data();
+    ContactGeometry g;
+    g.r = std::sqrt(r2);
+    const double inv_r = 1 / g.r;
+    g.nx = dx * inv_r;
+    g.ny = dy * inv_r;
+    g.delta = reach - g.r;
+    g.sqrt_delta = std::sqrt(g.delta);
+    const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
+    g.vn = dvx * g.nx + dvy * g.ny;
+    double s_trial = 0;
+    if constexpr (Law::has_history) {
+      g.li = radius[i] - 0.5 * g.delta;
+      g.lj = radius[j] - 0.5 * g.delta;
+      g.vt = (-dvx * g.ny + dvy * g.nx) - (g.li * w[i] + g.lj * w[j]);
+      s_trial = state.history[k] + h * g.vt;
+    }
+    const PairForce f = law_.evaluate(g, s_trial);
+    // F on i = fn n + ft t with t = (-n_y, n_x); the opposite on j.
+    t.fx = f.fn * g.nx - f.ft * g.ny;
+    t.fy = f.fn * g.ny + f.ft * g.nx;
+    if constexpr (Law::has_history) {
+      out.history[k] = f.history;
+      out.slip_rate[k] = g.vt;
+      // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
+      // give tau = -l F_t (same sign on the two disks).
+      t.torque_i = -g.li * f.ft;
+      t.torque_j = -g.lj * f.ft;
+    }
+    sums.virial += g.r * f.fn;
+    ++sums.contacts;
+    sums.max_overlap = std::max(sums.max_overlap, g.delta / reach);
+    return true;
+  }
+
+  // One thread: each pair's terms go straight into the per-disk sums, in pair order. Disk d
+  // then receives its terms in increasing pair order starting from 0, which is the order of the
+  // threaded path's per-disk sum (j entries before i entries, src/core/pair_index.hpp), so the
+  // bits are the same; no per-pair scratch and no summing pass.
+  void evaluate_serial(const State& state, double h, Forces& out) const {
+    out.force.setZero();
+    out.torque.setZero();
+    double* force = out.force.data();
+    double* torque = out.torque.data();
     const Pair* pairs = state.pairs.data();
-    const double* history = state.history.data();
+    const std::size_t np = state.pairs.size();
+    for (std::size_t b = 0; b < out.block_sums.size(); ++b) {
+      BlockSums sums;
+      const std::size_t end = std::min(np, (b + 1) * kBlock);
+      for (std::size_t k = b * kBlock; k < end; ++k) {
+        const int i = pairs[k].i, j = pairs[k].j;
+        PairTerms t;
+        if (!pair_term(state, h, k, i, j, out, t, sums)) continue;
+        force[2 * i] += t.fx;
+        force[2 * i + 1] += t.fy;
+        force[2 * j] -= t.fx;
+        force[2 * j + 1] -= t.fy;
+        if constexpr (Law::has_history) {
+          torque[i] += t.torque_i;
+          torque[j] += t.torque_j;
+        }
+      }
+      out.block_sums[b] = sums;
+    }
+  }
+
+  // Several threads: the pair terms in parallel into per-pair scratch, then each disk sums its
+  // own pairs in list order through the per-disk index.
+  void evaluate_threaded(const State& state, double h, Forces& out) const {
+    const int n = state.size();
+    const std::size_t np = state.pairs.size();
+    const std::size_t blocks = out.block_sums.size();
+    out.pair_terms.resize(np);
+    const PairIndex* index = nullptr; // the state's, or one of our own (set between the loops)
+    const Pair* pairs = state.pairs.data();
     PairTerms* terms = out.pair_terms.data();
-    double* history_out = out.history.data();
-    double* slip_out = out.slip_rate.data();
-    const double lx = box_.lx, ly = box_.ly, inv_lx = 1 / lx, inv_ly = 1 / ly;
 
 #pragma omp parallel
     {
@@ -85,50 +210,7 @@ public:
         for (std::size_t k = b * kBlock; k < end; ++k) {
           const int i = pairs[k].i, j = pairs[k].j;
           sums.fingerprint += pair_fingerprint(k, i, j);
-          double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
-          if constexpr (Periodic) {
-            dx -= lx * round_to_integer(dx * inv_lx);
-            dy -= ly * round_to_integer(dy * inv_ly);
-          }
-          const double reach = radius[i] + radius[j];
-          const double r2 = dx * dx + dy * dy;
-          if (r2 >= reach * reach) { // not touching: no force, history 0 (erased)
-            terms[k] = PairTerms{};
-            if constexpr (Law::has_history) history_out[k] = 0, slip_out[k] = 0;
-            continue;
-          }
-          ContactGeometry g;
-          g.r = std::sqrt(r2);
-          const double inv_r = 1 / g.r;
-          g.nx = dx * inv_r;
-          g.ny = dy * inv_r;
-          g.delta = reach - g.r;
-          g.sqrt_delta = std::sqrt(g.delta);
-          const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
-          g.vn = dvx * g.nx + dvy * g.ny;
-          double s_trial = 0;
-          if constexpr (Law::has_history) {
-            g.li = radius[i] - 0.5 * g.delta;
-            g.lj = radius[j] - 0.5 * g.delta;
-            g.vt = (-dvx * g.ny + dvy * g.nx) - (g.li * w[i] + g.lj * w[j]);
-            s_trial = history[k] + h * g.vt;
-          }
-          const PairForce f = law_.evaluate(g, s_trial);
-          // F on i = fn n + ft t with t = (-n_y, n_x); the opposite on j.
-          PairTerms& t = terms[k];
-          t.fx = f.fn * g.nx - f.ft * g.ny;
-          t.fy = f.fn * g.ny + f.ft * g.nx;
-          if constexpr (Law::has_history) {
-            history_out[k] = f.history;
-            slip_out[k] = g.vt;
-            // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
-            // give tau = -l F_t (same sign on the two disks).
-            t.torque_i = -g.li * f.ft;
-            t.torque_j = -g.lj * f.ft;
-          }
-          sums.virial += g.r * f.fn;
-          ++sums.contacts;
-          sums.max_overlap = std::max(sums.max_overlap, g.delta / reach);
+          if (!pair_term(state, h, k, i, j, out, terms[k], sums)) terms[k] = PairTerms{};
         }
         out.block_sums[b] = sums;
       }
@@ -171,47 +253,13 @@ public:
         torque[d] = tz;
       }
     }
-
-    out.virial = 0;
-    out.contacts = 0;
-    out.max_overlap = 0;
-    for (const BlockSums& s : out.block_sums) {
-      out.virial += s.virial;
-      out.contacts += s.contacts;
-      out.max_overlap = std::max(out.max_overlap, s.max_overlap);
-    }
-    note_overlap(out.max_overlap);
   }
 
-  void event_functions(const State& state, std::vector<double>& out) const override {
-    out.assign(2 * state.pairs.size(), 1.0);
-    const auto& x = state.position;
-    const auto& v = state.velocity;
-    const auto& radius = particles_.radius;
-    for (std::size_t k = 0; k < state.pairs.size(); ++k) {
-      const Pair& p = state.pairs[k];
-      const auto [dx, dy] = separation<Periodic>(box_, x, p.i, p.j);
-      ContactGeometry g{};
-      g.r = std::sqrt(dx * dx + dy * dy);
-      out[2 * k] = g.r - (radius[p.i] + radius[p.j]);
-      if constexpr (Law::can_clamp) {
-        // Continued to separated pairs with delta_+ = 0 (the damping term alone), so that
-        // neither onset nor release is a sign change of this function.
-        g.nx = dx / g.r;
-        g.ny = dy / g.r;
-        g.delta = std::max(0.0, -out[2 * k]);
-        g.sqrt_delta = std::sqrt(g.delta);
-        g.vn = (v(0, p.i) - v(0, p.j)) * g.nx + (v(1, p.i) - v(1, p.j)) * g.ny;
-        out[2 * k + 1] = law_.unclamped_normal(g);
-      }
-    }
-  }
-
-private:
   // Pairs per block of the virial sum: fixed, so the sum's order is the same on any thread count.
   static constexpr std::size_t kBlock = 512;
   Law law_;
   std::optional<NeighbourList> list_;
+  double inv_lx_ = 1 / box_.lx, inv_ly_ = 1 / box_.ly;
 };
 
 } // namespace granudiff
