@@ -52,8 +52,12 @@ void StochasticHeun::step(State& state, Model& model) {
       pw[i] = w[i] + h * torque[i] * inv_inertia[i];
     }
   }
-  predictor_.pairs = state.pairs;
-  predictor_.pair_index = state.pair_index;
+  // A new list (once per rebuild): copy it with its index. Equal ids mean equal pairs.
+  if (predictor_.pairs.id() != state.pairs.id() ||
+      predictor_.pair_index.pairs_id != state.pair_index.pairs_id) {
+    predictor_.pairs = state.pairs;
+    predictor_.pair_index = state.pair_index;
+  }
   const std::int64_t np = static_cast<std::int64_t>(state.history.size());
   predictor_.history.resize(np);
 #pragma omp parallel for schedule(static)

@@ -29,13 +29,12 @@ public:
     if (list_) {
       list_->refresh(state, Law::has_history);
     } else if (state.pairs.empty()) { // two-disk scene: one fixed pair
-      state.pairs = {{0, 1}};
+      state.pairs = std::vector<Pair>{{0, 1}};
       if constexpr (Law::has_history) state.history.assign(1, 0.0);
     }
     // Pairs set from outside (a file, a copy) get their index here; the list builds its own.
-    const PairIndex& index = state.pair_index;
-    if (!index.matches(state.size(), state.pairs.size(), index.fingerprint))
-      build_pair_index(state.pairs, state.size(), state.pair_index);
+    if (!state.pair_index.matches(state.size(), state.pairs))
+      build_pair_index(state.pairs, state.position, box_, images_hold(), state.pair_index);
   }
 
   void set_box(const Box& box) override {
@@ -65,10 +64,22 @@ public:
     }
     const std::size_t blocks = (np + kBlock - 1) / kBlock;
     out.block_sums.resize(blocks);
-    if (thread_count() == 1)
-      evaluate_serial(state, h, out);
+    // The state's index when built for its pairs (O(1) to check), else one of our own.
+    const PairIndex* index = &state.pair_index;
+    if (!index->matches(n, state.pairs)) {
+      build_pair_index(state.pairs, state.position, box_, images_hold(), out.own_index);
+      index = &out.own_index;
+    }
+    const bool images = Periodic && index->has_images(box_);
+    const bool serial = thread_count() == 1;
+    if (serial && images)
+      evaluate_serial<Image::stored>(state, *index, h, out);
+    else if (serial)
+      evaluate_serial<Image::rounded>(state, *index, h, out);
+    else if (images)
+      evaluate_threaded<Image::stored>(state, *index, h, out);
     else
-      evaluate_threaded(state, h, out);
+      evaluate_threaded<Image::rounded>(state, *index, h, out);
 
     out.virial = 0;
     out.contacts = 0;
@@ -106,14 +117,26 @@ public:
   }
 
 private:
+  // How the pair loop finds the minimum image in a periodic box: the shift stored with the pair
+  // index at the list build, or by rounding dx / lx (the same value; src/core/pair_index.hpp).
+  enum class Image { stored, rounded };
+
+  // True when stored image shifts hold until the next list build (src/core/pair_index.hpp);
+  // never for a fixed pair (no list, no rebuild bound on how far the disks go).
+  bool images_hold() const { return Periodic && list_ && list_->images_hold(); }
+
   // The terms of listed pair k, or nothing when it does not touch (then its history and slip
   // rate are written 0, the erased history). Returns true when it touches.
-  bool pair_term(const State& state, double h, std::size_t k, int i, int j, Forces& out,
-                 PairTerms& t, BlockSums& sums) const {
+  template <Image How>
+  bool pair_term(const State& state, const PairIndex& index, double h, std::size_t k, int i, int j,
+                 Forces& out, PairTerms& t, BlockSums& sums) const {
     const double* x = state.position.data();
     const double* radius = particles_.radius.data();
     double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
-    if constexpr (Periodic) {
+    if constexpr (Periodic && How == Image::stored) {
+      dx -= index.image[2 * k];
+      dy -= index.image[2 * k + 1];
+    } else if constexpr (Periodic) {
       dx -= box_.lx * round_to_integer(dx * inv_lx_);
       dy -= box_.ly * round_to_integer(dy * inv_ly_);
     }
@@ -163,7 +186,8 @@ private:
   // then receives its terms in increasing pair order starting from 0, which is the order of the
   // threaded path's per-disk sum (j entries before i entries, src/core/pair_index.hpp), so the
   // bits are the same; no per-pair scratch and no summing pass.
-  void evaluate_serial(const State& state, double h, Forces& out) const {
+  template <Image How>
+  void evaluate_serial(const State& state, const PairIndex& index, double h, Forces& out) const {
     out.force.setZero();
     out.torque.setZero();
     double* force = out.force.data();
@@ -176,7 +200,7 @@ private:
       for (std::size_t k = b * kBlock; k < end; ++k) {
         const int i = pairs[k].i, j = pairs[k].j;
         PairTerms t;
-        if (!pair_term(state, h, k, i, j, out, t, sums)) continue;
+        if (!pair_term<How>(state, index, h, k, i, j, out, t, sums)) continue;
         force[2 * i] += t.fx;
         force[2 * i + 1] += t.fy;
         force[2 * j] -= t.fx;
@@ -192,12 +216,12 @@ private:
 
   // Several threads: the pair terms in parallel into per-pair scratch, then each disk sums its
   // own pairs in list order through the per-disk index.
-  void evaluate_threaded(const State& state, double h, Forces& out) const {
+  template <Image How>
+  void evaluate_threaded(const State& state, const PairIndex& index, double h, Forces& out) const {
     const int n = state.size();
     const std::size_t np = state.pairs.size();
     const std::size_t blocks = out.block_sums.size();
     out.pair_terms.resize(np);
-    const PairIndex* index = nullptr; // the state's, or one of our own (set between the loops)
     const Pair* pairs = state.pairs.data();
     PairTerms* terms = out.pair_terms.data();
 
@@ -209,28 +233,16 @@ private:
         const std::size_t end = std::min(np, (b + 1) * kBlock);
         for (std::size_t k = b * kBlock; k < end; ++k) {
           const int i = pairs[k].i, j = pairs[k].j;
-          sums.fingerprint += pair_fingerprint(k, i, j);
-          if (!pair_term(state, h, k, i, j, out, terms[k], sums)) terms[k] = PairTerms{};
+          if (!pair_term<How>(state, index, h, k, i, j, out, terms[k], sums))
+            terms[k] = PairTerms{};
         }
         out.block_sums[b] = sums;
       }
 
-#pragma omp single
-      {
-        std::uint64_t print = 0;
-        for (const BlockSums& sums : out.block_sums)
-          print += sums.fingerprint;
-        index = &state.pair_index;
-        if (!index->matches(n, np, print)) { // an index not built for these pairs
-          build_pair_index(state.pairs, n, out.own_index);
-          index = &out.own_index;
-        }
-      }
-
       // Each disk sums its pairs in list order: as j (minus), then as i (plus).
-      const std::int32_t* row = index->row_start.data();
-      const std::int32_t* col = index->column_start.data();
-      const std::int32_t* col_pair = index->column_pair.data();
+      const std::int32_t* row = index.row_start.data();
+      const std::int32_t* col = index.column_start.data();
+      const std::int32_t* col_pair = index.column_pair.data();
       double* force = out.force.data();
       double* torque = out.torque.data();
 #pragma omp for schedule(static)

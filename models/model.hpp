@@ -36,7 +36,6 @@ struct BlockSums {
   double virial = 0;
   int contacts = 0;
   double max_overlap = 0;
-  std::uint64_t fingerprint = 0; // of the block's pairs (src/core/pair_index.hpp)
 };
 
 struct Forces {

@@ -48,7 +48,7 @@ void NeighbourList::rebuild(State& state, bool keep_history) {
     state.history = std::move(history);
   }
   state.pairs = std::move(fresh);
-  build_pair_index(state.pairs, state.size(), state.pair_index);
+  build_pair_index(state.pairs, state.position, box_, images_hold(), state.pair_index);
   reference_ = state.position;
   ++builds_;
 }

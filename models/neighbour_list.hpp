@@ -22,6 +22,13 @@ public:
   bool refresh(State& state, bool keep_history);
   void rebuild(State& state, bool keep_history);
   long builds() const { return builds_; }
+  // True when the box is periodic and large enough that a listed pair's minimum image cannot
+  // change before the next build: its separation stays below 2 R_max + 2 skin (no disk moves
+  // more than skin / 2), which must be under half of each box length (src/core/pair_index.hpp).
+  bool images_hold() const {
+    const double reach = 2 * max_radius_ + 2 * skin_;
+    return box_.periodic && 2 * reach < box_.lx && 2 * reach < box_.ly;
+  }
   // A new box (compression): the next refresh rebuilds the list.
   void set_box(const Box& box) {
     box_ = box;

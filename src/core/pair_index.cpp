@@ -1,10 +1,10 @@
 #include "src/core/pair_index.hpp"
 
-#include "src/core/state.hpp"
-
 namespace granudiff {
 
-void build_pair_index(const std::vector<Pair>& pairs, int n, PairIndex& index) {
+void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, const Box& box,
+                      bool images_valid, PairIndex& index) {
+  const int n = static_cast<int>(position.cols());
   index.row_start.assign(n + 1, 0);
   index.column_start.assign(n + 1, 0);
   for (const Pair& p : pairs)
@@ -15,11 +15,24 @@ void build_pair_index(const std::vector<Pair>& pairs, int n, PairIndex& index) {
   }
   index.column_pair.resize(pairs.size());
   std::vector<std::int32_t> fill(index.column_start.begin(), index.column_start.end() - 1);
-  index.fingerprint = 0;
-  for (std::size_t k = 0; k < pairs.size(); ++k) { // increasing k: each column stays sorted
+  for (std::size_t k = 0; k < pairs.size(); ++k) // increasing k: each column stays sorted
     index.column_pair[fill[pairs[k].j]++] = static_cast<std::int32_t>(k);
-    index.fingerprint += pair_fingerprint(k, pairs[k].i, pairs[k].j);
+
+  index.image.clear();
+  if (images_valid && box.periodic) {
+    index.image.resize(2 * pairs.size());
+    const double inv_lx = 1 / box.lx, inv_ly = 1 / box.ly;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const int i = pairs[k].i, j = pairs[k].j;
+      // The expressions of the pair loop's minimum image, so the shifts are its very values.
+      index.image[2 * k] = box.lx * round_to_integer((position(0, i) - position(0, j)) * inv_lx);
+      index.image[2 * k + 1] =
+          box.ly * round_to_integer((position(1, i) - position(1, j)) * inv_ly);
+    }
   }
+  index.image_lx = box.lx;
+  index.image_ly = box.ly;
+  index.pairs_id = pairs.id();
 }
 
 } // namespace granudiff

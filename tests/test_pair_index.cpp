@@ -1,0 +1,129 @@
+// The pair list's identity (src/core/pair_list.hpp) and the index built for it
+// (src/core/pair_index.hpp): a replaced pair list is never summed with a stale index.
+//
+// References: the index is checked against the definition (the pairs of each disk, in increasing
+// pair order, found by scanning the list); the forces of a state whose pairs were replaced are
+// checked against the one-thread evaluation, which sums pair by pair in list order and reads no
+// per-disk index, exactly (the same additions in the same order); the image shifts against the
+// minimum image of the positions (exact: the same expression).
+#include "models/model.hpp"
+#include "src/core/pair_index.hpp"
+#include "src/run/simulation.hpp"
+#include "src/scene/scene.hpp"
+#include "tests/problems/kicked_packing.hpp"
+
+#include <catch2/catch.hpp>
+#include <omp.h>
+
+#include <cmath>
+#include <vector>
+
+using namespace granudiff;
+using granudiff::test::kKickedPacking;
+
+TEST_CASE("pair list ids: a copy keeps the id, every change gives a new one", "[pairs]") {
+  PairList a = std::vector<Pair>{{0, 1}, {0, 2}};
+  const PairList b = a;
+  CHECK(b.id() == a.id());
+  PairList c = std::vector<Pair>{{0, 1}, {0, 2}}; // equal pairs, another list
+  CHECK(c.id() != a.id());
+  c.push_back({1, 2});
+  const auto after_push = c.id();
+  CHECK(after_push != b.id());
+  c = std::vector<Pair>{{0, 1}};
+  CHECK(c.id() != after_push);
+  PairList moved = std::move(a);
+  CHECK(moved.id() == b.id());
+  CHECK(a.id() != b.id()); // the emptied list is not what the id named
+  CHECK(a.empty());
+}
+
+TEST_CASE("pair index: definition, image shifts and ties to the list and box", "[pairs]") {
+  const int n = 5;
+  Eigen::Array2Xd x(2, n);
+  x << 0.5, 9.7, 3.0, 10.4, 25.0, //
+      1.0, 0.2, 9.9, 1.1, -3.0;
+  const Box box{10.0, 10.0, true};
+  const PairList pairs = std::vector<Pair>{{0, 1}, {0, 3}, {1, 2}, {1, 4}, {2, 3}, {3, 4}};
+  PairIndex index;
+  build_pair_index(pairs, x, box, true, index);
+  REQUIRE(index.matches(n, pairs));
+  for (int d = 0; d < n; ++d) {
+    std::vector<int> expected, got;
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (pairs[k].j == d) expected.push_back(static_cast<int>(k));
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (pairs[k].i == d) expected.push_back(static_cast<int>(k));
+    for (int c = index.column_start[d]; c < index.column_start[d + 1]; ++c)
+      got.push_back(index.column_pair[c]);
+    for (int k = index.row_start[d]; k < index.row_start[d + 1]; ++k)
+      got.push_back(k);
+    CHECK(got == expected);
+  }
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const int i = pairs[k].i, j = pairs[k].j;
+    double dx = x(0, i) - x(0, j), dy = x(1, i) - x(1, j);
+    minimum_image<true>(box, dx, dy);
+    CHECK(x(0, i) - x(0, j) - index.image[2 * k] == dx);
+    CHECK(x(1, i) - x(1, j) - index.image[2 * k + 1] == dy);
+    CHECK(std::abs(dx) <= 5.0);
+  }
+  CHECK(index.has_images(box));
+  CHECK_FALSE(index.has_images(Box{10.5, 10.0, true})); // another box: shifts not used
+  const PairList other = std::vector<Pair>{{0, 1}, {0, 3}, {1, 2}, {1, 4}, {2, 4}, {3, 4}};
+  CHECK_FALSE(index.matches(n, other)); // same size, other pairs
+  PairIndex open;
+  build_pair_index(pairs, x, box, false, open);
+  CHECK(open.image.empty());
+  CHECK_FALSE(open.has_images(box));
+}
+
+// A state whose pairs were replaced (same count, other pairs) while its index stayed: on two
+// threads the forces must equal the one-thread sum over the new pairs, bit for bit.
+TEST_CASE("pair index: replaced pairs are never summed with a stale index", "[pairs][threads]") {
+  Simulation sim = build_simulation(parse_scene(kKickedPacking, {}));
+  for (int s = 0; s < 200; ++s)
+    sim.stepper->step(sim.state, *sim.model);
+  const Model& model = *sim.model;
+  State replaced = sim.state; // pairs and index copied together: index current
+  REQUIRE(replaced.pair_index.matches(replaced.size(), replaced.pairs));
+
+  // Drop the first touching pair and list another, not touching, in its sorted place: the same
+  // count, so only the list's identity tells the old index from a valid one.
+  Forces before;
+  omp_set_num_threads(1);
+  model.evaluate(sim.state, 0.0, before);
+  std::vector<Pair> list = sim.state.pairs.list();
+  std::vector<double> history = sim.state.history;
+  std::size_t touching = 0;
+  while (before.history.size() > touching && before.history[touching] == 0 &&
+         before.slip_rate[touching] == 0)
+    ++touching;
+  REQUIRE(touching < list.size());
+  const Pair dropped = list[touching];
+  list.erase(list.begin() + touching);
+  history.erase(history.begin() + touching);
+  const Pair added{dropped.i, dropped.i == 0 ? replaced.size() - 1 : 0};
+  const Pair lo{std::min(added.i, added.j), std::max(added.i, added.j)};
+  auto at = std::lower_bound(list.begin(), list.end(), lo, [](const Pair& a, const Pair& b) {
+    return a.i < b.i || (a.i == b.i && a.j < b.j);
+  });
+  REQUIRE((at == list.end() || at->i != lo.i || at->j != lo.j));
+  history.insert(history.begin() + (at - list.begin()), 0.0);
+  list.insert(at, lo);
+  replaced.pairs = list;
+  replaced.history = history;
+  REQUIRE(replaced.pairs.size() == sim.state.pairs.size());
+  CHECK_FALSE(replaced.pair_index.matches(replaced.size(), replaced.pairs));
+
+  Forces one, two;
+  model.evaluate(replaced, 0.0, one);
+  omp_set_num_threads(2);
+  model.evaluate(replaced, 0.0, two);
+  omp_set_num_threads(1);
+  CHECK((one.force == two.force).all());
+  CHECK((one.torque == two.torque).all());
+  CHECK(one.contacts == before.contacts - 1);
+  // The dropped contact's force is missing on its disks: the pair list was really used.
+  CHECK((one.force.col(dropped.j) != before.force.col(dropped.j)).any());
+}
