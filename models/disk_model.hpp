@@ -11,6 +11,7 @@
 #include "models/contact_law.hpp"
 #include "models/model.hpp"
 #include "models/neighbour_list.hpp"
+#include "src/core/threads.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,17 +29,18 @@ public:
     if (list_) {
       list_->refresh(state, Law::has_history);
     } else if (state.pairs.empty()) { // two-disk scene: one fixed pair
-      state.pairs = {{0, 1}};
+      state.pairs = std::vector<Pair>{{0, 1}};
       if constexpr (Law::has_history) state.history.assign(1, 0.0);
     }
     // Pairs set from outside (a file, a copy) get their index here; the list builds its own.
-    const PairIndex& index = state.pair_index;
-    if (!index.matches(state.size(), state.pairs.size(), index.fingerprint))
-      build_pair_index(state.pairs, state.size(), state.pair_index);
+    if (!state.pair_index.matches(state.size(), state.pairs))
+      build_pair_index(state.pairs, state.position, box_, images_hold(), state.pair_index);
   }
 
   void set_box(const Box& box) override {
     box_ = box;
+    inv_lx_ = 1 / box.lx;
+    inv_ly_ = 1 / box.ly;
     if (list_) list_->set_box(box);
   }
   void save(Archive& out) const override {
@@ -60,117 +62,24 @@ public:
       out.history.resize(np);
       out.slip_rate.resize(np);
     }
-    out.pair_terms.resize(np);
-    const PairIndex* index = nullptr; // the state's, or one of our own (set between the loops)
     const std::size_t blocks = (np + kBlock - 1) / kBlock;
     out.block_sums.resize(blocks);
-
-    const double* x = state.position.data();
-    const double* v = state.velocity.data();
-    const double* w = state.omega.data();
-    const double* radius = particles_.radius.data();
-    const Pair* pairs = state.pairs.data();
-    const double* history = state.history.data();
-    PairTerms* terms = out.pair_terms.data();
-    double* history_out = out.history.data();
-    double* slip_out = out.slip_rate.data();
-    const double lx = box_.lx, ly = box_.ly, inv_lx = 1 / lx, inv_ly = 1 / ly;
-
-#pragma omp parallel
-    {
-#pragma omp for schedule(static)
-      for (std::size_t b = 0; b < blocks; ++b) {
-        BlockSums sums;
-        const std::size_t end = std::min(np, (b + 1) * kBlock);
-        for (std::size_t k = b * kBlock; k < end; ++k) {
-          const int i = pairs[k].i, j = pairs[k].j;
-          sums.fingerprint += pair_fingerprint(k, i, j);
-          double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
-          if constexpr (Periodic) {
-            dx -= lx * round_to_integer(dx * inv_lx);
-            dy -= ly * round_to_integer(dy * inv_ly);
-          }
-          const double reach = radius[i] + radius[j];
-          const double r2 = dx * dx + dy * dy;
-          if (r2 >= reach * reach) { // not touching: no force, history 0 (erased)
-            terms[k] = PairTerms{};
-            if constexpr (Law::has_history) history_out[k] = 0, slip_out[k] = 0;
-            continue;
-          }
-          ContactGeometry g;
-          g.r = std::sqrt(r2);
-          const double inv_r = 1 / g.r;
-          g.nx = dx * inv_r;
-          g.ny = dy * inv_r;
-          g.delta = reach - g.r;
-          g.sqrt_delta = std::sqrt(g.delta);
-          const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
-          g.vn = dvx * g.nx + dvy * g.ny;
-          double s_trial = 0;
-          if constexpr (Law::has_history) {
-            g.li = radius[i] - 0.5 * g.delta;
-            g.lj = radius[j] - 0.5 * g.delta;
-            g.vt = (-dvx * g.ny + dvy * g.nx) - (g.li * w[i] + g.lj * w[j]);
-            s_trial = history[k] + h * g.vt;
-          }
-          const PairForce f = law_.evaluate(g, s_trial);
-          // F on i = fn n + ft t with t = (-n_y, n_x); the opposite on j.
-          PairTerms& t = terms[k];
-          t.fx = f.fn * g.nx - f.ft * g.ny;
-          t.fy = f.fn * g.ny + f.ft * g.nx;
-          if constexpr (Law::has_history) {
-            history_out[k] = f.history;
-            slip_out[k] = g.vt;
-            // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
-            // give tau = -l F_t (same sign on the two disks).
-            t.torque_i = -g.li * f.ft;
-            t.torque_j = -g.lj * f.ft;
-          }
-          sums.virial += g.r * f.fn;
-          ++sums.contacts;
-          sums.max_overlap = std::max(sums.max_overlap, g.delta / reach);
-        }
-        out.block_sums[b] = sums;
-      }
-
-#pragma omp single
-      {
-        std::uint64_t print = 0;
-        for (const BlockSums& sums : out.block_sums)
-          print += sums.fingerprint;
-        index = &state.pair_index;
-        if (!index->matches(n, np, print)) { // an index not built for these pairs
-          build_pair_index(state.pairs, n, out.own_index);
-          index = &out.own_index;
-        }
-      }
-
-      // Each disk sums its pairs in list order: as j (minus), then as i (plus).
-      const std::int32_t* row = index->row_start.data();
-      const std::int32_t* col = index->column_start.data();
-      const std::int32_t* col_pair = index->column_pair.data();
-      double* force = out.force.data();
-      double* torque = out.torque.data();
-#pragma omp for schedule(static)
-      for (int d = 0; d < n; ++d) {
-        double fx = 0, fy = 0, tz = 0;
-        for (int c = col[d]; c < col[d + 1]; ++c) {
-          const PairTerms& t = terms[col_pair[c]];
-          fx -= t.fx;
-          fy -= t.fy;
-          if constexpr (Law::has_history) tz += t.torque_j;
-        }
-        for (int k = row[d]; k < row[d + 1]; ++k) {
-          const PairTerms& t = terms[k];
-          fx += t.fx;
-          fy += t.fy;
-          if constexpr (Law::has_history) tz += t.torque_i;
-        }
-        force[2 * d] = fx;
-        force[2 * d + 1] = fy;
-        torque[d] = tz;
-      }
+    // The state's index when built for its pairs (O(1) to check), else one of our own.
+    const PairIndex* index = &state.pair_index;
+    if (!index->matches(n, state.pairs)) {
+      build_pair_index(state.pairs, state.position, box_, images_hold(), out.own_index);
+      index = &out.own_index;
     }
+    const bool images = Periodic && index->has_images(box_);
+    const bool serial = thread_count() == 1;
+    if (serial && images)
+      evaluate_serial<Image::stored>(state, *index, h, out);
+    else if (serial)
+      evaluate_serial<Image::rounded>(state, *index, h, out);
+    else if (images)
+      evaluate_threaded<Image::stored>(state, *index, h, out);
+    else
+      evaluate_threaded<Image::rounded>(state, *index, h, out);
 
     out.virial = 0;
     out.contacts = 0;
@@ -208,10 +117,161 @@ public:
   }
 
 private:
+  // How the pair loop finds the minimum image in a periodic box: the shift stored with the pair
+  // index at the list build, or by rounding dx / lx (the same value; src/core/pair_index.hpp).
+  enum class Image { stored, rounded };
+
+  // True when stored image shifts hold until the next list build (src/core/pair_index.hpp);
+  // never for a fixed pair (no list, no rebuild bound on how far the disks go).
+  bool images_hold() const { return Periodic && list_ && list_->images_hold(); }
+
+  // The terms of listed pair k, or nothing when it does not touch (then its history and slip
+  // rate are written 0, the erased history). Returns true when it touches.
+  template <Image How>
+  bool pair_term(const State& state, const PairIndex& index, double h, std::size_t k, int i, int j,
+                 Forces& out, PairTerms& t, BlockSums& sums) const {
+    const double* x = state.position.data();
+    const double* radius = particles_.radius.data();
+    double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+    if constexpr (Periodic && How == Image::stored) {
+      dx -= index.image[2 * k];
+      dy -= index.image[2 * k + 1];
+    } else if constexpr (Periodic) {
+      dx -= box_.lx * round_to_integer(dx * inv_lx_);
+      dy -= box_.ly * round_to_integer(dy * inv_ly_);
+    }
+    const double reach = radius[i] + radius[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= reach * reach) {
+      if constexpr (Law::has_history) out.history[k] = 0, out.slip_rate[k] = 0;
+      return false;
+    }
+    const double* v = state.velocity.data();
+    const double* w = state.omega.data();
+    ContactGeometry g;
+    g.r = std::sqrt(r2);
+    const double inv_r = 1 / g.r;
+    g.nx = dx * inv_r;
+    g.ny = dy * inv_r;
+    g.delta = reach - g.r;
+    g.sqrt_delta = std::sqrt(g.delta);
+    const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
+    g.vn = dvx * g.nx + dvy * g.ny;
+    double s_trial = 0;
+    if constexpr (Law::has_history) {
+      g.li = radius[i] - 0.5 * g.delta;
+      g.lj = radius[j] - 0.5 * g.delta;
+      g.vt = (-dvx * g.ny + dvy * g.nx) - (g.li * w[i] + g.lj * w[j]);
+      s_trial = state.history[k] + h * g.vt;
+    }
+    const PairForce f = law_.evaluate(g, s_trial);
+    // F on i = fn n + ft t with t = (-n_y, n_x); the opposite on j.
+    t.fx = f.fn * g.nx - f.ft * g.ny;
+    t.fy = f.fn * g.ny + f.ft * g.nx;
+    if constexpr (Law::has_history) {
+      out.history[k] = f.history;
+      out.slip_rate[k] = g.vt;
+      // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
+      // give tau = -l F_t (same sign on the two disks).
+      t.torque_i = -g.li * f.ft;
+      t.torque_j = -g.lj * f.ft;
+    }
+    sums.virial += g.r * f.fn;
+    ++sums.contacts;
+    sums.max_overlap = std::max(sums.max_overlap, g.delta / reach);
+    return true;
+  }
+
+  // One thread: each pair's terms go straight into the per-disk sums, in pair order. Disk d
+  // then receives its terms in increasing pair order starting from 0, which is the order of the
+  // threaded path's per-disk sum (j entries before i entries, src/core/pair_index.hpp), so the
+  // bits are the same; no per-pair scratch and no summing pass.
+  template <Image How>
+  void evaluate_serial(const State& state, const PairIndex& index, double h, Forces& out) const {
+    out.force.setZero();
+    out.torque.setZero();
+    double* force = out.force.data();
+    double* torque = out.torque.data();
+    const Pair* pairs = state.pairs.data();
+    const std::size_t np = state.pairs.size();
+    for (std::size_t b = 0; b < out.block_sums.size(); ++b) {
+      BlockSums sums;
+      const std::size_t end = std::min(np, (b + 1) * kBlock);
+      for (std::size_t k = b * kBlock; k < end; ++k) {
+        const int i = pairs[k].i, j = pairs[k].j;
+        PairTerms t;
+        if (!pair_term<How>(state, index, h, k, i, j, out, t, sums)) continue;
+        force[2 * i] += t.fx;
+        force[2 * i + 1] += t.fy;
+        force[2 * j] -= t.fx;
+        force[2 * j + 1] -= t.fy;
+        if constexpr (Law::has_history) {
+          torque[i] += t.torque_i;
+          torque[j] += t.torque_j;
+        }
+      }
+      out.block_sums[b] = sums;
+    }
+  }
+
+  // Several threads: the pair terms in parallel into per-pair scratch, then each disk sums its
+  // own pairs in list order through the per-disk index.
+  template <Image How>
+  void evaluate_threaded(const State& state, const PairIndex& index, double h, Forces& out) const {
+    const int n = state.size();
+    const std::size_t np = state.pairs.size();
+    const std::size_t blocks = out.block_sums.size();
+    out.pair_terms.resize(np);
+    const Pair* pairs = state.pairs.data();
+    PairTerms* terms = out.pair_terms.data();
+
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (std::size_t b = 0; b < blocks; ++b) {
+        BlockSums sums;
+        const std::size_t end = std::min(np, (b + 1) * kBlock);
+        for (std::size_t k = b * kBlock; k < end; ++k) {
+          const int i = pairs[k].i, j = pairs[k].j;
+          if (!pair_term<How>(state, index, h, k, i, j, out, terms[k], sums))
+            terms[k] = PairTerms{};
+        }
+        out.block_sums[b] = sums;
+      }
+
+      // Each disk sums its pairs in list order: as j (minus), then as i (plus).
+      const std::int32_t* row = index.row_start.data();
+      const std::int32_t* col = index.column_start.data();
+      const std::int32_t* col_pair = index.column_pair.data();
+      double* force = out.force.data();
+      double* torque = out.torque.data();
+#pragma omp for schedule(static)
+      for (int d = 0; d < n; ++d) {
+        double fx = 0, fy = 0, tz = 0;
+        for (int c = col[d]; c < col[d + 1]; ++c) {
+          const PairTerms& t = terms[col_pair[c]];
+          fx -= t.fx;
+          fy -= t.fy;
+          if constexpr (Law::has_history) tz += t.torque_j;
+        }
+        for (int k = row[d]; k < row[d + 1]; ++k) {
+          const PairTerms& t = terms[k];
+          fx += t.fx;
+          fy += t.fy;
+          if constexpr (Law::has_history) tz += t.torque_i;
+        }
+        force[2 * d] = fx;
+        force[2 * d + 1] = fy;
+        torque[d] = tz;
+      }
+    }
+  }
+
   // Pairs per block of the virial sum: fixed, so the sum's order is the same on any thread count.
   static constexpr std::size_t kBlock = 512;
   Law law_;
   std::optional<NeighbourList> list_;
+  double inv_lx_ = 1 / box_.lx, inv_ly_ = 1 / box_.ly;
 };
 
 } // namespace granudiff
