@@ -1,5 +1,6 @@
 #include "integrators/euler_maruyama.hpp"
 #include "integrators/cached_forces.hpp"
+#include "src/core/threads.hpp"
 
 #include <cmath>
 
@@ -25,7 +26,7 @@ void EulerMaruyama::step(State& state, Model& model) {
   double* w = state.omega.data();
   const double* force = forces_.force.data();
   const double* torque = forces_.torque.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (int i = 0; i < n; ++i) {
     for (int c = 2 * i; c < 2 * i + 2; ++c) {
       x[c] += h * v[c]; // first: the drift of x uses v^n
@@ -35,7 +36,7 @@ void EulerMaruyama::step(State& state, Model& model) {
   }
   if (agitation) add_kicks(*agitation, p, state.step, h, 1.0, state.velocity);
   const std::int64_t np = static_cast<std::int64_t>(state.history.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kParallelMin)
   for (std::int64_t k = 0; k < np; ++k)
     state.history[k] += h * forces_.slip_rate[k];
   state.time += h;

@@ -6,6 +6,7 @@
 #include "models/model.hpp"
 #include "src/core/particles.hpp"
 #include "src/core/state.hpp"
+#include "src/core/threads.hpp"
 
 namespace granudiff {
 
@@ -21,7 +22,7 @@ inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
   const double* torque = f.torque.data();
   const double* inv_mass = p.inv_mass.data();
   const double* inv_inertia = p.inv_inertia.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (int i = 0; i < n; ++i) {
     v[2 * i] += (force[2 * i] * inv_mass[i]) * half;
     v[2 * i + 1] += (force[2 * i + 1] * inv_mass[i]) * half;

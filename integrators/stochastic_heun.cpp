@@ -1,5 +1,6 @@
 #include "integrators/stochastic_heun.hpp"
 #include "integrators/cached_forces.hpp"
+#include "src/core/threads.hpp"
 
 #include <cmath>
 
@@ -41,7 +42,7 @@ void StochasticHeun::step(State& state, Model& model) {
     double* px = predictor_.position.data();
     double* pv = predictor_.velocity.data();
     double* pw = predictor_.omega.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (int i = 0; i < n; ++i) {
       for (int c = 2 * i; c < 2 * i + 2; ++c) {
         drift[c] = force[c] * inv_mass[i] - gamma * v[c];
@@ -60,7 +61,7 @@ void StochasticHeun::step(State& state, Model& model) {
   }
   const std::int64_t np = static_cast<std::int64_t>(state.history.size());
   predictor_.history.resize(np);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kParallelMin)
   for (std::int64_t k = 0; k < np; ++k)
     predictor_.history[k] = state.history[k] + h * start_.slip_rate[k];
   model.evaluate(predictor_, 0.0, predicted_); // projects s~ on the predicted cap
@@ -77,7 +78,7 @@ void StochasticHeun::step(State& state, Model& model) {
     const double* force = predicted_.force.data();
     const double* torque = start_.torque.data();
     const double* ptorque = predicted_.torque.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (int i = 0; i < n; ++i) {
       for (int c = 2 * i; c < 2 * i + 2; ++c) {
         x[c] += half * (v[c] + pv[c]);
@@ -87,7 +88,7 @@ void StochasticHeun::step(State& state, Model& model) {
       w[i] += half * (torque[i] + ptorque[i]) * inv_inertia[i];
     }
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kParallelMin)
   for (std::int64_t k = 0; k < np; ++k)
     state.history[k] += half * (start_.slip_rate[k] + predicted_.slip_rate[k]);
   state.time += h;

@@ -12,6 +12,7 @@
 // Gamma / (2 gamma m^2) as dt -> 0, i.e. T = m <v^2> / 2 = Gamma / (4 m gamma).
 #include "src/core/particles.hpp"
 #include "src/core/rng.hpp"
+#include "src/core/threads.hpp"
 
 #include <Eigen/Core>
 #include <array>
@@ -78,7 +79,7 @@ inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::i
                       double amplitude, double decay, Eigen::Array2Xd& out) {
   const int n = static_cast<int>(out.cols());
   // Threaded: every kick is keyed by (step, disk) alone, so any thread count gives the same bits.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (int i = 0; i < n; ++i) {
     const auto r = a.unit_kick(step, i);
     const double scale = Mode == KickOutput::impulse ? amplitude : amplitude * inv_mass[i];

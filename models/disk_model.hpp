@@ -71,7 +71,8 @@ public:
       index = &out.own_index;
     }
     const bool images = Periodic && index->has_images(box_);
-    const bool serial = thread_count() == 1;
+    // Few pairs: one thread (same bits, no wake-up cost; src/core/threads.hpp).
+    const bool serial = thread_count() == 1 || state.pairs.size() < kParallelMin;
     if (serial && images)
       evaluate_serial<Image::stored>(state, *index, h, out);
     else if (serial)

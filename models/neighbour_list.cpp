@@ -1,4 +1,5 @@
 #include "models/neighbour_list.hpp"
+#include "src/core/threads.hpp"
 
 #include "models/contact_geometry.hpp"
 #include "src/core/errors.hpp"
@@ -20,7 +21,7 @@ bool NeighbourList::refresh(State& state, bool keep_history) {
     const double* x = state.position.data();
     const double* x0 = reference_.data();
     double moved2 = 0; // a maximum: the same on any thread count
-#pragma omp parallel for schedule(static) reduction(max : moved2)
+#pragma omp parallel for schedule(static) reduction(max : moved2) if (n >= kParallelMin)
     for (int i = 0; i < n; ++i) {
       const double dx = x[2 * i] - x0[2 * i], dy = x[2 * i + 1] - x0[2 * i + 1];
       moved2 = std::max(moved2, dx * dx + dy * dy);
@@ -116,7 +117,7 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) con
   // Threads take contiguous ranges of i and their lists are joined in order: the list is the
   // same, sorted by (i, j), on any thread count.
   std::vector<std::vector<Pair>> parts;
-#pragma omp parallel
+#pragma omp parallel if (n >= kParallelMin)
   {
 #ifdef _OPENMP
     const int threads = omp_get_num_threads(), me = omp_get_thread_num();
