@@ -21,8 +21,8 @@
 // why) skips only the checks that need it, with a warning.
 #include "models/agitation.hpp"
 #include "src/core/rng.hpp"
-#include "src/scene/scene.hpp"
 #include "src/run/simulation.hpp"
+#include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
 
 #include <catch2/catch.hpp>

@@ -5,8 +5,9 @@
 // [neighbours], [run]), integrators/stepper_options.cpp ([integrator]),
 // src/protocols/prepare_params.cpp ([prepare], [jam]), src/protocols/calibration_params.cpp
 // (the calibration keys of [agitation]), src/observables/pdf.cpp, traces.cpp, fields.cpp
-// ([pdf], [traces], [fields]), src/observables/displacement.cpp ([displacement]). `granudiff keys` lists them; README "Scene keys"
-// explains them. Errors throw InputError naming the key, the value and what is allowed.
+// ([pdf], [traces], [fields]), src/observables/displacement.cpp ([displacement]). `granudiff keys`
+// lists them; README "Scene keys" explains them. Errors throw InputError naming the key, the value
+// and what is allowed.
 #include <Eigen/Core>
 #include <cstdint>
 #include <initializer_list>
