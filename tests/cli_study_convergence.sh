@@ -25,10 +25,8 @@ import csv, math, sys
 sys.path.insert(0, sys.argv[2] + "/studies/convergence")
 import two_disk
 out = sys.argv[1]
-bad = []
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok: bad.append(what)
+sys.path.insert(0, sys.argv[2] + "/tests")
+from study_checks import check, finish
 el, dm = two_disk.reference("elastic"), two_disk.reference("damped")
 check(abs(el["tc"] / el["tc_closed"] - 1) < 1e-7, f"reference elastic t_c {el['tc']:.9g} vs closed form {el['tc_closed']:.9g}")
 check(abs(el["e"] - 1) < 1e-9, f"reference elastic e {el['e']:.12g}")
@@ -59,6 +57,6 @@ for r in lg:
             check(abs(t - 1.5) > 10 * e, f"verlet {r['noise']} dt 0.5 continuum error {t - 1.5:.3f} resolved")
     if r["stepper"] == "baoab":
         check(abs(t - 1.5) < 3 * e, f"baoab {r['noise']} dt {dt}: T {t:.4f} vs 1.5 +- {e:.4f}")
-sys.exit(1 if bad else 0)
+finish()
 PY
 exit $((failures > 0))

@@ -28,10 +28,8 @@ import numpy as np
 sys.path.insert(0, sys.argv[2] + "/studies/sensitivity")
 import analyse
 out = sys.argv[1]
-bad = []
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok: bad.append(what)
+sys.path.insert(0, sys.argv[2] + "/tests")
+from study_checks import check, finish
 runs = list(csv.DictReader(open(out + "/runs.csv")))
 keys = [(r["phi"], r["T_target"], r["seed"], r["stepper"], r["dt"]) for r in runs]
 check(len(keys) == 24 and len(set(keys)) == 24, f"{len(keys)} rows, {len(set(keys))} distinct jobs")
@@ -47,6 +45,6 @@ check(abs(delta - free) < 3 * err, f"heun Delta {delta:.3f} +- {err:.3f} vs free
 bar = {(b["stepper"], float(b["dt"])): b for b in csv.DictReader(open(out + "/barriers.csv"))}
 check(bar[("verlet", 0.2)]["within"] == "0", f"verlet dt 0.2 D bias {float(bar[('verlet', 0.2)]['D_bias']):+.3f} resolved")
 check(bar[("heun", 0.2)]["within"] == "1", f"heun dt 0.2 D bias {float(bar[('heun', 0.2)]['D_bias']):+.4f} within")
-sys.exit(1 if bad else 0)
+finish()
 PY
 exit $((failures > 0))
