@@ -3,7 +3,7 @@
 (README "Sensitivity study"). A resumable driver:
 
   /usr/bin/python3 studies/sensitivity/run.py [--plan full|quick] [--results DIR] [--max-jobs K]
-                                              [--estimate]
+                                              [--workers W] [--estimate]
 
 The job list is every (seed, phi, stepper, dt, T) of the plan, cheapest first within a seed.
 Each finished run appends one row of small results (T, D, its block error, the upper-bound flag,
@@ -11,8 +11,11 @@ P, z, costs; never trajectories) to DIR/runs.csv; a rerun skips the jobs already
 calibration of each (phi, T) (verlet, dt = 5e-4, one seed) is done once and kept in
 DIR/calibration.csv: every run of that state point uses its Gamma (a fixed SDE), and reports
 its own measured T. --estimate prints the projected CPU time of what is left and exits.
+--workers W runs W jobs at once, each a one-thread process (OMP_NUM_THREADS=1); the rows are
+the same whatever W, only their order in runs.csv changes.
 """
 import argparse
+import concurrent.futures
 import csv
 import os
 import resource
@@ -150,6 +153,19 @@ def run_job(plan, j, gamma_big, scratch):
     return row
 
 
+def run_job_alone(plan, j, gamma_big):
+    """run_job in a worker process: its own scratch folder, its own child CPU clock."""
+    with tempfile.TemporaryDirectory() as scratch:
+        return run_job(plan, j, gamma_big, scratch)
+
+
+def report(runs_csv, k, n_left, j, row):
+    append_csv(runs_csv, RUN_FIELDS, {f: row.get(f, "") for f in RUN_FIELDS})
+    print(f"[{k + 1}/{n_left}] phi {j['phi']} T* {j['T_target']} seed {j['seed']} "
+          f"{j['stepper']} dt {j['dt']}: T {row['T']} D {row.get('D')} "
+          f"(upper bound {row.get('D_upper_bound', '')}) cpu {row['cpu_seconds']} s", flush=True)
+
+
 def work(plan, j):
     """Verlet-equivalent particle-steps of a job (cost per step times steps times N)."""
     return COST[j["stepper"]] * (float(j["t_run"]) + plan["equilibrate"]) / float(j["dt"]) * plan["n"]
@@ -169,6 +185,7 @@ def main():
     ap.add_argument("--plan", choices=PLANS, default="full")
     ap.add_argument("--results", default=os.path.join(HERE, "results"))
     ap.add_argument("--max-jobs", type=int, default=0, help="stop after K new runs (0: all)")
+    ap.add_argument("--workers", type=int, default=1, help="jobs at once (default 1)")
     ap.add_argument("--estimate", action="store_true")
     a = ap.parse_args()
     plan = PLANS[a.plan]
@@ -182,18 +199,16 @@ def main():
           f"{sum(float(r['cpu_seconds'] or 0) for r in done_rows) / 3600:.2f} h)", flush=True)
     if a.estimate:
         return
-    with tempfile.TemporaryDirectory() as scratch:
-        for k, j in enumerate(left):
-            if a.max_jobs and k >= a.max_jobs:
-                break
-            gamma_big = calibration(plan, j["phi"], j["T_target"], a.results, scratch)
-            row = run_job(plan, j, gamma_big, scratch)
-            append_csv(runs_csv, RUN_FIELDS, {f: row.get(f, "") for f in RUN_FIELDS})
-            print(f"[{k + 1}/{len(left)}] phi {j['phi']} T* {j['T_target']} seed {j['seed']} "
-                  f"{j['stepper']} dt {j['dt']}: T {row['T']} D {row.get('D')} "
-                  f"(upper bound {row.get('D_upper_bound', '')}) cpu {row['cpu_seconds']} s",
-                  flush=True)
-
+    if a.max_jobs:
+        left = left[:a.max_jobs]
+    with tempfile.TemporaryDirectory() as scratch:  # calibrations first, one at a time
+        gammas = [calibration(plan, j["phi"], j["T_target"], a.results, scratch) for j in left]
+    if a.workers > 1:
+        os.environ["OMP_NUM_THREADS"] = "1"
+    with concurrent.futures.ProcessPoolExecutor(max_workers=a.workers) as pool:
+        futures = {pool.submit(run_job_alone, plan, j, g): j for j, g in zip(left, gammas)}
+        for k, fut in enumerate(concurrent.futures.as_completed(futures)):
+            report(runs_csv, k, len(left), futures[fut], fut.result())
 
 if __name__ == "__main__":
     main()
