@@ -10,6 +10,10 @@
 // The damping -m gamma v is integrated exactly over the step (factor exp(-gamma dt)), so a free
 // disk has the stationary <v^2> = Gamma dt / (m^2 (1 - exp(-2 gamma dt))), which tends to
 // Gamma / (2 gamma m^2) as dt -> 0, i.e. T = m <v^2> / 2 = Gamma / (4 m gamma).
+// Bits: a uniform kick takes two 32-bit uniforms (resolution 2^-32, harmless for a bounded
+// kick), so one Philox call (four words) serves two disks: counter (step, disk / 2), words 0-1
+// for an even disk and 2-3 for an odd one. Gaussian kicks take one call per disk (53-bit
+// uniforms for Box-Muller, whose log needs the fine resolution near 0), counter (step, disk).
 #include "src/core/particles.hpp"
 #include "src/core/rng.hpp"
 #include "src/core/threads.hpp"
@@ -38,11 +42,9 @@ struct Agitation {
   // (seed, kicks stream, step, disk) and nothing else.
   std::array<double, 2> unit_kick(std::int64_t step, int disk) const {
     const CounterRng rng(seed, Stream::kicks);
-    if (noise == Noise::uniform && path_levels == 0) {
-      const auto u =
-          rng.uniform2(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(disk));
-      constexpr double half_width = 1.2247448713915890491; // sqrt(3/2): variance 1/2
-      return {half_width * (2 * u[0] - 1), half_width * (2 * u[1] - 1)};
+    if (uniform_pairs()) {
+      const auto r = unit_kick_pair(step, disk / 2);
+      return disk % 2 == 0 ? std::array<double, 2>{r[0], r[1]} : std::array<double, 2>{r[2], r[3]};
     }
     const std::int64_t m = std::int64_t{1} << path_levels;
     double gx = 0, gy = 0;
@@ -55,6 +57,17 @@ struct Agitation {
     }
     const double norm = 1.0 / std::sqrt(static_cast<double>(m));
     return {gx * norm, gy * norm};
+  }
+
+  // True when kicks come two disks to a Philox call (unit_kick_pair).
+  bool uniform_pairs() const { return noise == Noise::uniform && path_levels == 0; }
+  // The uniform unit kicks of disks 2q and 2q + 1 at `step`: (R_x, R_y) of 2q, then of 2q + 1.
+  std::array<double, 4> unit_kick_pair(std::int64_t step, int q) const {
+    const CounterRng rng(seed, Stream::kicks);
+    const auto u = rng.uniform4_32(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(q));
+    constexpr double half_width = 1.2247448713915890491; // sqrt(3/2): variance 1/2
+    return {half_width * (2 * u[0] - 1), half_width * (2 * u[1] - 1), half_width * (2 * u[2] - 1),
+            half_width * (2 * u[3] - 1)};
   }
 
   // Stationary <v^2> of a free disk under this scheme (the reference of the free-disk test).
@@ -78,18 +91,31 @@ template <KickOutput Mode>
 inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::int64_t step,
                       double amplitude, double decay, Eigen::Array2Xd& out) {
   const int n = static_cast<int>(out.cols());
+  auto apply = [&](int i, double rx, double ry) {
+    const double scale = Mode == KickOutput::impulse ? amplitude : amplitude * inv_mass[i];
+    if constexpr (Mode == KickOutput::accumulate) {
+      out(0, i) = decay * out(0, i) + scale * rx;
+      out(1, i) = decay * out(1, i) + scale * ry;
+    } else {
+      out(0, i) = scale * rx;
+      out(1, i) = scale * ry;
+    }
+  };
   // Threaded: every kick is keyed by (step, disk) alone, so any thread count gives the same bits.
+  if (a.uniform_pairs()) { // one Philox call for disks 2q and 2q + 1
+    const int pairs = (n + 1) / 2;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    for (int q = 0; q < pairs; ++q) {
+      const auto r = a.unit_kick_pair(step, q);
+      apply(2 * q, r[0], r[1]);
+      if (2 * q + 1 < n) apply(2 * q + 1, r[2], r[3]);
+    }
+    return;
+  }
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (int i = 0; i < n; ++i) {
     const auto r = a.unit_kick(step, i);
-    const double scale = Mode == KickOutput::impulse ? amplitude : amplitude * inv_mass[i];
-    if constexpr (Mode == KickOutput::accumulate) {
-      out(0, i) = decay * out(0, i) + scale * r[0];
-      out(1, i) = decay * out(1, i) + scale * r[1];
-    } else {
-      out(0, i) = scale * r[0];
-      out(1, i) = scale * r[1];
-    }
+    apply(i, r[0], r[1]);
   }
 }
 } // namespace detail

@@ -8,8 +8,8 @@
 //    variance, below dof + 5 sqrt(2 dof) (a 5-sigma bound); the histogram's area is 1 - outside /
 //    samples to 1e-12; the isotropy measure below 5 (a bin beyond 5 Poisson errors has probability
 //    6e-7).
-//  - /traces and /fields recomputed from /trajectory (positions at the same steps), to 1e-12
-//    relative (the same differences in another order).
+//  - /traces and /fields recomputed from /trajectory (positions at the same steps), to a few
+//    ulps of the largest coordinate (the same differences in another order).
 #include "src/io/hdf5_file.hpp"
 #include "src/observables/pdf.hpp"
 #include "src/observables/traces.hpp"
@@ -18,8 +18,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 using namespace granudiff;
@@ -122,13 +124,28 @@ TEST_CASE("traces and fields equal the displacements recomputed from /trajectory
       s += x(fr, i, c) - x(0, i, c);
     return s / n;
   };
+  // A displacement is a difference of positions of size L (the largest coordinate), so the two
+  // orders of summation may differ in it by a few ulps of L, not of the displacement: delta =
+  // 32 eps L bounds the difference of a component, and of a squared length |d|^2 to first order
+  // 2 (|d_x| + |d_y|) delta. A wrong displacement (a missing centre-of-mass shift, a wrong
+  // frame) is off by far more than this.
+  double big = 0;
+  for (double v : pos.data)
+    big = std::max(big, std::abs(v));
+  const double delta = 32 * std::numeric_limits<double>::epsilon() * big;
+  auto near = [&](double got, double ax, double ay) {
+    const double want = ax * ax + ay * ay;
+    const double bound = 2 * (std::abs(ax) + std::abs(ay)) * delta + 2 * delta * delta;
+    INFO("got " << got << " want " << want << " bound " << bound);
+    return std::abs(got - want) <= bound;
+  };
   for (std::size_t fr = 0; fr < frames; ++fr)
     for (std::size_t k = 0; k < 50; ++k) {
       const std::size_t i = std::size_t(disk.data[k]);
       const double dx = x(fr, i, 0) - x(0, i, 0), dy = x(fr, i, 1) - x(0, i, 1);
       const double cx = dx - com_shift(fr, 0), cy = dy - com_shift(fr, 1);
-      CHECK(raw.data[fr * 50 + k] == Approx(dx * dx + dy * dy).epsilon(1e-12).margin(1e-300));
-      CHECK(d2.data[fr * 50 + k] == Approx(cx * cx + cy * cy).epsilon(1e-12).margin(1e-300));
+      CHECK(near(raw.data[fr * 50 + k], dx, dy));
+      CHECK(near(d2.data[fr * 50 + k], cx, cy));
     }
   CHECK(d2.data[50 * 5] > 0); // the disks moved
   // Field 0 ends at step 600 = frame 3; field 1 (9000) is capped at the run, frame 10.
@@ -141,7 +158,7 @@ TEST_CASE("traces and fields equal the displacements recomputed from /trajectory
     for (int i = 0; i < n; ++i)
       for (int c = 0; c < 2; ++c)
         CHECK(d.data[2 * i + c] ==
-              Approx(x(fr, i, c) - x(0, i, c) - com_shift(fr, c)).epsilon(1e-12).margin(1e-13));
+              Approx(x(fr, i, c) - x(0, i, c) - com_shift(fr, c)).epsilon(0).margin(delta));
     CHECK(species.data[0] == 0);
     CHECK(species.data[n - 1] == 1);
   }

@@ -405,8 +405,9 @@ TEST_CASE("free disks: the noise is reproducible for a seed and changes with it"
 }
 
 // Reference: the counter-based keying. Disk k's kick at step s is a pure function of
-// (seed, step, k): sqrt(Gamma dt) / m * sqrt(3/2) (2 u - 1) with u = Philox(seed, kicks
-// stream, s, k), exactly, whatever the number of disks and the order they are visited in.
+// (seed, step, k): sqrt(Gamma dt) / m * sqrt(3/2) (2 u - 1) with u the 32-bit uniforms of
+// Philox(seed, kicks stream, s, k / 2), words 0-1 for even k and 2-3 for odd k (two disks a call,
+// models/agitation.hpp), exactly, whatever the number of disks and the order they are visited in.
 TEST_CASE("free disks: the kick of disk k at step s depends only on seed and s and k",
           "[agitation]") {
   const double gamma = 2, Gamma = 0.036, dt = 0.05;
@@ -422,9 +423,11 @@ TEST_CASE("free disks: the kick of disk k at step s depends only on seed and s a
     apply_agitation(ag, big, step, dt, v_big);
     apply_agitation(ag, small, step, dt, v_small);
     for (int k = 0; k < 1000; ++k) {
-      const auto u = rng.uniform2(static_cast<std::uint64_t>(step), k);
-      CHECK(v_big(0, k) == Approx(amplitude * (2 * u[0] - 1)).epsilon(1e-14));
-      CHECK(v_big(1, k) == Approx(amplitude * (2 * u[1] - 1)).epsilon(1e-14));
+      // Two disks a Philox call: counter (step, k / 2), words 0-1 (even k) or 2-3 (odd k).
+      const auto u = rng.uniform4_32(static_cast<std::uint64_t>(step), k / 2);
+      const int w = 2 * (k % 2);
+      CHECK(v_big(0, k) == Approx(amplitude * (2 * u[w] - 1)).epsilon(1e-14));
+      CHECK(v_big(1, k) == Approx(amplitude * (2 * u[w + 1] - 1)).epsilon(1e-14));
     }
     CHECK((v_small == v_big.leftCols(7)).all());
     // Visiting the disks backwards gives the same kicks.

@@ -25,7 +25,20 @@ public:
     return {to_unit(r[0], r[1]), to_unit(r[2], r[3])};
   }
 
+  // Four independent uniform doubles in (0, 1), 32 random bits each (the centre of their 2^-32
+  // bin): one Philox call, for noise whose resolution may be coarse (the bounded kicks serve
+  // two disks with one call).
+  std::array<double, 4> uniform4_32(std::uint64_t step, std::uint32_t index) const {
+    r123::Philox4x32::ctr_type ctr{
+        {static_cast<std::uint32_t>(step), static_cast<std::uint32_t>(step >> 32), index, stream_}};
+    auto r = r123::Philox4x32()(ctr, key_);
+    return {to_unit32(r[0]), to_unit32(r[1]), to_unit32(r[2]), to_unit32(r[3])};
+  }
+
 private:
+  static double to_unit32(std::uint32_t bits) {
+    return (static_cast<double>(bits) + 0.5) * 0x1.0p-32;
+  }
   static double to_unit(std::uint32_t lo, std::uint32_t hi) {
     std::uint64_t bits = ((static_cast<std::uint64_t>(hi) << 32) | lo) >> 11;
     return (static_cast<double>(bits) + 0.5) * 0x1.0p-53;
