@@ -136,6 +136,16 @@ void write_dataset(hid_t parent, const std::string& name, const std::vector<hsiz
   check(H5Dwrite(set.get(), H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
 }
 
+void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                   const std::int32_t* data) {
+  Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
+               "H5Screate_simple");
+  Handle set(H5Dcreate2(parent, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT),
+             H5Dclose, "H5Dcreate2");
+  check(H5Dwrite(set.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
+}
+
 namespace {
 template <class T>
 std::vector<T> read_all(hid_t parent, const std::string& name, hid_t type,

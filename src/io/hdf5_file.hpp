@@ -1,5 +1,6 @@
 #pragma once
 // Thin RAII over the HDF5 C API: handles close themselves, every call is checked.
+#include <cstdint>
 #include <hdf5.h>
 
 #include <string>
@@ -53,6 +54,10 @@ void write_dataset(hid_t parent, const std::string& name, const std::vector<hsiz
 // A fixed-size 64-bit integer dataset.
 void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
                    const long long* data);
+// The same 64-bit integer dataset, from 32-bit integers in memory (HDF5 converts, so the caller
+// makes no 64-bit copy).
+void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                   const std::int32_t* data);
 
 // Readers (throw std::runtime_error on a missing object or a type HDF5 cannot convert).
 struct DoubleArray {

@@ -60,9 +60,22 @@ std::string preparation_key(const toml::table& resolved) {
   return out.str();
 }
 
-void write_packing_group(const io::Group& g, const PackingRecord& p) {
+namespace {
+// The arrays of a /packing or /final group, by reference; velocity and omega null for a packing
+// at rest. The pairs go to the file as int64 [P, 2] from their int32 memory (HDF5 converts), so
+// no 16-byte-per-pair copy is made.
+struct GroupArrays {
+  const Eigen::Array2Xd& position;
+  const Eigen::ArrayXd& radius;
+  const std::vector<Pair>& pairs;
+  const std::vector<double>& history;
+  const Eigen::Array2Xd* velocity;
+  const Eigen::ArrayXd* omega;
+};
+
+void write_group(const io::Group& g, const PackingRecord& p, const GroupArrays& a) {
   const hid_t id = g.id();
-  h5::write_attribute(id, "n", static_cast<long long>(p.position.cols()));
+  h5::write_attribute(id, "n", static_cast<long long>(a.position.cols()));
   h5::write_attribute(id, "box", std::vector<double>{p.lx, p.ly});
   h5::write_attribute(id, "phi", p.phi);
   h5::write_attribute(id, "pressure", p.pressure);
@@ -74,21 +87,35 @@ void write_packing_group(const io::Group& g, const PackingRecord& p) {
   h5::write_attribute(id, "compression_steps", p.compression_steps);
   h5::write_attribute(id, "relaxation_steps", p.relaxation_steps);
   h5::write_attribute(id, "preparation_key", p.preparation_key);
-  const hsize_t n = p.position.cols(), np = p.pairs.size();
-  h5::write_dataset(id, "position", {n, 2}, p.position.data());
-  h5::write_dataset(id, "radius", {n}, p.radius.data());
-  std::vector<long long> pairs;
-  pairs.reserve(2 * np);
-  for (const Pair& q : p.pairs)
-    pairs.push_back(q.i), pairs.push_back(q.j);
-  h5::write_dataset(id, "pairs", {np, 2}, pairs.data());
-  h5::write_dataset(id, "history", {np}, p.history.data());
-  if (p.velocity.size()) {
-    h5::write_dataset(id, "velocity", {n, 2}, p.velocity.data());
-    h5::write_dataset(id, "omega", {n}, p.omega.data());
+  const hsize_t n = a.position.cols(), np = a.pairs.size();
+  h5::write_dataset(id, "position", {n, 2}, a.position.data());
+  h5::write_dataset(id, "radius", {n}, a.radius.data());
+  static_assert(sizeof(Pair) == 2 * sizeof(std::int32_t), "pairs are [P, 2] int32 in memory");
+  h5::write_dataset(id, "pairs", {np, 2}, reinterpret_cast<const std::int32_t*>(a.pairs.data()));
+  h5::write_dataset(id, "history", {np}, a.history.data());
+  if (a.velocity) {
+    h5::write_dataset(id, "velocity", {n, 2}, a.velocity->data());
+    h5::write_dataset(id, "omega", {n}, a.omega->data());
     h5::write_attribute(id, "time", p.time);
     h5::write_attribute(id, "step", p.step);
   }
+}
+} // namespace
+
+void write_packing_group(const io::Group& g, const PackingRecord& p) {
+  const bool moving = p.velocity.size() != 0;
+  write_group(g, p,
+              {p.position, p.radius, p.pairs, p.history, moving ? &p.velocity : nullptr,
+               moving ? &p.omega : nullptr});
+}
+
+void write_final_group(const io::Group& g, const PackingRecord& attributes, const State& s,
+                       const Eigen::ArrayXd& radius) {
+  const bool history = s.history.size() == s.pairs.size();
+  const std::vector<double> zeros(history ? 0 : s.pairs.size(), 0.0); // frictionless: no history
+  write_group(
+      g, attributes,
+      {s.position, radius, s.pairs.list(), history ? s.history : zeros, &s.velocity, &s.omega});
 }
 
 void write_compression_log(const io::Group& g, const CompressionLog& log) {

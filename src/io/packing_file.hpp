@@ -54,6 +54,12 @@ void write_packing(const std::string& path, const PackingRecord& packing, const 
 // velocity, omega, time and step) and the compression log (/compression, or a run's
 // /preparation when it prepared its packing in-process).
 void write_packing_group(const io::Group& group, const PackingRecord& packing);
+// A run's /final group straight from its state (no copy of its arrays: at large N the copies
+// were the peak memory of a run): the attributes (phi, pressure, ..., time and step aside) from
+// `attributes`, whose arrays are not read; positions, velocities, spins, pairs and histories
+// (zeros when the state keeps none) from `state`; radii from `radius`.
+void write_final_group(const io::Group& group, const PackingRecord& attributes, const State& state,
+                       const Eigen::ArrayXd& radius);
 void write_compression_log(const io::Group& group, const CompressionLog& log);
 
 // Reads a packing; a missing or malformed file is an InputError naming `key` (initial.from).

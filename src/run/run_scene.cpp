@@ -418,20 +418,14 @@ RunResult Runner::finish() {
       g.attribute("equilibration_time", c.equilibration_time);
       g.attribute("rounds", double(c.rounds));
     }
-    // The final state, so that a later run can start from this file (initial.from).
+    // The final state, so that a later run can start from this file (initial.from); its arrays
+    // are written from the State itself (copies of them were the peak memory of a large run).
     PackingRecord f;
     const State& s = sim_.state;
-    f.position = s.position;
-    f.velocity = s.velocity;
-    f.omega = s.omega;
     f.time = s.time;
     f.step = s.step;
-    f.radius = sim_.model->particles().radius;
     f.lx = sim_.model->box().lx;
     f.ly = sim_.model->box().ly;
-    f.pairs = s.pairs;
-    f.history =
-        s.history.size() == s.pairs.size() ? s.history : std::vector<double>(s.pairs.size(), 0.0);
     f.phi = scene_.disk_area() / (f.lx * f.ly);
     f.pressure = r.thermo.pressure.mean;
     f.contact_number = r.thermo.contact_number.mean;
@@ -440,7 +434,7 @@ RunResult Runner::finish() {
     f.force_residual = NAN;
     f.max_overlap = NAN;
     f.seed = static_cast<long long>(scene_.seed);
-    write_packing_group(out_->group("final"), f);
+    write_final_group(out_->group("final"), f, s, sim_.model->particles().radius);
     out_->finish();
     std::error_code ignored;
     std::filesystem::remove(checkpoint_, ignored); // the run is complete
