@@ -69,7 +69,7 @@ private:
   std::vector<double> dt_changes_;
   std::vector<std::unique_ptr<Observer>> observers_;
   std::vector<ContactEvent> events_;
-  std::vector<double> mass_;
+  std::vector<double> mass_; // per disk, for the calibration (empty without one)
   Progress progress_;
   Stage stage_ = calibrate;
   std::int64_t stage_last_ = 0, first_ = 0, last_ = 0;
@@ -293,8 +293,8 @@ void Runner::stop_for_signal(int signal) {
 }
 
 RunResult Runner::run() {
-  for (int i = 0; i < scene_.n; ++i)
-    mass_.push_back(scene_.mass);
+  if (scene_.agitation && scene_.agitation->calibration) // only the calibration reads it
+    mass_.assign(scene_.n, scene_.mass);
   if (!o_.out.empty()) {
     check_output_path(o_.out);
     checkpoint_ = checkpoint_path(o_.out);

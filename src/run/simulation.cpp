@@ -44,16 +44,17 @@ PackingRecord read_start_file(const Scene& scene) {
     return read_start(scene.from, kind);
   }
   const CheckpointContent c = read_checkpoint(scene.from, "initial.from");
-  const State s = load_state(c.parts.at("state"));
+  State s = load_state(c.parts.at("state"));
   const auto& box = c.parts.at("run").get_reals("box");
   PackingRecord p;
-  p.position = s.position;
-  p.velocity = s.velocity;
-  p.omega = s.omega;
+  p.position = std::move(s.position);
+  p.velocity = std::move(s.velocity);
+  p.omega = std::move(s.omega);
   p.time = s.time;
   p.step = s.step;
   p.pairs = s.pairs;
-  p.history = s.history.size() == s.pairs.size() ? s.history : std::vector<double>(s.pairs.size());
+  p.history = s.history.size() == s.pairs.size() ? std::move(s.history)
+                                                 : std::vector<double>(s.pairs.size());
   p.lx = box.at(0);
   p.ly = box.at(1);
   p.radius = Particles::binary(scene.n, scene.r_small, scene.r_large, scene.mass).radius;
@@ -101,16 +102,22 @@ Simulation build_simulation(const Scene& scene, const PackingRecord* start) {
   }
   sim.model = make_model(scene, box);
   sim.stepper = make_stepper(scene.integrator);
+  // A record read here is moved into the State (not held twice while the model and the first
+  // neighbour list are built: the set-up's peak memory at large N); a caller's is copied.
+  const auto take = [owned = start == &read](auto& mine, const auto& theirs) {
+    return owned ? std::move(mine) : theirs;
+  };
   if (start) {
-    s.position = start->position;
-    s.velocity = start->velocity.size() ? start->velocity : scene.velocity;
-    s.omega = start->omega.size() ? start->omega : scene.omega;
+    s.position = take(read.position, start->position);
+    s.velocity = start->velocity.size() ? take(read.velocity, start->velocity) : scene.velocity;
+    s.omega = start->omega.size() ? take(read.omega, start->omega) : scene.omega;
     s.time = start->time;
     s.step = start->step;
     if (scene.frictional()) {
-      s.pairs = start->pairs;
-      s.history = start->history;
+      s.pairs = take(read.pairs, start->pairs);
+      s.history = take(read.history, start->history);
     }
+    read = PackingRecord{};
   } else {
     s.position = scene.placement == "random"
                      ? place_randomly(sim.model->particles().radius, box, scene.seed)
@@ -118,6 +125,9 @@ Simulation build_simulation(const Scene& scene, const PackingRecord* start) {
     s.velocity = scene.velocity;
     s.omega = scene.omega;
   }
+  // Scene velocities and spins are empty when zero (src/scene/scene.hpp).
+  if (s.velocity.size() == 0) s.velocity = Eigen::Array2Xd::Zero(2, s.position.cols());
+  if (s.omega.size() == 0) s.omega = Eigen::ArrayXd::Zero(s.position.cols());
   sim.model->refresh_pairs(s);
   if (!start) reject_overlaps(sim); // a packing's disks touch, by design
   return sim;

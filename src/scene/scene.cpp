@@ -356,6 +356,8 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
   s.omega = in.scalars(kOmega, s.n);
   if (!s.velocity.allFinite()) throw InputError(kVelocity.name(), "(non-finite)", "must be finite");
   if (!s.omega.allFinite()) throw InputError(kOmega.name(), "(non-finite)", "must be finite");
+  if ((s.velocity == 0).all()) s.velocity.resize(2, 0); // empty: zeros (scene.hpp)
+  if ((s.omega == 0).all()) s.omega.resize(0);
 
   s.integrator = read_stepper_options(in);
   s.skin = in.number(kSkin);

@@ -55,6 +55,8 @@ struct Scene {
   std::string from;         // initial.from: a packing file (granudiff prepare); "" if none
   std::string placement;    // "" (explicit initial.position or initial.from) or "random"
   Eigen::Array2Xd position; // explicit positions (empty with placement = "random")
+  // Empty when all zero (the default): a scene is copied (Simulation::scene), so it holds no
+  // N-sized arrays of zeros; build_simulation makes the zeros in the State.
   Eigen::Array2Xd velocity;
   Eigen::ArrayXd omega;
   // [integrator], [neighbours]
