@@ -135,8 +135,8 @@ private:
     const double* radius = particles_.radius.data();
     double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
     if constexpr (Periodic && How == Image::stored) {
-      dx -= index.image[2 * k];
-      dy -= index.image[2 * k + 1];
+      dx -= index.shift_x(k);
+      dy -= index.shift_y(k);
     } else if constexpr (Periodic) {
       dx -= box_.lx * round_to_integer(dx * inv_lx_);
       dy -= box_.ly * round_to_integer(dy * inv_ly_);

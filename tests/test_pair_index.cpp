@@ -5,7 +5,8 @@
 // pair order, found by scanning the list); the forces of a state whose pairs were replaced are
 // checked against the one-thread evaluation, which sums pair by pair in list order and reads no
 // per-disk index, exactly (the same additions in the same order); the image shifts against the
-// minimum image of the positions (exact: the same expression).
+// minimum image of the positions (exact: the same expression), also at the largest image count
+// that 16 bits hold.
 #include "models/model.hpp"
 #include "src/core/pair_index.hpp"
 #include "src/run/simulation.hpp"
@@ -64,8 +65,8 @@ TEST_CASE("pair index: definition, image shifts and ties to the list and box", "
     const int i = pairs[k].i, j = pairs[k].j;
     double dx = x(0, i) - x(0, j), dy = x(1, i) - x(1, j);
     minimum_image<true>(box, dx, dy);
-    CHECK(x(0, i) - x(0, j) - index.image[2 * k] == dx);
-    CHECK(x(1, i) - x(1, j) - index.image[2 * k + 1] == dy);
+    CHECK(x(0, i) - x(0, j) - index.shift_x(k) == dx);
+    CHECK(x(1, i) - x(1, j) - index.shift_y(k) == dy);
     CHECK(std::abs(dx) <= 5.0);
   }
   CHECK(index.has_images(box));
@@ -76,6 +77,31 @@ TEST_CASE("pair index: definition, image shifts and ties to the list and box", "
   build_pair_index(pairs, x, box, false, open);
   CHECK(open.image.empty());
   CHECK_FALSE(open.has_images(box));
+}
+
+// Image shifts are stored as 16-bit image counts (src/core/pair_index.hpp): a count up to 32767
+// gives the minimum-image shift exactly (lx * count, the loop's own expression); one beyond it
+// (disks that far apart in unwrapped coordinates) stores no shifts, so the loop rounds itself.
+TEST_CASE("pair index: image counts in 16 bits, none stored when one does not fit", "[pairs]") {
+  const Box box{10.0, 10.0, true};
+  const PairList pairs = std::vector<Pair>{{0, 1}, {0, 2}}; // pair 1: counts -apart, apart
+  for (const double apart : {32767.0, 32768.0, -32768.0}) {
+    Eigen::Array2Xd x(2, 3);
+    x << 0.5, 9.7, 0.4 + apart * box.lx, //
+        1.0, 0.2, 0.9 - apart * box.ly;
+    PairIndex index;
+    build_pair_index(pairs, x, box, true, index);
+    const bool fits = std::abs(apart) <= 32767;
+    CHECK(index.has_images(box) == fits);
+    if (!fits) continue;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const int i = pairs[k].i, j = pairs[k].j;
+      double dx = x(0, i) - x(0, j), dy = x(1, i) - x(1, j);
+      minimum_image<true>(box, dx, dy);
+      CHECK(x(0, i) - x(0, j) - index.shift_x(k) == dx);
+      CHECK(x(1, i) - x(1, j) - index.shift_y(k) == dy);
+    }
+  }
 }
 
 // A state whose pairs were replaced (same count, other pairs) while its index stayed: on two

@@ -1,5 +1,8 @@
 #include "src/core/pair_index.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace granudiff {
 
 void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, const Box& box,
@@ -22,13 +25,18 @@ void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, co
   if (images_valid && box.periodic) {
     index.image.resize(2 * pairs.size());
     const double inv_lx = 1 / box.lx, inv_ly = 1 / box.ly;
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
+    constexpr double limit = std::numeric_limits<std::int16_t>::max();
+    bool fits = true;
+    for (std::size_t k = 0; k < pairs.size() && fits; ++k) {
       const int i = pairs[k].i, j = pairs[k].j;
-      // The expressions of the pair loop's minimum image, so the shifts are its very values.
-      index.image[2 * k] = box.lx * round_to_integer((position(0, i) - position(0, j)) * inv_lx);
-      index.image[2 * k + 1] =
-          box.ly * round_to_integer((position(1, i) - position(1, j)) * inv_ly);
+      // The expressions of the pair loop's minimum image, so lx * count is its very shift.
+      const double cx = round_to_integer((position(0, i) - position(0, j)) * inv_lx);
+      const double cy = round_to_integer((position(1, i) - position(1, j)) * inv_ly);
+      fits = std::abs(cx) <= limit && std::abs(cy) <= limit;
+      index.image[2 * k] = static_cast<std::int16_t>(fits ? cx : 0);
+      index.image[2 * k + 1] = static_cast<std::int16_t>(fits ? cy : 0);
     }
+    if (!fits) index.image.clear(); // the loop rounds instead (pair_index.hpp)
   }
   index.image_lx = box.lx;
   index.image_ly = box.ly;

@@ -12,6 +12,10 @@
 //    of the list, so a listed pair's separation stays below 2 R_max + 2 skin; while that is
 //    less than half the box on each axis the minimum image cannot change before the next build,
 //    and the shift is the same number lx * nearest_integer(dx / lx) the loop would compute.
+//    Stored as the two image counts nearest_integer(dx / lx), nearest_integer(dy / ly) in 16 bits
+//    (4 bytes a pair instead of 16 for two doubles): lx * count is then that very double. A pair
+//    whose count does not fit (disks 32768 box lengths apart: unwrapped positions of a very long
+//    run) stores no shifts at all, and the loop rounds, which gives the same value.
 // Tied to its list by the list's id (src/core/pair_list.hpp) and to the box by its lengths.
 #include "src/core/box.hpp"
 #include "src/core/pair_list.hpp"
@@ -26,7 +30,7 @@ struct PairIndex {
   std::vector<std::int32_t> row_start;    // n + 1
   std::vector<std::int32_t> column_start; // n + 1
   std::vector<std::int32_t> column_pair;  // one per pair
-  std::vector<double> image;              // 2 per pair (x, y shifts); empty: none stored
+  std::vector<std::int16_t> image;        // 2 per pair (x, y image counts); empty: none stored
   double image_lx = 0, image_ly = 0;      // the box the shifts are for
   std::uint64_t pairs_id = 0;             // PairList::id() of the pairs it was built for
 
@@ -35,6 +39,9 @@ struct PairIndex {
     return pairs_id == pairs.id() && static_cast<int>(row_start.size()) == n + 1 &&
            column_pair.size() == pairs.size();
   }
+  // The shifts of pair k (meaningful when has_images): box length times image count.
+  double shift_x(std::size_t k) const { return image_lx * image[2 * k]; }
+  double shift_y(std::size_t k) const { return image_ly * image[2 * k + 1]; }
   // True when it holds image shifts for this box.
   bool has_images(const Box& box) const {
     return !image.empty() && image_lx == box.lx && image_ly == box.ly;
