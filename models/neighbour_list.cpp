@@ -151,6 +151,7 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) con
         pairs.push_back({i, j});
     }
   }
+  if (parts.size() == 1) return std::move(parts[0]); // one thread: the list itself, no join copy
   std::size_t total = 0;
   for (const auto& part : parts)
     total += part.size();
