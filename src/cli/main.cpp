@@ -31,6 +31,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <malloc.h>
 #include <memory>
 #include <optional>
 
@@ -269,6 +270,11 @@ int tile(const std::string& source, const std::string& copies, const std::string
 } // namespace
 
 int main(int argc, char** argv) {
+  // Large arrays (>= 128 KiB) always come from mmap, so memory freed at a neighbour-list rebuild
+  // goes back to the system at once. glibc otherwise raises this threshold after the first large
+  // free, later arrays of a run at N = 1e6 come from the heap, and the rebuilds' freed arrays stay
+  // resident: 349 instead of 293 bytes per disk peak (studies/bench/PROFILE.md, "Memory").
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
   CLI::App app{"granudiff: agitated frictional granular disks"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("granudiff ") + version_number() + " (git " +
