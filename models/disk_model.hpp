@@ -27,7 +27,7 @@ public:
 
   void refresh_pairs(State& state) override {
     if (list_) {
-      list_->refresh(state, Law::has_history);
+      list_->refresh(state, particles_.radius, Law::has_history);
     } else if (state.pairs.empty()) { // two-disk scene: one fixed pair
       state.pairs = std::vector<Pair>{{0, 1}};
       if constexpr (Law::has_history) state.history.assign(1, 0.0);

@@ -12,10 +12,10 @@
 
 namespace granudiff {
 
-NeighbourList::NeighbourList(const Box& box, Eigen::ArrayXd radius, double skin)
-    : box_(box), radius_(std::move(radius)), skin_(skin), max_radius_(radius_.maxCoeff()) {}
+NeighbourList::NeighbourList(const Box& box, const Eigen::ArrayXd& radius, double skin)
+    : box_(box), skin_(skin), max_radius_(radius.maxCoeff()) {}
 
-bool NeighbourList::refresh(State& state, bool keep_history) {
+bool NeighbourList::refresh(State& state, const Eigen::ArrayXd& radius, bool keep_history) {
   const int n = state.size();
   if (reference_.cols() == n) {
     const double* x = state.position.data();
@@ -28,12 +28,12 @@ bool NeighbourList::refresh(State& state, bool keep_history) {
     }
     if (moved2 <= 0.25 * skin_ * skin_) return false;
   }
-  rebuild(state, keep_history);
+  rebuild(state, radius, keep_history);
   return true;
 }
 
-void NeighbourList::rebuild(State& state, bool keep_history) {
-  std::vector<Pair> fresh = find_pairs(state.position);
+void NeighbourList::rebuild(State& state, const Eigen::ArrayXd& radius, bool keep_history) {
+  std::vector<Pair> fresh = find_pairs(state.position, radius);
   if (keep_history) {
     // Both lists are sorted by (i, j): carry each history over in one merge.
     std::vector<double> history(fresh.size(), 0.0);
@@ -55,7 +55,8 @@ void NeighbourList::rebuild(State& state, bool keep_history) {
   ++builds_;
 }
 
-std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) const {
+std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
+                                            const Eigen::ArrayXd& radius) const {
   // A blow-up between two stability checks reaches the list first: non-finite positions have no
   // cell (indexing one would be undefined behaviour), so stop here as the check would.
   if (!position.allFinite())
@@ -142,7 +143,7 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position) con
           for (int k = start[c]; k < start[c + 1]; ++k) {
             const int j = members[k];
             if (j <= i) continue;
-            const double cut = radius_[i] + radius_[j] + skin_;
+            const double cut = radius[i] + radius[j] + skin_;
             if (separation(box_, position, i, j).r2() < cut * cut) partners.push_back(j);
           }
         }

@@ -15,12 +15,15 @@ namespace granudiff {
 
 class NeighbourList {
 public:
-  NeighbourList(const Box& box, Eigen::ArrayXd radius, double skin);
+  // `radius`: the radii the list will be built with (only their largest is kept: the radii
+  // themselves are the model's, passed to every refresh, so that the list holds no copy of them).
+  NeighbourList(const Box& box, const Eigen::ArrayXd& radius, double skin);
 
   // Rebuilds state.pairs if needed; returns true when it did. With keep_history, state.history
-  // is rebuilt alongside, each pair keeping its value.
-  bool refresh(State& state, bool keep_history);
-  void rebuild(State& state, bool keep_history);
+  // is rebuilt alongside, each pair keeping its value. `radius`: the disks' radii, the same on
+  // every call (those given to the constructor).
+  bool refresh(State& state, const Eigen::ArrayXd& radius, bool keep_history);
+  void rebuild(State& state, const Eigen::ArrayXd& radius, bool keep_history);
   long builds() const { return builds_; }
   // True when the box is periodic and large enough that a listed pair's minimum image cannot
   // change before the next build: its separation stays below 2 R_max + 2 skin (no disk moves
@@ -45,10 +48,9 @@ public:
   }
 
 private:
-  std::vector<Pair> find_pairs(const Eigen::Array2Xd& position) const;
+  std::vector<Pair> find_pairs(const Eigen::Array2Xd& position, const Eigen::ArrayXd& radius) const;
 
   Box box_;
-  Eigen::ArrayXd radius_;
   double skin_;
   double max_radius_;
   Eigen::Array2Xd reference_; // positions at the last build

@@ -120,7 +120,7 @@ TEST_CASE("neighbour list: pairs equal the brute-force O(N^2) search (periodic a
             s.position(0, i) += shift(rng) * c.box.lx, s.position(1, i) += shift(rng) * c.box.ly;
         }
         NeighbourList list(c.box, r, skin);
-        list.rebuild(s, false);
+        list.rebuild(s, r, false);
         const auto expected = brute_pairs(c.box, r, s.position, skin);
         CAPTURE(s.pairs.size(), expected.size());
         CHECK(sorted_unique(s.pairs));
@@ -138,7 +138,7 @@ TEST_CASE("neighbour list: pairs equal the brute-force O(N^2) search (periodic a
     for (int i = 0; i < n; i += 37)
       s.position(0, i) = 5000 + i, s.position(1, i) = -3000 + 2 * i;
     NeighbourList list(box, r, skin);
-    list.rebuild(s, false);
+    list.rebuild(s, r, false);
     const auto expected = brute_pairs(box, r, s.position, skin);
     CHECK(sorted_unique(s.pairs));
     CHECK(plain(s.pairs) == expected);
@@ -152,7 +152,7 @@ TEST_CASE("neighbour list: pairs equal the brute-force O(N^2) search (periodic a
     s.position << 0.1, 11.9, 6.0, 30.05, // disk 3 sits at (6.05, 6.05) once folded
         0.1, 11.9, 6.0, -17.95;
     NeighbourList list(box, r, 2.0);
-    list.rebuild(s, false);
+    list.rebuild(s, r, false);
     const auto expected = brute_pairs(box, r, s.position, 2.0);
     CHECK(plain(s.pairs) == expected);
     CHECK(expected.size() == 2); // (0, 1) through the corner, (2, 3) through the unwrap
@@ -174,7 +174,7 @@ TEST_CASE("neighbour list: histories survive rebuilds and refresh only past skin
       State s;
       s.position = random_positions(n, 0, box.lx, 0, box.ly, rng);
       NeighbourList list(box, r, skin);
-      list.rebuild(s, true);
+      list.rebuild(s, r, true);
       REQUIRE(s.history.size() == s.pairs.size());
       CHECK(std::all_of(s.history.begin(), s.history.end(), [](double h) { return h == 0; }));
 
@@ -189,7 +189,7 @@ TEST_CASE("neighbour list: histories survive rebuilds and refresh only past skin
         std::uniform_real_distribution<double> jiggle(-0.4, 0.4);
         for (int i = 0; i < n; ++i)
           s.position(0, i) += jiggle(rng), s.position(1, i) += jiggle(rng);
-        list.rebuild(s, true);
+        list.rebuild(s, r, true);
         REQUIRE(plain(s.pairs) == brute_pairs(box, r, s.position, skin));
         REQUIRE(s.history.size() == s.pairs.size());
         int kept = 0, fresh = 0;
@@ -212,7 +212,7 @@ TEST_CASE("neighbour list: histories survive rebuilds and refresh only past skin
       // keep_history = false leaves the history array alone.
       const std::vector<double> untouched = s.history;
       s.position(0, 0) += 1.0;
-      list.rebuild(s, false);
+      list.rebuild(s, r, false);
       CHECK(s.history == untouched);
 
       // refresh(): no rebuild while every disk moved at most skin / 2 from the last build.
@@ -220,10 +220,10 @@ TEST_CASE("neighbour list: histories survive rebuilds and refresh only past skin
       const long builds = list.builds();
       s.position(1, 5) += 0.149;
       s.position(0, 9) -= 0.1;
-      CHECK_FALSE(list.refresh(s, true));
+      CHECK_FALSE(list.refresh(s, r, true));
       CHECK(list.builds() == builds);
       s.position(1, 5) += 0.002; // now 0.151 > skin / 2
-      CHECK(list.refresh(s, true));
+      CHECK(list.refresh(s, r, true));
       CHECK(list.builds() == builds + 1);
       CHECK(plain(s.pairs) == brute_pairs(box, r, s.position, skin));
     }
@@ -364,14 +364,15 @@ TEST_CASE("neighbour list: a rebuild with non-finite positions is an UnstableRun
       std::mt19937_64 rng(11);
       State s;
       s.position = random_positions(n, 0, box.lx, 0, box.ly, rng);
-      NeighbourList list(box, binary_radii(n), 0.3);
-      list.rebuild(s, true);
+      const Eigen::ArrayXd r = binary_radii(n);
+      NeighbourList list(box, r, 0.3);
+      list.rebuild(s, r, true);
       // A disk thrown to infinity has moved past skin / 2: refresh rebuilds, and must refuse.
       s.position(0, 7) = std::numeric_limits<double>::infinity();
-      CHECK_THROWS_AS(list.refresh(s, true), UnstableRun);
+      CHECK_THROWS_AS(list.refresh(s, r, true), UnstableRun);
       // NaN compares false (refresh's max ignores it); a forced rebuild must still refuse.
       s.position(0, 7) = std::numeric_limits<double>::quiet_NaN();
-      CHECK_THROWS_AS(list.rebuild(s, true), UnstableRun);
+      CHECK_THROWS_AS(list.rebuild(s, r, true), UnstableRun);
     }
   }
 }
