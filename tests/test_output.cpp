@@ -3,9 +3,12 @@
 // src/run/run_scene.cpp and README "Output"; the trajectory is checked against the state the run
 // itself reached, the final state against the last frame.
 #include "src/io/output_file.hpp"
+#include "src/io/packing_file.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
+#include "tests/problems/kicked_packing.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <hdf5.h>
@@ -153,5 +156,36 @@ TEST_CASE("run file: a writer destroyed before finish() leaves no file behind", 
   } catch (const std::runtime_error&) {
   }
   CHECK(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
+// /final is written straight from the State (src/io/packing_file.hpp, write_final_group); the
+// reference is the State the run returned: read back as a start (initial.from), every array
+// equals it exactly, the pairs (int32 in memory, int64 in the file) and their histories included.
+TEST_CASE("run file: /final holds the run's final state exactly, pairs and histories included",
+          "[output]") {
+  const fs::path dir = scratch_dir("final");
+  const std::string path = (dir / "kicked.h5").string();
+  RunOptions o;
+  o.out = path;
+  const RunResult r = run_scene(parse_scene(granudiff::test::kKickedPacking, {"run.steps=300"}), o);
+  const State& s = r.sim.state;
+  REQUIRE(s.pairs.size() > 100);
+  REQUIRE(std::count_if(s.history.begin(), s.history.end(), [](double h) { return h != 0; }) > 10);
+  std::string kind;
+  const PackingRecord f = read_start(path, kind);
+  CHECK(kind == "run");
+  CHECK((f.position == s.position).all());
+  CHECK((f.velocity == s.velocity).all());
+  CHECK((f.omega == s.omega).all());
+  CHECK((f.radius == r.sim.model->particles().radius).all());
+  REQUIRE(f.pairs.size() == s.pairs.size());
+  bool same_pairs = true;
+  for (std::size_t k = 0; k < f.pairs.size(); ++k)
+    same_pairs = same_pairs && f.pairs[k].i == s.pairs[k].i && f.pairs[k].j == s.pairs[k].j;
+  CHECK(same_pairs);
+  CHECK(f.history == s.history);
+  CHECK(f.time == s.time);
+  CHECK(f.step == s.step);
   fs::remove_all(dir);
 }
