@@ -27,7 +27,7 @@ public:
 
   void refresh_pairs(State& state) override {
     if (list_) {
-      list_->refresh(state, Law::has_history);
+      list_->refresh(state, particles_.radius, Law::has_history);
     } else if (state.pairs.empty()) { // two-disk scene: one fixed pair
       state.pairs = std::vector<Pair>{{0, 1}};
       if constexpr (Law::has_history) state.history.assign(1, 0.0);
@@ -135,8 +135,8 @@ private:
     const double* radius = particles_.radius.data();
     double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
     if constexpr (Periodic && How == Image::stored) {
-      dx -= index.image[2 * k];
-      dy -= index.image[2 * k + 1];
+      dx -= index.shift_x(k);
+      dy -= index.shift_y(k);
     } else if constexpr (Periodic) {
       dx -= box_.lx * round_to_integer(dx * inv_lx_);
       dy -= box_.ly * round_to_integer(dy * inv_ly_);
