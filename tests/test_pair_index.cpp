@@ -22,6 +22,22 @@
 using namespace granudiff;
 using granudiff::test::kKickedPacking;
 
+namespace {
+
+// Every stored shift gives exactly the minimum-image separation (the loop's own expression).
+void check_stored_images(const PairList& pairs, const Eigen::Array2Xd& x, const Box& box,
+                         const PairIndex& index) {
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const int i = pairs[k].i, j = pairs[k].j;
+    double dx = x(0, i) - x(0, j), dy = x(1, i) - x(1, j);
+    minimum_image<true>(box, dx, dy);
+    CHECK(x(0, i) - x(0, j) - index.shift_x(k) == dx);
+    CHECK(x(1, i) - x(1, j) - index.shift_y(k) == dy);
+  }
+}
+
+} // namespace
+
 TEST_CASE("pair list ids: a copy keeps the id, every change gives a new one", "[pairs]") {
   PairList a = std::vector<Pair>{{0, 1}, {0, 2}};
   const PairList b = a;
@@ -61,12 +77,10 @@ TEST_CASE("pair index: definition, image shifts and ties to the list and box", "
       got.push_back(k);
     CHECK(got == expected);
   }
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const int i = pairs[k].i, j = pairs[k].j;
-    double dx = x(0, i) - x(0, j), dy = x(1, i) - x(1, j);
+  check_stored_images(pairs, x, box, index);
+  for (const Pair& p : pairs) {
+    double dx = x(0, p.i) - x(0, p.j), dy = x(1, p.i) - x(1, p.j);
     minimum_image<true>(box, dx, dy);
-    CHECK(x(0, i) - x(0, j) - index.shift_x(k) == dx);
-    CHECK(x(1, i) - x(1, j) - index.shift_y(k) == dy);
     CHECK(std::abs(dx) <= 5.0);
   }
   CHECK(index.has_images(box));
@@ -93,14 +107,7 @@ TEST_CASE("pair index: image counts in 16 bits, none stored when one does not fi
     build_pair_index(pairs, x, box, true, index);
     const bool fits = std::abs(apart) <= 32767;
     CHECK(index.has_images(box) == fits);
-    if (!fits) continue;
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const int i = pairs[k].i, j = pairs[k].j;
-      double dx = x(0, i) - x(0, j), dy = x(1, i) - x(1, j);
-      minimum_image<true>(box, dx, dy);
-      CHECK(x(0, i) - x(0, j) - index.shift_x(k) == dx);
-      CHECK(x(1, i) - x(1, j) - index.shift_y(k) == dy);
-    }
+    if (fits) check_stored_images(pairs, x, box, index);
   }
 }
 
