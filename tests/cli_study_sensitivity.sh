@@ -3,7 +3,8 @@
 # disks, N = 200, T* = 1.16, 1.5, 2.08, verlet and heun at dt = 0.2 and 0.05, two seeds) and
 # what it must get right:
 #   - bookkeeping: a run stopped after 5 jobs and restarted finishes the job list with every job
-#     exactly once; a third start finds nothing left and appends nothing;
+#     exactly once; a third start finds nothing left and appends nothing; the whole list run
+#     again with --workers 2 gives the same rows (all but the timings), in another order;
 #   - physics: free disks have D = T / (m gamma) (Einstein; heun's D is exact, README "Steppers"):
 #     heun's D at every T within 3 sigma of its measured T; the Arrhenius fit of ln(D / sqrt(T))
 #     against 1/T (the seed's Eq. dxib) then must give the free-gas barrier, the same fit applied
@@ -18,6 +19,8 @@ GRANUDIFF=$bin "$py" "$drv" --plan quick --results "$tmp" > "$tmp/log2" 2>&1 || 
 grep -q "^5 runs done, 19 left" "$tmp/log2" || fail "second start did not skip the 5 done: $(head -1 "$tmp/log2")"
 GRANUDIFF=$bin "$py" "$drv" --plan quick --results "$tmp" > "$tmp/log3" 2>&1 || fail "third start"
 grep -q "^24 runs done, 0 left" "$tmp/log3" || fail "third start: $(head -1 "$tmp/log3")"
+mkdir "$tmp/two"
+GRANUDIFF=$bin "$py" "$drv" --plan quick --results "$tmp/two" --workers 2 > "$tmp/log4" 2>&1 || fail "--workers 2"
 "$py" "$src/studies/sensitivity/analyse.py" --results "$tmp" > "$tmp/table" || fail "analyse.py"
 for f in arrhenius.png bias.png table.md barriers.csv state_points.csv; do
   [[ -s $tmp/$f ]] || fail "$f not written"
@@ -33,6 +36,10 @@ from study_checks import check, finish
 runs = list(csv.DictReader(open(out + "/runs.csv")))
 keys = [(r["phi"], r["T_target"], r["seed"], r["stepper"], r["dt"]) for r in runs]
 check(len(keys) == 24 and len(set(keys)) == 24, f"{len(keys)} rows, {len(set(keys))} distinct jobs")
+timing = {"cpu_seconds", "production_seconds"}
+rows = lambda rs: sorted(tuple((k, v) for k, v in r.items() if k not in timing) for r in rs)
+two = list(csv.DictReader(open(out + "/two/runs.csv")))
+check(rows(two) == rows(runs), f"--workers 2: the same {len(two)} rows as one worker but the timings")
 pts = [p for p in csv.DictReader(open(out + "/state_points.csv"))]
 heun = [p for p in pts if p["stepper"] == "heun" and float(p["dt"]) == 0.05]
 for p in heun:
