@@ -116,34 +116,32 @@ void write_attribute(hid_t object, const std::string& name, const std::vector<do
   attribute(object, name, H5T_NATIVE_DOUBLE, space.get(), values.empty() ? &none : values.data());
 }
 
-void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
-                   const double* data) {
+namespace {
+// One dataset of the given file type written from memory of the given type (HDF5 converts).
+void write_typed(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                 hid_t file_type, hid_t memory_type, const void* data) {
   Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
                "H5Screate_simple");
-  Handle set(H5Dcreate2(parent, name.c_str(), H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT,
-                        H5P_DEFAULT, H5P_DEFAULT),
+  Handle set(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT),
              H5Dclose, "H5Dcreate2");
-  check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
+  check(H5Dwrite(set.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
+}
+} // namespace
+
+void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                   const double* data) {
+  write_typed(parent, name, shape, H5T_NATIVE_DOUBLE, H5T_NATIVE_DOUBLE, data);
 }
 
 void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
                    const long long* data) {
-  Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
-               "H5Screate_simple");
-  Handle set(H5Dcreate2(parent, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                        H5P_DEFAULT),
-             H5Dclose, "H5Dcreate2");
-  check(H5Dwrite(set.get(), H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
+  write_typed(parent, name, shape, H5T_STD_I64LE, H5T_NATIVE_LLONG, data);
 }
 
 void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
                    const std::int32_t* data) {
-  Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
-               "H5Screate_simple");
-  Handle set(H5Dcreate2(parent, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                        H5P_DEFAULT),
-             H5Dclose, "H5Dcreate2");
-  check(H5Dwrite(set.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite");
+  write_typed(parent, name, shape, H5T_STD_I64LE, H5T_NATIVE_INT32, data);
 }
 
 namespace {
