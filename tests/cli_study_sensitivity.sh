@@ -9,7 +9,10 @@
 #     heun's D at every T within 3 sigma of its measured T; the Arrhenius fit of ln(D / sqrt(T))
 #     against 1/T (the seed's Eq. dxib) then must give the free-gas barrier, the same fit applied
 #     to ln(sqrt(T)), within 3 sigma; verlet's D bias at dt = 0.2 (about gamma dt, README) is
-#     resolved (beyond 2 sigma) and heun's is not.
+#     resolved (beyond 2 sigma) and heun's is not; verlet's D bias is a factor the same at every T
+#     (a linear SDE), which the fit must not turn into a barrier: verlet's Delta within 3 sigma of
+#     the free-gas value at verlet's own measured T (its T is biased too, which moves that value,
+#     so the shift Delta - Delta_ref itself is resolved and is not what is checked).
 source "$(dirname "$0")/harness.sh" cli_study_sensitivity "$@"
 py=/usr/bin/python3
 drv=$src/studies/sensitivity/run.py
@@ -51,6 +54,12 @@ free = analyse.arrhenius([dict(p, D=p["T"]) for p in sel])[0]  # D = T exactly
 check(abs(delta - free) < 3 * err, f"heun Delta {delta:.3f} +- {err:.3f} vs free gas {free:.3f}")
 bar = {(b["stepper"], float(b["dt"])): b for b in csv.DictReader(open(out + "/barriers.csv"))}
 check(bar[("verlet", 0.2)]["within"] == "0", f"verlet dt 0.2 D bias {float(bar[('verlet', 0.2)]['D_bias']):+.3f} resolved")
+verlet = [dict(T=float(p["T"]), D=float(p["D"]), D_error=float(p["D_error"])) for p in pts
+          if p["stepper"] == "verlet" and float(p["dt"]) == 0.2]
+v_delta, v_err, _ = analyse.arrhenius(verlet)
+v_free = analyse.arrhenius([dict(p, D=p["T"]) for p in verlet])[0]
+check(abs(v_delta - v_free) < 3 * v_err,
+      f"verlet dt 0.2 Delta {v_delta:.3f} +- {v_err:.3f} vs free gas at its own T {v_free:.3f}")
 check(bar[("heun", 0.2)]["within"] == "1", f"heun dt 0.2 D bias {float(bar[('heun', 0.2)]['D_bias']):+.4f} within")
 finish()
 PY

@@ -20,6 +20,9 @@ T* = 1.16 the slope over [10, 100] is 0.989 +- 0.004: flagged, close to diffusiv
 Errors: per (phi, T*, stepper, dt) the mean of D over seeds, its error the larger of the seeds'
 standard error and the combined block errors. The bias of a stepper at dt is the mean over T* of
 D / D_ref - 1 against the reference (heun at the smallest dt); "within" when |bias| < 2 sigma.
+The barrier's shift Delta - Delta_ref is tested the same way ("Delta within"). Both errors are
+combined as if independent; the runs of one seed share the packing (and, at one dt, the kicks),
+so the true error of a difference is smaller and the test is conservative.
 """
 import argparse
 import csv
@@ -93,6 +96,7 @@ def analyse(results):
         at_phi = [p for p in points if p["phi"] == phi]
         heun_dts = sorted({p["dt"] for p in at_phi if p["stepper"] == "heun"})
         ref = {p["T_target"]: p for p in at_phi if p["stepper"] == "heun" and heun_dts and p["dt"] == heun_dts[0]}
+        ref_delta, ref_delta_err, _ = arrhenius(list(ref.values()))
         for stepper in sorted({p["stepper"] for p in at_phi}):
             for dt in sorted({p["dt"] for p in at_phi if p["stepper"] == stepper}):
                 sel = [p for p in at_phi if p["stepper"] == stepper and p["dt"] == dt]
@@ -106,11 +110,15 @@ def analyse(results):
                     sig.append(np.hypot(p["D_error"] / r["D"], p["D"] * r["D_error"] / r["D"] ** 2))
                 b = float(np.mean(bias)) if bias else np.nan
                 sb = float(np.sqrt(np.sum(np.square(sig)))) / len(sig) if sig else np.nan
+                shift = delta - ref_delta if bias else np.nan
+                shift_err = float(np.hypot(delta_err, ref_delta_err)) if bias else np.nan
                 barriers.append(dict(phi=phi, stepper=stepper, dt=dt, temperatures=len(sel),
                                      upper_bounds=sum(p["upper_bounds"] for p in sel),
                                      Delta=delta, Delta_error=delta_err, D_bias=b, D_bias_error=sb,
                                      within=("reference" if not bias and stepper == "heun" else
-                                             int(abs(b) < 2 * sb) if bias else "")))
+                                             int(abs(b) < 2 * sb) if bias else ""),
+                                     Delta_shift=shift, Delta_shift_error=shift_err,
+                                     Delta_within=int(abs(shift) < 2 * shift_err) if bias else ""))
     with open(os.path.join(results, "barriers.csv"), "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(barriers[0]))
         w.writeheader()
@@ -118,11 +126,15 @@ def analyse(results):
     cpu = sum(r["cpu_seconds"] for r in rows)
     with open(os.path.join(results, "table.md"), "w") as fh:
         fh.write(f"{len(rows)} runs, CPU {cpu / 3600:.2f} h\n\n")
-        fh.write("| phi | stepper | dt | T points | D upper bounds | Delta | D bias vs heun (smallest dt) | within 2 sigma |\n")
-        fh.write("| --- | --- | --- | --- | --- | --- | --- | --- |\n")
+        fh.write("| phi | stepper | dt | T points | D upper bounds | Delta | Delta - Delta_ref | "
+                 "Delta within 2 sigma | D bias vs heun (smallest dt) | D within 2 sigma |\n")
+        fh.write("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
         for b in barriers:
+            shift = ("" if b["Delta_within"] == "" else
+                     f"{b['Delta_shift']:+.3f} +- {b['Delta_shift_error']:.3f}")
             fh.write(f"| {b['phi']:g} | {b['stepper']} | {b['dt']:g} | {b['temperatures']} | "
                      f"{b['upper_bounds']} | {b['Delta']:.3f} +- {b['Delta_error']:.3f} | "
+                     f"{shift} | {b['Delta_within']} | "
                      f"{b['D_bias']:+.4f} +- {b['D_bias_error']:.4f} | {b['within']} |\n")
         fh.write("\nLargest dt from which on each stepper's D bias stays within 2 sigma:\n\n")
         for phi in sorted({b["phi"] for b in barriers}):
