@@ -412,3 +412,38 @@ TEST_CASE("a State changed between steps is integrated from its new values", "[a
   CHECK(sim.model->neighbour_builds() == 1);
   CHECK(sim.state.velocity(0, 0) == -0.3);
 }
+
+// Reference: free flight. Grazing impacts whose largest overlap S e (S = R_0 + R_1, impact
+// parameter S (1 - e)) is 1e-12 S or less exchange an impulse below 1e-10 (Hertz force
+// Kn delta^{3/2} and damping gamma_n v_n over a contact of 2 sqrt(2 S e) / v), so after 100
+// steps both disks are where free flight puts them, within 1e-10. The onsets are placed a
+// fraction `off` of a step before a step end: there the onset's Newton steps on the gap, which
+// aim at an overlap of a few rounding errors that such a contact never reaches, once left the
+// macro step (ARKODE stop-time error, e = 1e-15, dt = 1e-3, off = 1e-3, damped).
+TEST_CASE("grazing onsets near a step end: free flight within 1e-10, no ARKODE error",
+          "[arkode][roots]") {
+  const double S = 1.2, v = 1.0;
+  for (const double e : {1e-12, 1e-14, 1e-15})
+    for (const double dt : {1e-3, 5e-3})
+      for (const double off : {0.3, 1e-3, 1e-6, 1e-9})
+        for (const double gamma_n : {0.0, 5.0}) {
+          CAPTURE(e, dt, off, gamma_n);
+          TwoDisk p;
+          p.kn = kKn;
+          p.gamma_n = gamma_n;
+          p.stepper = "arkode";
+          p.dt = dt;
+          const double b = S * (1 - e), t_onset = (37 - off) * dt;
+          p.x1 = {p.x0[0] + std::sqrt(S * S - b * b) + v * t_onset, p.x0[1] + b};
+          p.v0 = {v, 0.0};
+          Simulation sim = granudiff::build_simulation(p.scene());
+          const int steps = 100;
+          for (int k = 0; k < steps; ++k)
+            sim.stepper->step(sim.state, *sim.model);
+          const auto& x = sim.state.position;
+          CHECK(std::abs(x(0, 0) - (p.x0[0] + v * steps * dt)) < 1e-10);
+          CHECK(std::abs(x(1, 0) - p.x0[1]) < 1e-10);
+          CHECK(std::abs(x(0, 1) - p.x1[0]) < 1e-10);
+          CHECK(std::abs(x(1, 1) - p.x1[1]) < 1e-10);
+        }
+}

@@ -84,7 +84,9 @@ ContactEvent ContactRoots::event(ContactEvent::Kind kind, double time) const {
 // at t_in (every stage after). The bridge costs an impulse error of order eta / delta_max.
 // Onset and release are recorded at the instant of zero gap, by a Newton step on the gap from
 // the restart (exact in free flight); the event functions are pure, so this changes nothing.
-double ContactRoots::handle_root(double t_root) {
+// The Newton steps stay within [t_prev, t_end]: in a grazing contact whose largest overlap is
+// below eta the gap never reaches -eta and an unbounded step would leave the macro step.
+double ContactRoots::handle_root(double t_root, double t_end) {
   std::array<int, 2> found{0, 0};
   core_.check(ERKStepGetRootInfo(core_.mem.get(), found.data()), "ERKStepGetRootInfo");
   ++root_returns_;
@@ -99,7 +101,7 @@ double ContactRoots::handle_root(double t_root) {
       core_.model->event_functions(*core_.state, core_.events);
       const double miss = core_.events[0] + eta;
       if (std::abs(miss) <= 0.5 * eta) break;
-      t_root = std::max(t_prev_, t_root - miss / rate);
+      t_root = std::clamp(t_root - miss / rate, t_prev_, t_end);
       restep_to(t_root);
       rate = gap_rate();
     }
@@ -132,7 +134,7 @@ void ContactRoots::integrate(double t0, double t1) {
     const int flag = ERKStepEvolve(m, t1, core_.y.get(), &tret, ARK_ONE_STEP);
     core_.check(flag, "ERKStepEvolve");
     if (flag == ARK_ROOT_RETURN)
-      t = handle_root(tret);
+      t = handle_root(tret, t1);
     else if (flag == ARK_TSTOP_RETURN)
       return;
     else

@@ -43,7 +43,7 @@ public:
   void set_pending(std::vector<ContactEvent> e) { events_ = std::move(e); }
 
 private:
-  double handle_root(double t_root);
+  double handle_root(double t_root, double t_end);
   void restep_to(double t);
   void save_prev(double t);
   double gap_rate() const;
