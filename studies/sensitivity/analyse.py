@@ -152,8 +152,34 @@ def analyse(results):
                 else:
                     verdict = ("dt <= %g" % ok) if ok else "none of the dt measured"
                 fh.write(f"- phi {phi:g}, {stepper}: {verdict}\n")
+        write_cost_and_temperature(fh, rows, points)
     plots(results, points, barriers)
     return points, barriers, cpu
+
+
+def write_cost_and_temperature(fh, rows, points):
+    """CPU per stepper and dt, and the range over T* of T / T_ref - 1 (same reference as D)."""
+    fh.write("\nCPU per stepper and dt (mean CPU seconds a run, and the total), and T / T_ref - 1 "
+             "over T* (T_ref: heun at the smallest dt):\n\n")
+    fh.write("| phi | stepper | dt | CPU s a run | CPU h in all | T bias min | T bias max |\n")
+    fh.write("| --- | --- | --- | --- | --- | --- | --- |\n")
+    for phi in sorted({p["phi"] for p in points}):
+        heun_dts = sorted({p["dt"] for p in points if p["phi"] == phi and p["stepper"] == "heun"})
+        ref = {p["T_target"]: p["T"] for p in points
+               if p["phi"] == phi and p["stepper"] == "heun" and heun_dts and p["dt"] == heun_dts[0]}
+        for stepper in sorted({p["stepper"] for p in points if p["phi"] == phi}):
+            for dt in sorted({p["dt"] for p in points if p["phi"] == phi and p["stepper"] == stepper}):
+                c = [r["cpu_seconds"] for r in rows
+                     if r["phi"] == phi and r["stepper"] == stepper and r["dt"] == dt]
+                tb = [p["T"] / ref[p["T_target"]] - 1 for p in points
+                      if p["phi"] == phi and p["stepper"] == stepper and p["dt"] == dt
+                      and p["T_target"] in ref]
+                lo, hi = (f"{min(tb):+.4f}", f"{max(tb):+.4f}") if tb else ("", "")
+                fh.write(f"| {phi:g} | {stepper} | {dt:g} | {np.mean(c):.0f} | {sum(c) / 3600:.3f} | "
+                         f"{lo} | {hi} |\n")
+    fh.write("\nCPU h per stepper in all: " + ", ".join(
+        f"{st} {sum(r['cpu_seconds'] for r in rows if r['stepper'] == st) / 3600:.2f}"
+        for st in sorted({r["stepper"] for r in rows})) + "\n")
 
 
 def plots(results, points, barriers):
