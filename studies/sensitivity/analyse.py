@@ -84,6 +84,13 @@ def arrhenius(points):
     return -coef[1], np.sqrt(cov[1, 1]), coef[0]
 
 
+def reference(at_phi):
+    """The reference state points of one phi, by T*: heun at its smallest dt (none without heun)."""
+    heun_dts = sorted({p["dt"] for p in at_phi if p["stepper"] == "heun"})
+    return {p["T_target"]: p for p in at_phi
+            if p["stepper"] == "heun" and heun_dts and p["dt"] == heun_dts[0]}
+
+
 def analyse(results):
     rows = load(os.path.join(results, "runs.csv"))
     points = state_points(rows)
@@ -94,8 +101,7 @@ def analyse(results):
     barriers = []
     for phi in sorted({p["phi"] for p in points}):
         at_phi = [p for p in points if p["phi"] == phi]
-        heun_dts = sorted({p["dt"] for p in at_phi if p["stepper"] == "heun"})
-        ref = {p["T_target"]: p for p in at_phi if p["stepper"] == "heun" and heun_dts and p["dt"] == heun_dts[0]}
+        ref = reference(at_phi)
         ref_delta, ref_delta_err, _ = arrhenius(list(ref.values()))
         for stepper in sorted({p["stepper"] for p in at_phi}):
             for dt in sorted({p["dt"] for p in at_phi if p["stepper"] == stepper}):
@@ -164,9 +170,7 @@ def write_cost_and_temperature(fh, rows, points):
     fh.write("| phi | stepper | dt | CPU s a run | CPU h in all | T bias min | T bias max |\n")
     fh.write("| --- | --- | --- | --- | --- | --- | --- |\n")
     for phi in sorted({p["phi"] for p in points}):
-        heun_dts = sorted({p["dt"] for p in points if p["phi"] == phi and p["stepper"] == "heun"})
-        ref = {p["T_target"]: p["T"] for p in points
-               if p["phi"] == phi and p["stepper"] == "heun" and heun_dts and p["dt"] == heun_dts[0]}
+        ref = {tt: p["T"] for tt, p in reference([p for p in points if p["phi"] == phi]).items()}
         for stepper in sorted({p["stepper"] for p in points if p["phi"] == phi}):
             for dt in sorted({p["dt"] for p in points if p["phi"] == phi and p["stepper"] == stepper}):
                 c = [r["cpu_seconds"] for r in rows
