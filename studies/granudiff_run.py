@@ -33,7 +33,8 @@ class Unstable(RuntimeError):
 
 def run(scene, sets, out, unset=(), cwd=ROOT):
     """Runs one scene; returns the process wall time in seconds."""
-    cmd = [binary(), "run", scene, "--quiet", "--out", out]
+    # --force: the drivers own their scratch run files (their results are the rows they keep).
+    cmd = [binary(), "run", scene, "--quiet", "--force", "--out", out]
     for k in unset:
         cmd += ["--unset", k]
     for k, v in sets.items():

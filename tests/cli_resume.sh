@@ -76,9 +76,9 @@ killed_and_resumed() {
     "$bin" run "$scene" --out "$b" --quiet --resume >"$tmp/$name.resume" 2>&1 || fail "$name: --resume failed: $(cat "$tmp/$name.resume")"
     echo "  $(head -n 1 "$tmp/$name.resume")"
   fi
-  h5diff --exclude-path /timing "$a" "$b" >"$tmp/$name.diff" 2>&1 ||
+  same_h5 "$a" "$b" "$tmp/$name.diff" ||
     fail "$name: resumed output differs from the uninterrupted one: $(head -n 4 "$tmp/$name.diff")"
-  [[ -e "${b%.h5}.checkpoint.h5" ]] && fail "$name: the checkpoint is left after a complete run"
+  [[ -e "${b%.h5}.checkpoint.h5" ]] || fail "$name: no continuation checkpoint kept after a complete run"
 }
 
 killed_and_resumed kill-production "$tmp/liquid.toml" KILL

@@ -10,3 +10,9 @@ fail() {
   echo "FAIL: $1"
   failures=$((failures + 1))
 }
+# same_h5 A B OUT: h5diff of two HDF5 files, /timing (wall-clock figures) excluded, into OUT;
+# true only when nothing differs. h5diff exits 0 on objects it cannot compare (a dataset of
+# another shape or type), so its "not comparable" report counts as a difference too.
+same_h5() {
+  h5diff -c --exclude-path /timing "$1" "$2" >"$3" 2>&1 && ! grep -qi "not comparable" "$3"
+}

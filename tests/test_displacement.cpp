@@ -49,17 +49,20 @@ bool close(double a, double b, double rel = 1e-12) {
 TEST_CASE("displacement: the correlator equals brute force at every lag", "[displacement]") {
   const int n = 7, J = 3000;
   const auto r = random_walk(n, J, 42);
-  C c(n, J - 1, 8, J);
+  C c(n, 8);
   for (const auto& frame : r)
     c.add(frame);
   REQUIRE(c.samples() == J);
   // The grid: 1, 2, 3, 4, 6, 7, 10, 13, ... ascending, each lag a multiple of its level's stride
-  // and within 5% of a point 10^(i/8); the last one the run's length.
+  // and within 5% of a point 10^(i/8); every grid point the samples reach, and no other.
   const auto& lags = c.lags();
   REQUIRE(lags.size() >= 25);
   CHECK(lags.front() == 1);
-  CHECK(lags.back() <= J - 1);
-  CHECK(lags.back() == 2900); // the run, 2999, to the stride 100 of its level
+  CHECK(lags == C::lag_grid(J - 1, 8));
+  CHECK(lags.back() == 2400); // 10^(27/8) = 2371 to the stride 100; 10^(28/8) = 3162 > 2999
+  // Blocks: B = 128, the least power of 2 with the newest origin, J - 2, below 32 B.
+  const std::int64_t B = 128;
+  CHECK(c.block_samples() == B);
   for (std::size_t l = 0; l + 1 < lags.size(); ++l) {
     const std::int64_t stride = std::int64_t(std::pow(10, C::level_of(lags[l])));
     CHECK(lags[l] % stride == 0);
@@ -89,7 +92,7 @@ TEST_CASE("displacement: the correlator equals brute force at every lag", "[disp
           m[i < half ? C::small : C::large][q] += v[q] / (i < half ? half : n - half);
         }
       }
-      const int b = int(std::min<std::int64_t>(C::kBlocks - 1, o * C::kBlocks / J));
+      const int b = int(o / B);
       for (int g = 0; g < C::groups; ++g)
         for (int q = 0; q < C::moments; ++q) {
           total[g * C::moments + q] += m[g][q];
@@ -117,13 +120,48 @@ TEST_CASE("displacement: the correlator equals brute force at every lag", "[disp
   CHECK(C::level_of(lags.back()) == 2);
 }
 
+TEST_CASE("displacement: a correlator saved and continued equals one run straight through",
+          "[displacement]") {
+  // Reference: the same correlator fed every sample without a break. Saved after J1 samples
+  // (before and after the level opened at 1000 and a block merge) and loaded into a fresh one,
+  // then continued to J2: every mean and error equal exactly (bit for bit).
+  const int n = 5, J2 = 2500;
+  const auto r = random_walk(n, J2, 11);
+  C straight(n, 8);
+  for (const auto& frame : r)
+    straight.add(frame);
+  for (int J1 : {1, 999, 1001, 1700}) {
+    C first(n, 8);
+    for (int j = 0; j < J1; ++j)
+      first.add(r[j]);
+    Archive a;
+    first.save(a);
+    C continued;
+    continued.load(a);
+    for (int j = J1; j < J2; ++j)
+      continued.add(r[j]);
+    INFO("saved after " << J1 << " samples");
+    REQUIRE(continued.lags() == straight.lags());
+    CHECK(continued.block_samples() == straight.block_samples());
+    bool equal = true;
+    for (std::size_t l = 0; l < straight.lags().size(); ++l)
+      for (int g = 0; g < C::groups; ++g)
+        for (int q = 0; q < C::moments; ++q) {
+          const double a1 = continued.mean(l, g, q), b1 = straight.mean(l, g, q);
+          const double a2 = continued.error(l, g, q), b2 = straight.error(l, g, q);
+          if (!(a1 == b1) || !(a2 == b2 || (std::isnan(a2) && std::isnan(b2)))) equal = false;
+        }
+    CHECK(equal);
+  }
+}
+
 TEST_CASE("displacement: a rigid translation leaves the centre-of-mass-removed moments",
           "[displacement]") {
   const int n = 7, J = 1500;
   const auto r = random_walk(n, J, 7);
   std::mt19937_64 gen(3);
   std::normal_distribution<double> drift(0, 3);
-  C plain(n, J - 1, 8, J), moved(n, J - 1, 8, J);
+  C plain(n, 8), moved(n, 8);
   Eigen::Array2d shift(0, 0);
   for (const auto& frame : r) {
     plain.add(frame);

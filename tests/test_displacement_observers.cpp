@@ -148,9 +148,12 @@ TEST_CASE("traces and fields equal the displacements recomputed from /trajectory
       CHECK(near(d2.data[fr * 50 + k], cx, cy));
     }
   CHECK(d2.data[50 * 5] > 0); // the disks moved
-  // Field 0 ends at step 600 = frame 3; field 1 (9000) is capped at the run, frame 10.
+  // Field 0 ends at step 600 = frame 3; field 1 (9000) is beyond the run: one field at its end,
+  // frame 10, named interval_end.
   CHECK(h5::read_doubles(f.get(), "fields/interval_steps").data == std::vector<double>{600, 2000});
-  for (auto [name, fr] : {std::pair{"fields/interval_0", 3}, std::pair{"fields/interval_1", 10}}) {
+  CHECK(!h5::exists(f.get(), "fields/interval_1"));
+  for (auto [name, fr] :
+       {std::pair{"fields/interval_0", 3}, std::pair{"fields/interval_end", 10}}) {
     INFO(name);
     const auto d = h5::read_doubles(f.get(), std::string(name) + "/displacement");
     const auto species = h5::read_ints(f.get(), std::string(name) + "/species");
@@ -161,6 +164,64 @@ TEST_CASE("traces and fields equal the displacements recomputed from /trajectory
               Approx(x(fr, i, c) - x(0, i, c) - com_shift(fr, c)).epsilon(0).margin(delta));
     CHECK(species.data[0] == 0);
     CHECK(species.data[n - 1] == 1);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("pdf: default lags on the /displacement grid, moments equal brute force from /trajectory",
+          "[observables]") {
+  // Reference: <d_x^2>, <d_y^2>, <d_x^4>, <d_y^4> recomputed from /trajectory (every 100 steps,
+  // the PDF's own sampling) over the same origins (every sample: spacing max(1, L / 3200) x 100)
+  // in the same order of summation: equal to relative 1e-12. The lags: the half-decade points of
+  // the /displacement grid, 10 and 32 samples = 1000 and 3200 steps, each also a /displacement
+  // lag; 10000 and longer not reached by the 8000-step run.
+  const fs::path dir = scratch("pdf_moments");
+  const int n = 120;
+  const std::string file = run_to_file(
+      "[system]\nn = 120\nbox = [17.0, 17.0]\n[agitation]\ngamma = 1.0\nGamma = 8.0\n"
+      "[initial]\nplacement = \"random\"\n[run]\nsteps = 8000\nseed = 3\ncheck_every = 100\n"
+      "trajectory_every = 100\n[traces]\nevery = 0\n[fields]\nintervals = []\n",
+      dir);
+  const h5::Handle f = h5::open_file_readonly(file);
+  const auto lags = h5::read_ints(f.get(), "pdf/lag_steps").data;
+  REQUIRE(lags == std::vector<long long>{1000, 3200});
+  const auto grid = h5::read_ints(f.get(), "displacement/lag_steps").data;
+  for (long long l : lags)
+    CHECK(std::find(grid.begin(), grid.end(), l) != grid.end());
+  const auto missing = h5::read_ints(f.get(), "pdf/lags_not_reached").data;
+  REQUIRE(!missing.empty());
+  CHECK(missing.front() == 10000);
+  const auto pos = h5::read_doubles(f.get(), "trajectory/position"); // [F, N, 2]
+  REQUIRE(pos.shape.at(0) == 81);
+  auto x = [&](std::size_t fr, int i, int c) { return pos.data[(fr * n + i) * 2 + c]; };
+  const char* names[4] = {"pdf/d2x", "pdf/d2y", "pdf/d4x", "pdf/d4y"};
+  std::vector<double> stored[4];
+  for (int q = 0; q < 4; ++q)
+    stored[q] = h5::read_doubles(f.get(), names[q]).data;
+  const auto origins = h5::read_ints(f.get(), "pdf/origins").data;
+  for (std::size_t l = 0; l < lags.size(); ++l) {
+    const std::size_t L = std::size_t(lags[l] / 100);
+    double sum[4] = {};
+    std::int64_t count = 0;
+    for (std::size_t o = 0; o + L < 81; ++o, ++count) {
+      double cx = 0, cy = 0;
+      for (int i = 0; i < n; ++i)
+        cx += x(o + L, i, 0) - x(o, i, 0), cy += x(o + L, i, 1) - x(o, i, 1);
+      cx /= n, cy /= n;
+      double m[4] = {};
+      for (int i = 0; i < n; ++i) {
+        const double dx = x(o + L, i, 0) - x(o, i, 0) - cx, dy = x(o + L, i, 1) - x(o, i, 1) - cy;
+        m[0] += dx * dx, m[1] += dy * dy, m[2] += dx * dx * dx * dx, m[3] += dy * dy * dy * dy;
+      }
+      for (int q = 0; q < 4; ++q)
+        sum[q] += m[q] / n;
+    }
+    INFO("lag " << lags[l]);
+    CHECK(origins[l] == count);
+    for (int q = 0; q < 4; ++q) {
+      INFO(names[q] << ": stored " << stored[q][l] << ", brute force " << sum[q] / count);
+      CHECK(stored[q][l] == Approx(sum[q] / count).epsilon(1e-12));
+    }
   }
   fs::remove_all(dir);
 }

@@ -190,7 +190,7 @@ TEST_CASE("run layer: a run interrupted by SIGTERM and resumed equals the uninte
     CHECK(std::memcmp(&straight.diffusion->D, &resumed.diffusion->D, sizeof(double)) == 0);
     // /pdf, /traces and /fields of the resumed run are those of the straight run, bit for bit;
     // their shapes are the scene's (4 lags of 120 bins, 3000 / 100 + 1 trace samples of 50
-    // disks, intervals 1000 and 5000 capped at 3000).
+    // disks, interval 1000 and one field at the run's end, 3000, for the interval 5000).
     auto d = require_same_observer_output((dir / "a.h5").string(), out);
     CHECK(d["pdf/x"].shape == std::vector<hsize_t>{4, 120});
     CHECK(d["pdf/lag_steps"].data == std::vector<double>{20, 200, 1000, 2500});
@@ -198,7 +198,8 @@ TEST_CASE("run layer: a run interrupted by SIGTERM and resumed equals the uninte
           std::vector<double>{299, 281, 67, 8}); // floor((3000 - L) / S) + 1
     CHECK(d["traces/d2"].shape == std::vector<hsize_t>{31, 50});
     CHECK(d["fields/interval_steps"].data == std::vector<double>{1000, 3000});
-    CHECK_FALSE(fs::exists(checkpoint_path(out))); // removed once the run is complete
+    CHECK(fs::exists(
+        checkpoint_path(out))); // kept: the continuation state (README "Extending a run")
     fs::remove_all(dir);
   }
 }

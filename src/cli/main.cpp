@@ -1,5 +1,6 @@
 // granudiff command line:
 //   granudiff run SCENE.toml [--set section.key=VALUE | --unset section.key]... [--out FILE.h5]
+//                 [--resume] [--force]   (every command: --force replaces an existing --out)
 //   granudiff prepare SCENE.toml [--set ... | --unset ...]... --out PACKING.h5 [--reuse]
 //   granudiff jam SCENE.toml [--set ... | --unset ...]... [--out FILE.h5]
 //   granudiff export RUN.h5 --format xyz|xdmf [--out FILE]   the trajectory for OVITO / ParaView
@@ -98,18 +99,28 @@ void print_summary(const Scene& s, const RunResult& r) {
   std::printf("  neighbour-list builds        %ld\n", r.neighbour_builds);
 }
 
+// An existing output is replaced only with --force (and then by the final rename).
+void refuse_existing(const std::string& out_path, bool force) {
+  if (!force && !out_path.empty() && std::filesystem::exists(out_path))
+    throw InputError("--out", out_path,
+                     "exists: give --force to replace it (once the new output is complete) or "
+                     "another --out");
+}
+
 int run(const std::string& scene_path, const SceneEdits& sets, const std::string& out_path,
-        bool resume, bool quiet) {
+        bool resume, bool force, bool quiet) {
   const Scene scene = load_scene(scene_path, sets);
   RunOptions options;
   options.out = out_path;
   options.resume = resume;
+  options.force = force;
   options.progress = !quiet;
   options.log = [](const std::string& line) {
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);
   };
   const RunResult r = run_scene(scene, options);
+  if (r.already_finished) return 0;
   print_summary(scene, r);
   if (!out_path.empty()) std::printf("  wrote %s\n", out_path.c_str());
   return 0;
@@ -124,7 +135,7 @@ void print_step(const CompressionStep& s) {
 }
 
 int prepare(const std::string& scene_path, const SceneEdits& sets, const std::string& out_path,
-            bool reuse) {
+            bool reuse, bool force) {
   const Scene scene = load_scene(scene_path, sets, ScenePurpose::prepare);
   if (out_path.empty()) throw InputError("--out", "(missing)", "prepare needs --out PACKING.h5");
   const std::string key = preparation_key(scene.resolved);
@@ -138,9 +149,15 @@ int prepare(const std::string& scene_path, const SceneEdits& sets, const std::st
         return 0;
       }
     } catch (const InputError&) {
-      // not a packing of ours: prepare it again
+      // not a packing of ours: refused below like any existing file
     }
+    if (!force)
+      throw InputError("--out", out_path,
+                       "exists with other preparation parameters or another granudiff version: "
+                       "give --force to replace it (once the new packing is complete) or another "
+                       "--out");
   }
+  refuse_existing(out_path, force);
   std::printf("granudiff prepare: %d disks, box %.4g x %.4g (phi %.4f) -> phi %.4f in steps of "
               "%g, seed %llu\n",
               scene.n, scene.lx, scene.ly, scene.disk_area() / (scene.lx * scene.ly), *scene.phi,
@@ -173,8 +190,10 @@ int prepare(const std::string& scene_path, const SceneEdits& sets, const std::st
   return 0;
 }
 
-int jam(const std::string& scene_path, const SceneEdits& sets, const std::string& out_path) {
+int jam(const std::string& scene_path, const SceneEdits& sets, const std::string& out_path,
+        bool force) {
   const Scene scene = load_scene(scene_path, sets, ScenePurpose::jam);
+  refuse_existing(out_path, force);
   const JamParams& j = scene.jam;
   std::printf("granudiff jam: %d disks, mu = %g, from phi %.4f in steps of %g, %lld seed%s from "
               "%llu; phi_J: P / Kn > %g\n",
@@ -225,34 +244,40 @@ void add_edit_options(CLI::App* command, std::vector<std::string>& sets,
 }
 
 // granudiff export: the writers are in src/io/export.hpp.
-int export_run(const std::string& run_file, const std::string& format, std::string out) {
+// Written as OUT.partial and renamed, so a failure leaves an existing OUT as it was.
+int export_run(const std::string& run_file, const std::string& format, std::string out,
+               bool force) {
   if (!std::filesystem::is_regular_file(run_file))
     throw InputError("run file", run_file, "must be an existing run file (HDF5)");
   if (out.empty())
     out = std::filesystem::path(run_file).replace_extension(format == "xyz"      ? ".xyz"
                                                             : format == "lammps" ? ".data"
                                                                                  : ".xmf");
+  refuse_existing(out, force);
+  const std::string partial = out + ".partial";
   try {
     if (format == "lammps")
-      io::export_lammps(run_file, out);
+      io::export_lammps(run_file, partial);
     else if (format == "xyz")
-      io::export_xyz(run_file, out);
+      io::export_xyz(run_file, partial);
     else
-      io::export_xdmf(run_file, out);
+      io::export_xdmf(run_file, partial);
   } catch (const InputError&) { // lammps: not a packing nor a run file
-    std::filesystem::remove(out);
+    std::filesystem::remove(partial);
     throw;
   } catch (const std::runtime_error& e) { // a run file without a trajectory, or not a run file
-    std::filesystem::remove(out);
+    std::filesystem::remove(partial);
     throw InputError(e.what());
   }
+  std::filesystem::rename(partial, out);
   std::printf("granudiff: wrote %s\n", out.c_str());
   return 0;
 }
 
 // granudiff tile: src/protocols/tile.hpp.
-int tile(const std::string& source, const std::string& copies, const std::string& out) {
+int tile(const std::string& source, const std::string& copies, const std::string& out, bool force) {
   const auto [ax, by] = parse_copies(copies);
+  refuse_existing(out, force);
   std::string kind;
   const PackingRecord p = read_start(source, kind, "packing");
   if (!recorded_periodic(source))
@@ -290,6 +315,9 @@ int main(int argc, char** argv) {
       "--resume", resume,
       "continue from the checkpoint beside --out (RUN.checkpoint.h5) if there is one");
   run_cmd->add_flag("--quiet", quiet, "no progress lines on stderr");
+  bool force = false;
+  const char* force_help = "replace an existing --out (only once the new output is complete)";
+  run_cmd->add_flag("--force", force, force_help);
   bool reuse = false;
   CLI::App* prepare_cmd =
       app.add_subcommand("prepare", "place disks at random and compress them to system.phi");
@@ -303,6 +331,8 @@ int main(int argc, char** argv) {
   jam_cmd->add_option("scene", scene_path, "scene file (TOML)")->required();
   add_edit_options(jam_cmd, sets, unsets);
   jam_cmd->add_option("--out", out_path, "HDF5 file of the compression curves");
+  jam_cmd->add_flag("--force", force, force_help);
+  prepare_cmd->add_flag("--force", force, force_help);
   std::string export_path, format;
   CLI::App* export_cmd = app.add_subcommand(
       "export",
@@ -315,6 +345,7 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"xyz", "xdmf", "lammps"}));
   export_cmd->add_option("--out", out_path, "output file (default: RUN with .xyz, .xmf or .data)");
+  export_cmd->add_flag("--force", force, force_help);
   std::string tile_path, copies;
   CLI::App* tile_cmd = app.add_subcommand(
       "tile",
@@ -322,6 +353,7 @@ int main(int argc, char** argv) {
   tile_cmd->add_option("packing", tile_path, "packing file (HDF5) or run file")->required();
   tile_cmd->add_option("--copies", copies, "AxB: copies along x and y, A, B >= 1")->required();
   tile_cmd->add_option("--out", out_path, "tiled packing file (HDF5)")->required();
+  tile_cmd->add_flag("--force", force, force_help);
   CLI::App* keys_cmd =
       app.add_subcommand("keys", "list every scene key with its default and meaning, by section");
   try {
@@ -338,11 +370,11 @@ int main(int argc, char** argv) {
     // --out must name a file in an existing directory: checked before any work, so that a bad
     // --out leaves nothing behind.
     check_output_path(out_path);
-    if (*export_cmd) return export_run(export_path, format, out_path);
-    if (*tile_cmd) return tile(tile_path, copies, out_path);
-    if (*run_cmd) return run(scene_path, edits_of(*run_cmd), out_path, resume, quiet);
-    if (*prepare_cmd) return prepare(scene_path, edits_of(*prepare_cmd), out_path, reuse);
-    if (*jam_cmd) return jam(scene_path, edits_of(*jam_cmd), out_path);
+    if (*export_cmd) return export_run(export_path, format, out_path, force);
+    if (*tile_cmd) return tile(tile_path, copies, out_path, force);
+    if (*run_cmd) return run(scene_path, edits_of(*run_cmd), out_path, resume, force, quiet);
+    if (*prepare_cmd) return prepare(scene_path, edits_of(*prepare_cmd), out_path, reuse, force);
+    if (*jam_cmd) return jam(scene_path, edits_of(*jam_cmd), out_path, force);
   } catch (const InputError& e) {
     std::fprintf(stderr, "granudiff: error: %s\n", e.what());
     return 2;

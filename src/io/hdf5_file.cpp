@@ -85,7 +85,9 @@ bool exists(hid_t parent, const std::string& name) {
 }
 
 namespace {
+// Creates the attribute, replacing one of the same name.
 void attribute(hid_t object, const std::string& name, hid_t type, hid_t space, const void* data) {
+  if (H5Aexists(object, name.c_str()) > 0) check(H5Adelete(object, name.c_str()), "H5Adelete");
   Handle attr(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
               "H5Acreate2");
   check(H5Awrite(attr.get(), type, data), "H5Awrite");

@@ -45,46 +45,75 @@ int DisplacementCorrelator::level_of(std::int64_t lag) {
   return k;
 }
 
+std::int64_t DisplacementCorrelator::grid_point(int i, int points_per_decade) {
+  const double g = std::round(std::pow(10.0, double(i) / points_per_decade));
+  const std::int64_t stride = power10(level_of(std::int64_t(g)));
+  return std::max<std::int64_t>(1, std::llround(g / double(stride)) * stride);
+}
+
 std::vector<std::int64_t> DisplacementCorrelator::lag_grid(std::int64_t max_lag,
                                                            int points_per_decade) {
   std::vector<std::int64_t> out;
   for (int i = 0;; ++i) {
-    const double g = std::round(std::pow(10.0, double(i) / points_per_decade));
-    if (g > double(max_lag)) break;
-    const std::int64_t stride = power10(level_of(std::int64_t(g)));
-    std::int64_t lag = std::llround(g / double(stride)) * stride;
-    if (lag > max_lag) lag -= stride;
-    if (lag >= 1 && (out.empty() || lag > out.back())) out.push_back(lag);
-  }
-  // The run length itself (to its level's stride), if the grid stopped short of it.
-  if (max_lag >= 1) {
-    const std::int64_t stride = power10(level_of(max_lag));
-    const std::int64_t lag = max_lag / stride * stride;
+    const std::int64_t lag = grid_point(i, points_per_decade);
+    if (lag > max_lag) break;
     if (out.empty() || lag > out.back()) out.push_back(lag);
   }
   return out;
 }
 
-DisplacementCorrelator::DisplacementCorrelator(int n, std::int64_t max_lag, int points_per_decade,
-                                               std::int64_t expected_samples)
-    : n_(n), ppd_(points_per_decade), expected_(std::max<std::int64_t>(expected_samples, 1)),
-      lags_(lag_grid(max_lag, points_per_decade)) {
-  const int levels = lags_.empty() ? 1 : level_of(lags_.back()) + 1;
-  level_lags_.assign(levels, {});
-  for (std::size_t l = 0; l < lags_.size(); ++l)
-    level_lags_[level_of(lags_[l])].push_back(l);
-  ring_.assign(levels, Eigen::ArrayXXd::Zero(2, Eigen::Index(n) * kCapacity));
-  sums_.assign(lags_.size() * kBlocks * groups * moments, 0.0);
-  counts_.assign(lags_.size() * kBlocks, 0);
+DisplacementCorrelator::DisplacementCorrelator(int n, int points_per_decade)
+    : n_(n), ppd_(points_per_decade) {
+  ring_.assign(1, Eigen::ArrayXXd::Zero(2, Eigen::Index(n) * kCapacity));
+  level_lags_.assign(1, {});
 }
 
-int DisplacementCorrelator::block_of(std::int64_t origin) const {
-  return int(std::min<std::int64_t>(kBlocks - 1, origin * kBlocks / expected_));
+void DisplacementCorrelator::add_lag(std::int64_t lag) {
+  const int level = level_of(lag);
+  if (level_lags_.size() <= std::size_t(level)) level_lags_.resize(level + 1);
+  level_lags_[level].push_back(lags_.size());
+  lags_.push_back(lag);
+  sums_.resize(lags_.size() * kBlocks * groups * moments, 0.0);
+  counts_.resize(lags_.size() * kBlocks, 0);
+}
+
+void DisplacementCorrelator::grow(std::int64_t j) {
+  // A new level at sample 10^k, seeded with sample 0 (still in the ring of level k - 1).
+  if (j > 0 && j == power10(int(ring_.size()))) {
+    const std::size_t k = ring_.size();
+    ring_.push_back(Eigen::ArrayXXd::Zero(2, Eigen::Index(n_) * kCapacity));
+    ring_[k].leftCols(n_) = ring_[k - 1].leftCols(n_);
+  }
+  // The lags that sample j reaches.
+  while (true) {
+    const std::int64_t lag = grid_point(next_grid_, ppd_);
+    if (lag > j) break;
+    if (lags_.empty() || lag > lags_.back()) add_lag(lag);
+    ++next_grid_;
+  }
+  // Blocks: the newest origin of this sample is j - 1; merge pairs until it fits in kBlocks.
+  while (j - 1 >= kBlocks * block_) {
+    for (std::size_t l = 0; l < lags_.size(); ++l) {
+      for (int b = 0; b < kBlocks / 2; ++b) {
+        for (int q = 0; q < int(groups) * int(moments); ++q)
+          sums_[at(l, b, 0, 0) + q] =
+              sums_[at(l, 2 * b, 0, 0) + q] + sums_[at(l, 2 * b + 1, 0, 0) + q];
+        counts_[l * kBlocks + b] = counts_[l * kBlocks + 2 * b] + counts_[l * kBlocks + 2 * b + 1];
+      }
+      for (int b = kBlocks / 2; b < kBlocks; ++b) {
+        for (int q = 0; q < int(groups) * int(moments); ++q)
+          sums_[at(l, b, 0, 0) + q] = 0;
+        counts_[l * kBlocks + b] = 0;
+      }
+    }
+    block_ *= 2;
+  }
 }
 
 void DisplacementCorrelator::add(const Eigen::Array2Xd& r) {
   if (r.cols() != n_) throw std::logic_error("displacement correlator: wrong number of disks");
   const std::int64_t j = samples_++;
+  grow(j);
   const int half = n_ / 2;
   const double size[groups] = {double(n_), double(half), double(n_ - half)};
   for (std::size_t k = 0; k < ring_.size(); ++k) {
@@ -92,9 +121,9 @@ void DisplacementCorrelator::add(const Eigen::Array2Xd& r) {
     if (j % stride != 0) break; // a sample of level k + 1 is one of level k
     const std::int64_t slot = j / stride;
     ring_[k].middleCols(Eigen::Index(slot % kCapacity) * n_, n_) = r;
+    if (k >= level_lags_.size()) continue;
     for (std::size_t l : level_lags_[k]) {
       const std::int64_t lag = lags_[l];
-      if (lag > j) break; // lags ascend
       const std::int64_t origin_slot = slot - lag / stride;
       const auto r0 = ring_[k].middleCols(Eigen::Index(origin_slot % kCapacity) * n_, n_);
       const Eigen::Array2Xd d = r - r0;
@@ -109,7 +138,7 @@ void DisplacementCorrelator::add(const Eigen::Array2Xd& r) {
         for (int q = 0; q < moments; ++q)
           g[q] += v[q];
       }
-      const int b = block_of(j - lag);
+      const int b = int((j - lag) / block_);
       for (int q = 0; q < moments; ++q) {
         const double total = m[small][q] + m[large][q];
         sums_[at(l, b, all, q)] += total / size[all];
@@ -149,7 +178,7 @@ double DisplacementCorrelator::error(std::size_t l, int group, int moment) const
 }
 
 void DisplacementCorrelator::save(Archive& out) const {
-  out.put_ints("shape", {n_, ppd_, expected_, samples_});
+  out.put_ints("shape", {n_, ppd_, block_, samples_, next_grid_});
   out.put_ints("lags", lags_);
   for (std::size_t k = 0; k < ring_.size(); ++k)
     out.put_array("ring_" + std::to_string(k), ring_[k]);
@@ -159,13 +188,17 @@ void DisplacementCorrelator::save(Archive& out) const {
 
 void DisplacementCorrelator::load(const Archive& in) {
   const std::vector<std::int64_t>& shape = in.get_ints("shape");
-  if (shape.size() != 4) throw std::runtime_error("archive: displacement shape has the wrong size");
-  std::int64_t max_lag = 0;
-  const std::vector<std::int64_t>& lags = in.get_ints("lags");
-  if (!lags.empty()) max_lag = lags.back();
-  *this = DisplacementCorrelator(int(shape[0]), max_lag, int(shape[1]), shape[2]);
-  if (lags_ != lags) throw std::runtime_error("archive: displacement lags differ");
+  if (shape.size() != 5) throw std::runtime_error("archive: displacement shape has the wrong size");
+  *this = DisplacementCorrelator(int(shape[0]), int(shape[1]));
+  block_ = shape[2];
   samples_ = shape[3];
+  next_grid_ = int(shape[4]);
+  for (std::int64_t lag : in.get_ints("lags"))
+    add_lag(lag);
+  int levels = 1;
+  while (samples_ > power10(levels))
+    ++levels; // opened at sample 10^k, so present once sample 10^k has been added
+  ring_.assign(levels, Eigen::ArrayXXd::Zero(2, Eigen::Index(n_) * kCapacity));
   for (std::size_t k = 0; k < ring_.size(); ++k)
     in.get_array("ring_" + std::to_string(k), ring_[k], 2);
   const std::vector<double>& sums = in.get_reals("sums");
@@ -187,8 +220,7 @@ void DisplacementObserver::begin(const ObserverInfo& info, const io::Group*) {
   last_ = info.last_step;
   dt_ = info.scene.integrator.dt;
   if (started_) return; // resumed: load() has rebuilt the correlator
-  const std::int64_t samples = params_.every > 0 ? (last_ - first_) / params_.every + 1 : 1;
-  c_ = DisplacementCorrelator(info.scene.n, samples - 1, params_.points_per_decade, samples);
+  c_ = DisplacementCorrelator(info.scene.n, params_.points_per_decade);
   started_ = true;
 }
 
@@ -211,8 +243,12 @@ DiffusionCurves DisplacementObserver::curves() const {
   using C = DisplacementCorrelator;
   DiffusionCurves out;
   out.run_time = double(last_ - first_) * dt_;
-  // The fits' blocks: pairs of adjacent blocks of origins (see diffusion_fit.hpp).
-  constexpr int pair = 2, fit_blocks = C::kBlocks / pair;
+  // The fits' blocks: 8 runs of adjacent blocks of origins (see diffusion_fit.hpp).
+  constexpr int fit_blocks = 8;
+  int used = 0; // blocks holding origins of the shortest lag, the most of any lag
+  if (!c_.lags().empty())
+    for (int b = 0; b < C::kBlocks; ++b)
+      if (c_.origins(0, b) > 0) used = b + 1;
   out.d2_blocks.assign(fit_blocks, {});
   out.d4_blocks.assign(fit_blocks, {});
   for (std::size_t l = 0; l < c_.lags().size(); ++l) {
@@ -222,17 +258,17 @@ DiffusionCurves DisplacementObserver::curves() const {
     out.d2_error.push_back(c_.error(l, C::all, C::d2));
     out.d4.push_back(c_.mean(l, C::all, C::d4));
     out.d4_error.push_back(c_.error(l, C::all, C::d4));
-    for (int b = 0; b < fit_blocks; ++b) {
+    for (int f = 0; f < fit_blocks; ++f) {
       double count = 0, d2 = 0, d4 = 0;
-      for (int k = b * pair; k < (b + 1) * pair; ++k) {
+      for (int k = f * used / fit_blocks; k < (f + 1) * used / fit_blocks; ++k) {
         const double o = double(c_.origins(l, k));
         if (o == 0) continue;
         count += o;
         d2 += o * c_.block_mean(l, k, C::all, C::d2);
         d4 += o * c_.block_mean(l, k, C::all, C::d4);
       }
-      out.d2_blocks[b].push_back(count > 0 ? d2 / count : NAN);
-      out.d4_blocks[b].push_back(count > 0 ? d4 / count : NAN);
+      out.d2_blocks[f].push_back(count > 0 ? d2 / count : NAN);
+      out.d4_blocks[f].push_back(count > 0 ? d4 / count : NAN);
     }
   }
   return out;
@@ -280,6 +316,26 @@ void DisplacementObserver::write(const io::Group& g) const {
   moments(g.group("small"), C::small);
   moments(g.group("large"), C::large);
 
+  // The block means of all disks, [block, lag], for refits with the same errors.
+  const io::Group blocks = g.group("blocks");
+  const std::size_t nl = reported.size(), nb = C::kBlocks;
+  std::vector<double> b2, b4;
+  std::vector<long long> bo;
+  for (std::size_t b = 0; b < nb; ++b)
+    for (std::size_t l : reported) {
+      b2.push_back(c_.block_mean(l, int(b), C::all, C::d2));
+      b4.push_back(c_.block_mean(l, int(b), C::all, C::d4));
+      bo.push_back(c_.origins(l, int(b)));
+    }
+  blocks.dataset("d2", b2, {nb, nl});
+  blocks.dataset("d4", b4, {nb, nl});
+  blocks.dataset("origins", bo, {nb, nl});
+  blocks.attribute("block_samples", (long long)c_.block_samples());
+  blocks.attribute("definition",
+                   std::string("means of d2, d4 (all disks) over the origins of each time block: "
+                               "block b holds origins [b, b + 1) x block_samples (in samples of "
+                               "every); NaN where a block holds no origin of the lag"));
+
   g.attribute("every", (long long)params_.every);
   g.attribute("points_per_decade", (long long)params_.points_per_decade);
   g.attribute("samples", (long long)c_.samples());
@@ -287,7 +343,8 @@ void DisplacementObserver::write(const io::Group& g) const {
               std::string("d = r_i(t0 + lag) - r_i(t0) minus the mean of that over all disks "
                           "(centre of mass removed; *_raw without), unwrapped positions; <.> over "
                           "disks and every origin t0 on the lag's level; alpha2 = <d^4> / (2 "
-                          "<d^2>^2) - 1 (2D); errors: sd of 16 time blocks of origins / sqrt(K)"));
+                          "<d^2>^2) - 1 (2D); errors: sd of the 16 to 32 time blocks of origins "
+                          "(/displacement/blocks) / sqrt(K)"));
   g.attribute("units", std::string("lag_time in time units (lag_steps x integrator.dt); d2 in "
                                    "length^2, d4 length^4, d6 length^6"));
   g.attribute("species", std::string("small: the first N/2 disks; large: the rest"));

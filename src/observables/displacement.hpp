@@ -8,13 +8,16 @@
 //
 // Correlator (multiple resolution, exact): level k keeps, in a ring of 100 slots, the positions
 // of the last 100 samples whose index is a multiple of 10^k (the positions themselves, never
-// averaged). Lags, in samples: round(10^(i / points_per_decade)), i = 0, 1, ..., up to the last
-// sample; a lag below 100 is served by level 0, a lag in [10^(k+1), 10^(k+2)) by level k, rounded
-// to the nearest multiple of 10^k (at most 5 % off the grid; duplicates dropped), and last the
-// longest lag, J - 1 rounded down to its level's stride, for J expected samples. Lag l of level
-// k averages over every origin o that is a multiple of 10^k with o + l a sample: all
-// floor((J - 1 - l) / 10^k) + 1 of them after J samples. Memory: levels x 100 positions per
-// disk; cost per sample: the lags of level 0 plus a tenth of those of level 1, and so on.
+// averaged). Lags, in samples: round(10^(i / points_per_decade)), i = 0, 1, ...; a lag below 100
+// is served by level 0, a lag in [10^(k+1), 10^(k+2)) by level k, rounded to the nearest
+// multiple of 10^k (at most 5 % off the grid; duplicates dropped). Lag l of level k averages over
+// every origin o that is a multiple of 10^k with o + l a sample: floor((J - 1 - l) / 10^k) + 1
+// of them after J samples. Memory: levels x 100 positions per disk; cost per sample: the lags of
+// level 0 plus a tenth of those of level 1, and so on.
+// Length-independent: a lag joins the grid when the first sample reaches it and a level is
+// opened when the first sample reaches 10^k (seeded with sample 0 from the level below), so the
+// state after J samples is the same whatever length the run was asked for: a run continued to a
+// longer length is bit for bit the run asked for at that length (README "Extending a run").
 //
 // Moments per lag, over disks and origins: <d_x^2>, <d_y^2>, <d^2>, <d^4>, <d^6> with d the
 // displacement relative to the centre of mass, d_i = [r_i(o + l) - r_i(o)] - (1/N) sum_j [r_j(o
@@ -23,11 +26,14 @@
 // alpha_2 = <d^4> / (2 <d^2>^2) - 1 (zero for a Gaussian in two dimensions). For all disks and
 // per species: small = the first N/2 disks, large = the rest.
 //
-// Errors: the origins are split by time into 16 blocks of equal length (the run's expected
-// samples / 16); a moment's standard error is sd(block means) / sqrt(K) over the K blocks that
-// hold origins of that lag (NaN if K < 2). Blocks are independent only while the lag is short
-// against a block (run / 16); at longer lags neighbouring blocks share stretches of trajectory
-// and the error is underestimated (beyond half the run fewer than 8 blocks remain).
+// Errors: the origins are split by time into blocks of B samples, B the least power of 2 that
+// keeps them at most 32 (B doubles and neighbouring blocks merge when the samples outgrow 32 B,
+// so 16 to 32 blocks hold origins once the run has 32 samples); a moment's standard error is
+// sd(block means) / sqrt(K) over the K blocks that hold origins of that lag (NaN if K < 2).
+// Blocks are independent only while the lag is short against a block (1/32 to 1/16 of the run);
+// at longer lags neighbouring blocks share stretches of trajectory and the error is
+// underestimated. The block means of <d^2> and <d^4> are written (/displacement/blocks) so that
+// a refit offline has the same errors.
 //
 // Units: lag_time in the time unit of the scene (lag_steps x integrator.dt), moments in powers
 // of the length unit. D follows the 2D Einstein convention <d^2> = 4 D t; D_seed = 4 D is the
@@ -45,15 +51,15 @@ public:
   enum Group { all, small, large, groups };
   enum Moment { dx2, dy2, d2, d4, d6, d2_raw, d4_raw, moments };
   static constexpr int kCapacity = 100; // ring slots per level
-  static constexpr int kBlocks = 16;
+  static constexpr int kBlocks = 32;    // at most; 16 to 32 hold origins (see the header)
 
   DisplacementCorrelator() = default;
-  // n disks, lags up to max_lag samples, `expected_samples` samples in all (sets the blocks).
-  DisplacementCorrelator(int n, std::int64_t max_lag, int points_per_decade,
-                         std::int64_t expected_samples);
+  DisplacementCorrelator(int n, int points_per_decade);
 
-  // The lag grid in samples (see the header).
+  // The lag grid in samples up to max_lag (see the header).
   static std::vector<std::int64_t> lag_grid(std::int64_t max_lag, int points_per_decade);
+  // The i-th point of the grid before duplicates are dropped.
+  static std::int64_t grid_point(int i, int points_per_decade);
   static int level_of(std::int64_t lag); // 0 below 100, k for [10^(k+1), 10^(k+2))
 
   void add(const Eigen::Array2Xd& position); // the next sample
@@ -66,6 +72,7 @@ public:
   double mean(std::size_t lag, int group, int moment) const;
   double error(std::size_t lag, int group, int moment) const;
   double block_mean(std::size_t lag, int block, int group, int moment) const; // NaN if empty
+  std::int64_t block_samples() const { return block_; } // B: origins [b B, (b + 1) B) in block b
 
   void save(Archive& out) const;
   void load(const Archive& in);
@@ -74,10 +81,12 @@ private:
   std::size_t at(std::size_t lag, int block, int group, int moment) const {
     return ((lag * kBlocks + block) * groups + group) * moments + moment;
   }
-  int block_of(std::int64_t origin) const;
+  void grow(std::int64_t j); // the levels and lags that sample j reaches; blocks merged for it
+  void add_lag(std::int64_t lag);
 
   int n_ = 0, ppd_ = 8;
-  std::int64_t expected_ = 1, samples_ = 0;
+  std::int64_t block_ = 1, samples_ = 0;
+  int next_grid_ = 0; // index of the next grid point not yet a lag
   std::vector<std::int64_t> lags_;
   std::vector<std::vector<std::size_t>> level_lags_; // lag indices served by each level
   std::vector<Eigen::ArrayXXd> ring_;                // per level: 2 x (n * kCapacity)

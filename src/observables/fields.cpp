@@ -13,8 +13,8 @@ namespace granudiff {
 namespace {
 const Key kFieldsIntervals{"fields.intervals",
                            {540000.0, 2000000.0},
-                           "lengths in steps of the displacement fields from production start, "
-                           "each capped at run.steps ([]: no /fields)"};
+                           "lengths in steps of the displacement fields from production start; "
+                           "those longer than the run give one field at its end ([]: no /fields)"};
 } // namespace
 
 FieldsParams read_fields(Reader& in) {
@@ -29,15 +29,19 @@ FieldsParams read_fields(Reader& in) {
 }
 
 bool FieldsObserver::wants(std::int64_t step) const {
-  if (step == first_) return true;
+  if (step == first_ || (step == last_ && beyond_run())) return true;
   return std::find(intervals_.begin(), intervals_.end(), step - first_) != intervals_.end();
+}
+
+bool FieldsObserver::beyond_run() const {
+  for (std::int64_t l : intervals_)
+    if (l > last_ - first_) return true;
+  return false;
 }
 
 void FieldsObserver::begin(const ObserverInfo& info, const io::Group*) {
   first_ = info.first_step;
-  intervals_.clear();
-  for (std::int64_t l : requested_)
-    intervals_.push_back(std::min(l, info.last_step - info.first_step));
+  last_ = info.last_step;
   lx_ = info.model.box().lx;
   ly_ = info.model.box().ly;
   radius_ = info.model.particles().radius;
@@ -51,6 +55,12 @@ void FieldsObserver::observe(const Sample& s) {
     start_ = r;
     start_time_ = s.state.time;
     has_start_ = true;
+  }
+  if (s.state.step == last_ && beyond_run()) {
+    end_ = r - start_;
+    const Eigen::Array2d com = end_.rowwise().mean();
+    end_.colwise() -= com;
+    end_time_ = s.state.time - start_time_;
   }
   for (std::size_t k = 0; k < intervals_.size(); ++k) {
     if (s.state.step - first_ != intervals_[k] || displacement_[k].size() > 0) continue;
@@ -72,6 +82,10 @@ void FieldsObserver::save(Archive& out) const {
       out.put_array("displacement" + std::to_string(k), displacement_[k]);
       out.put_real("interval_time" + std::to_string(k), interval_time_[k]);
     }
+  if (end_.size() > 0) {
+    out.put_array("end", end_);
+    out.put_real("end_time", end_time_);
+  }
 }
 
 void FieldsObserver::load(const Archive& in) {
@@ -79,13 +93,17 @@ void FieldsObserver::load(const Archive& in) {
   if (!has_start_) return;
   in.get_array("start", start_, 2);
   start_time_ = in.get_real("start_time");
-  displacement_.assign(requested_.size(), {});
-  interval_time_.assign(requested_.size(), 0.0);
-  for (std::size_t k = 0; k < requested_.size(); ++k)
+  displacement_.assign(intervals_.size(), {});
+  interval_time_.assign(intervals_.size(), 0.0);
+  for (std::size_t k = 0; k < intervals_.size(); ++k)
     if (in.has("displacement" + std::to_string(k))) {
       in.get_array("displacement" + std::to_string(k), displacement_[k], 2);
       interval_time_[k] = in.get_real("interval_time" + std::to_string(k));
     }
+  if (in.has("end")) {
+    in.get_array("end", end_, 2);
+    end_time_ = in.get_real("end_time");
+  }
 }
 
 void FieldsObserver::write(const io::Group& g) const {
@@ -100,19 +118,25 @@ void FieldsObserver::write(const io::Group& g) const {
       folded[2 * i] = wrap(start_(0, i), lx_);
       folded[2 * i + 1] = wrap(start_(1, i), ly_);
     }
-  for (std::size_t k = 0; k < intervals_.size(); ++k) {
-    if (displacement_[k].size() == 0) continue; // the run ended before (cannot happen: capped)
-    steps.push_back(intervals_[k]);
-    times.push_back(interval_time_[k]);
-    const io::Group sub = g.group("interval_" + std::to_string(k));
-    const Eigen::Array2Xd& d = displacement_[k];
+  const auto field = [&](const std::string& name, std::int64_t length, double time,
+                         const Eigen::Array2Xd& d, bool capped) {
+    steps.push_back(length);
+    times.push_back(time);
+    const io::Group sub = g.group(name);
     sub.dataset("position", folded, {hn, 2});
     sub.dataset("displacement", std::vector<double>(d.data(), d.data() + d.size()), {hn, 2});
     sub.dataset("species", species);
     sub.dataset("radius", radius);
-    sub.attribute("interval_steps", (long long)intervals_[k]);
-    sub.attribute("interval_time", interval_time_[k]);
-  }
+    sub.attribute("interval_steps", (long long)length);
+    sub.attribute("interval_time", time);
+    sub.attribute("capped", (long long)capped);
+  };
+  for (std::size_t k = 0; k < intervals_.size(); ++k)
+    if (displacement_[k].size() > 0)
+      field("interval_" + std::to_string(k), intervals_[k], interval_time_[k], displacement_[k],
+            false);
+  // One field at the run's end for the intervals it did not reach.
+  if (beyond_run() && end_.size() > 0) field("interval_end", last_ - first_, end_time_, end_, true);
   g.dataset("interval_steps", steps);
   g.dataset("interval_time", times);
 }

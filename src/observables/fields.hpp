@@ -1,7 +1,8 @@
 #pragma once
 // Displacement-field observer (group /fields): the displacement of every disk over intervals
 // that start at production start t0, of lengths fields.intervals (steps; default 540000 and
-// 2000000, the seed's Figs. 1 and 2), each capped at run.steps:
+// 2000000, the seed's Figs. 1 and 2); intervals longer than the run give one field at the run's
+// end instead, /fields/interval_end (attribute capped = 1), so the fields are distinct:
 //   /fields/interval_<k>/position [N, 2]      positions at t0, folded into the box [0, Lx) x [0,
 //   Ly) /fields/interval_<k>/displacement [N, 2]  r_i(t0 + L) - r_i(t0) - (R(t0 + L) - R(t0)),
 //                                             unwrapped, R the mean position (centre of mass)
@@ -17,7 +18,7 @@ namespace granudiff {
 
 class FieldsObserver final : public Observer {
 public:
-  explicit FieldsObserver(const FieldsParams& params) : requested_(params.intervals) {}
+  explicit FieldsObserver(const FieldsParams& params) : intervals_(params.intervals) {}
   std::string name() const override { return "fields"; }
   bool wants(std::int64_t step) const override;
   void begin(const ObserverInfo& info, const io::Group* group) override;
@@ -27,8 +28,10 @@ public:
   void write(const io::Group& group) const override;
 
 private:
-  std::vector<std::int64_t> requested_, intervals_; // as given; capped at the run length
-  std::int64_t first_ = 0;
+  bool beyond_run() const; // some interval is longer than the run
+
+  std::vector<std::int64_t> intervals_; // as given
+  std::int64_t first_ = 0, last_ = 0;
   double lx_ = 0, ly_ = 0;
   Eigen::ArrayXd radius_;
   bool has_start_ = false;
@@ -36,6 +39,8 @@ private:
   Eigen::Array2Xd start_;
   std::vector<Eigen::Array2Xd> displacement_; // empty until its interval ends
   std::vector<double> interval_time_;
+  Eigen::Array2Xd end_; // the field at the run's end, when some interval is longer
+  double end_time_ = 0;
 };
 
 } // namespace granudiff

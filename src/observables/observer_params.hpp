@@ -2,6 +2,8 @@
 // The scene sections of the displacement observers: [pdf] (src/observables/pdf.hpp), [traces]
 // (traces.hpp) and [fields] (fields.hpp). Each key is declared beside its observer, in pdf.cpp,
 // traces.cpp and fields.cpp, which also hold the readers below.
+#include "src/observables/displacement_params.hpp"
+
 #include <cstdint>
 #include <vector>
 
@@ -27,7 +29,7 @@ struct FieldsParams {
 
 // Read and validate with the run's length and check interval (the defaults depend on them);
 // defaults are recorded. InputError naming the key otherwise.
-PdfParams read_pdf(Reader& in, std::int64_t steps, std::int64_t check_every);
+PdfParams read_pdf(Reader& in, const DisplacementParams& displacement, std::int64_t check_every);
 TracesParams read_traces(Reader& in, std::int64_t check_every);
 FieldsParams read_fields(Reader& in);
 

@@ -1,6 +1,7 @@
 #include "src/observables/pdf.hpp"
 
 #include "src/core/errors.hpp"
+#include "src/observables/displacement.hpp"
 #include "src/scene/reader.hpp"
 #include "src/scene/scene.hpp"
 
@@ -13,34 +14,41 @@ namespace {
 
 const Key kPdfEvery{"pdf.every", derived("run.check_every"),
                     "sampling interval of the displacement PDFs in steps, >= 0 (0: no /pdf)"};
-const Key kPdfLags{"pdf.lags", derived("every x 10, 20, 50, 100, ... up to run.steps"),
-                   "lags in steps: increasing multiples of pdf.every, at most run.steps"};
+const Key kPdfLags{"pdf.lags",
+                   derived("the half-decade points of the /displacement lag grid from 10 "
+                           "samples on, multiples of pdf.every"),
+                   "lags in steps: increasing positive multiples of pdf.every (a lag longer than "
+                   "the run is written once a run reaches it)"};
 
-// The default lags: 10, 20, 50, 100, 200, 500, ... sampling intervals (three a decade), up to
-// the run length.
-std::vector<double> default_lags(std::int64_t every, std::int64_t steps) {
+// The default lags: the points 0, ppd / 2, ppd, 3 ppd / 2, ... of the /displacement lag grid
+// (DisplacementCorrelator::lag_grid) from 10 samples of displacement.every on, in steps, that
+// are multiples of pdf.every, up to 1e10 steps: independent of run.steps, so that a run extended
+// to a longer length has the lags of the longer run (README "Extending a run").
+std::vector<double> default_lags(const DisplacementParams& d, std::int64_t every) {
+  const std::int64_t unit = d.every > 0 ? d.every : every;
   std::vector<double> out;
-  for (std::int64_t decade = 10;; decade *= 10)
-    for (int f : {1, 2, 5}) {
-      const std::int64_t lag = every * decade * f;
-      if (lag > steps || lag / f / decade != every) return out;
-      out.push_back(double(lag));
-    }
+  for (int m = 2;; ++m) {
+    const int i = int(std::lround(m * d.points_per_decade / 2.0));
+    const std::int64_t samples = DisplacementCorrelator::grid_point(i, d.points_per_decade);
+    const double lag = double(samples) * double(unit);
+    if (lag > 1e10) return out;
+    if (samples >= 10 && std::int64_t(lag) % every == 0 && (out.empty() || lag > out.back()))
+      out.push_back(lag);
+  }
 }
 
 } // namespace
 
-PdfParams read_pdf(Reader& in, std::int64_t steps, std::int64_t check_every) {
+PdfParams read_pdf(Reader& in, const DisplacementParams& displacement, std::int64_t check_every) {
   PdfParams p;
   p.every = in.integer(kPdfEvery, check_every);
   in.require(p.every >= 0, kPdfEvery, double(p.every), "must be >= 0 (0: no /pdf)");
   if (p.every == 0) return p;
-  const std::vector<double> lags = in.array(kPdfLags, default_lags(p.every, steps));
+  const std::vector<double> lags = in.array(kPdfLags, default_lags(displacement, p.every));
   for (double l : lags) {
     const std::string allowed =
-        "must be increasing multiples of pdf.every = " + std::to_string(p.every) +
-        ", at most run.steps = " + std::to_string(steps);
-    if (!(l > 0 && l == std::floor(l) && l <= double(steps)) || std::int64_t(l) % p.every != 0 ||
+        "must be increasing multiples of pdf.every = " + std::to_string(p.every);
+    if (!(l > 0 && l == std::floor(l) && l < 9e18) || std::int64_t(l) % p.every != 0 ||
         (!p.lags.empty() && std::int64_t(l) <= p.lags.back()))
       throw InputError(kPdfLags.name(), in.shown(kPdfLags), allowed);
     p.lags.push_back(std::int64_t(l));
@@ -92,11 +100,17 @@ void PdfObserver::accumulate(Lag& lag, const Eigen::Array2Xd& d) {
     if (!(u >= unit.front() && u < unit.back())) return -1;
     return int(std::upper_bound(unit.begin(), unit.end(), u) - unit.begin()) - 1;
   };
+  double m[kMoments] = {};
   for (Eigen::Index i = 0; i < d.cols(); ++i) {
-    const int bx = bin(d(0, i)), by = bin(d(1, i));
+    const double x = d(0, i), y = d(1, i);
+    const int bx = bin(x), by = bin(y);
     bx < 0 ? ++lag.outside_x : ++lag.counts_x[bx];
     by < 0 ? ++lag.outside_y : ++lag.counts_y[by];
+    const double x2 = x * x, y2 = y * y;
+    m[0] += x2, m[1] += y2, m[2] += x2 * x2, m[3] += y2 * y2;
   }
+  for (int q = 0; q < kMoments; ++q)
+    lag.moments[q] += m[q] / double(d.cols()); // per-origin disk mean, as /displacement
   ++lag.origins;
 }
 
@@ -111,7 +125,7 @@ void PdfObserver::observe(const Sample& s) {
       accumulate(lag, d);
       lag.ring.pop_front();
     }
-    if ((t - first_) % lag.spacing == 0 && t + lag.steps <= last_) lag.ring.emplace_back(t, r);
+    if ((t - first_) % lag.spacing == 0) lag.ring.emplace_back(t, r);
   }
 }
 
@@ -131,6 +145,7 @@ void PdfObserver::save(Archive& out) const {
     out.put_ints(p + "counts_x", l.counts_x);
     out.put_ints(p + "counts_y", l.counts_y);
     out.put_ints(p + "tallies", {l.outside_x, l.outside_y, l.origins});
+    out.put_reals(p + "moments", std::vector<double>(l.moments, l.moments + kMoments));
   }
 }
 
@@ -154,16 +169,24 @@ void PdfObserver::load(const Archive& in) {
     if (t.size() != 3 || l.counts_x.size() != 2 * kHalfBins)
       throw std::runtime_error("pdf observer: checkpoint of another layout");
     l.outside_x = t[0], l.outside_y = t[1], l.origins = t[2];
+    const auto& m = in.get_reals(p + "moments");
+    if (m.size() != kMoments)
+      throw std::runtime_error("pdf observer: checkpoint of another layout");
+    std::copy(m.begin(), m.end(), l.moments);
   }
 }
 
 void PdfObserver::write(const io::Group& g) const {
-  const std::size_t nl = lags_.size(), nb = 2 * kHalfBins;
+  std::vector<const Lag*> reported; // the lags the run has reached
+  for (const Lag& l : lags_)
+    if (l.origins > 0) reported.push_back(&l);
+  const std::size_t nl = reported.size(), nb = 2 * kHalfBins;
   const std::vector<double> unit = unit_edges();
   std::vector<long long> lag_steps, origins, samples, cx, cy, ox, oy;
-  std::vector<double> lag_time, scale, edges, x, y, iso;
+  std::vector<double> lag_time, scale, edges, x, y, iso, moment[kMoments];
   double iso_max = 0;
-  for (const Lag& l : lags_) {
+  for (const Lag* lp : reported) {
+    const Lag& l = *lp;
     lag_steps.push_back(l.steps);
     lag_time.push_back(double(l.steps) * dt_);
     origins.push_back(l.origins);
@@ -172,13 +195,15 @@ void PdfObserver::write(const io::Group& g) const {
     scale.push_back(l.scale);
     ox.push_back(l.outside_x);
     oy.push_back(l.outside_y);
+    for (int q = 0; q < kMoments; ++q)
+      moment[q].push_back(l.moments[q] / double(l.origins));
     double z = 0;
     for (std::size_t b = 0; b < nb; ++b) {
       const double w = l.scale * (unit[b + 1] - unit[b]);
       cx.push_back(l.counts_x[b]);
       cy.push_back(l.counts_y[b]);
-      x.push_back(n > 0 ? l.counts_x[b] / (n * w) : 0.0);
-      y.push_back(n > 0 ? l.counts_y[b] / (n * w) : 0.0);
+      x.push_back(l.counts_x[b] / (n * w));
+      y.push_back(l.counts_y[b] / (n * w));
       const double c = double(l.counts_x[b] + l.counts_y[b]);
       if (c > 0) z = std::max(z, std::abs(double(l.counts_x[b] - l.counts_y[b])) / std::sqrt(c));
     }
@@ -187,6 +212,9 @@ void PdfObserver::write(const io::Group& g) const {
     iso.push_back(z);
     iso_max = std::max(iso_max, z);
   }
+  std::vector<long long> not_reached;
+  for (const Lag& l : lags_)
+    if (l.origins == 0) not_reached.push_back(l.steps);
   g.dataset("lag_steps", lag_steps);
   g.dataset("lag_time", lag_time);
   g.dataset("origins", origins);
@@ -200,9 +228,19 @@ void PdfObserver::write(const io::Group& g) const {
   g.dataset("outside_x", ox);
   g.dataset("outside_y", oy);
   g.dataset("isotropy", iso);
+  g.dataset("d2x", moment[0]);
+  g.dataset("d2y", moment[1]);
+  g.dataset("d4x", moment[2]);
+  g.dataset("d4y", moment[3]);
+  g.dataset("lags_not_reached", not_reached);
   g.attribute("every", (long long)every_);
   g.attribute("origins_per_window", (long long)kOrigins);
   g.attribute("isotropy_max", iso_max);
+  g.attribute("moments_definition",
+              std::string("d2x = <d_x^2>, d2y = <d_y^2>, d4x = <d_x^4>, d4y = <d_y^4> of the "
+                          "same displacements as the histograms, exact (not binned): mean over "
+                          "origins of the mean over disks; for Eq. pdf1, P(d_x) sqrt(d2x) against "
+                          "d_x / sqrt(d2x)"));
 }
 
 } // namespace granudiff

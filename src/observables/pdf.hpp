@@ -5,8 +5,11 @@
 //
 // Sampling: production is sampled every E = pdf.every steps, at first + j E (relative to the
 // production start, so every lag, a multiple of E, ends on a sample).
+// Lags: pdf.lags, by default the half-decade points of the /displacement lag grid (so that the
+// two can be compared lag by lag), independent of run.steps; a lag the run does not reach is
+// listed in lags_not_reached and has no histogram.
 // Time origins (exact, bounded memory): lag L takes origins t0 = first + m S_L with the spacing
-// S_L = E max(1, floor(L / (E K))), K = 32 origins per lag window, while t0 + L <= last; it keeps
+// S_L = E max(1, floor(L / (E K))), K = 32 origins per lag window; it keeps
 // the snapshots of its origins that are still open (t0 in (t - L, t]), a ring of at most 2K + 1
 // snapshots of N positions: memory at most (2K + 1) x 2N doubles per lag, whatever the run length
 // (15 lags of N = 4000: 32 MB). Short lags (L <= K E) use every sample as an origin. Each
@@ -24,9 +27,12 @@
 // |counts_x - counts_y| / sqrt(counts_x + counts_y); about 3 for isotropic independent samples
 // over 120 bins. Overlapping origins correlate the counts (the Poisson error then understates
 // the noise), so larger values are not by themselves anisotropy: a guide, not a test statistic.
+// Moments: <d_x^2>, <d_y^2>, <d_x^4>, <d_y^4> of the same displacements, exact (summed, not
+// binned), for the collapse of Eq. pdf1 and the kurtosis.
 // Output: lag_steps [L], lag_time [L] (L dt), origins [L], samples [L], scale [L] (sigma_L),
 // bin_edges [L, 121], x, y [L, 120], counts_x, counts_y [L, 120], outside_x, outside_y [L],
-// isotropy [L]; attributes every, origins_per_window (K), isotropy_max (over lags).
+// isotropy [L], d2x, d2y, d4x, d4y [L], lags_not_reached; attributes every, origins_per_window (K),
+// isotropy_max (over lags).
 #include "src/observables/observer.hpp"
 #include "src/observables/observer_params.hpp"
 
@@ -47,6 +53,7 @@ public:
 
   static constexpr int kOrigins = 32; // origins per lag window
   static constexpr int kHalfBins = 60;
+  static constexpr int kMoments = 4;       // <d_x^2>, <d_y^2>, <d_x^4>, <d_y^4>
   static std::vector<double> unit_edges(); // the 2M + 1 edges for sigma = 1
 
 private:
@@ -56,6 +63,7 @@ private:
     double scale = 0;                                          // sigma_L; 0 until set
     std::vector<std::int64_t> counts_x, counts_y;
     std::int64_t outside_x = 0, outside_y = 0, origins = 0;
+    double moments[kMoments] = {}; // sums over origins of the disk means
   };
   void accumulate(Lag& lag, const Eigen::Array2Xd& d);
 

@@ -14,7 +14,7 @@ ThermoSample measure_thermo(const State& state, const Model& model, const Forces
 }
 
 bool ThermoObserver::wants(std::int64_t step) const {
-  return step > first_ && (step % every_ == 0 || step == last_);
+  return step > first_ && step % every_ == 0;
 }
 
 void ThermoObserver::begin(const ObserverInfo& info, const io::Group*) {

@@ -82,6 +82,13 @@ private:
 
 // ---- start -------------------------------------------------------------------------------------
 
+// Whether a checkpoint is that of a finished production of the scene's run.steps.
+bool finished_at_length(const CheckpointContent& c, std::int64_t steps) {
+  const auto& s = c.parts.at("run").get_ints("stage");
+  const std::int64_t step = c.parts.at("state").get_int("step");
+  return s.at(0) == production && step == s.at(3) && s.at(3) - s.at(2) == steps;
+}
+
 void Runner::start_fresh() {
   if (!o_.out.empty()) {
     out_.emplace(o_.out, "run");
@@ -140,6 +147,17 @@ void Runner::resume(const CheckpointContent& c) {
   const auto& s = run.get_ints("stage");
   stage_ = static_cast<Stage>(s.at(0));
   stage_last_ = s.at(1), first_ = s.at(2), last_ = s.at(3), prepared_ = s.at(4) != 0;
+  if (stage_ == production && first_ + scene_.steps != last_) {
+    // A run continued to another length: never below what it has already run.
+    if (first_ + scene_.steps < sim_.state.step)
+      throw InputError("run.steps", std::to_string(scene_.steps),
+                       "must be at least the " + std::to_string(sim_.state.step - first_) +
+                           " production steps the checkpoint " + checkpoint_ +
+                           " has already run (a run is extended, never shortened)");
+    log(fmt("granudiff: production extended from %.0f to %.0f steps", double(last_ - first_),
+            double(scene_.steps)));
+    last_ = stage_last_ = first_ + scene_.steps;
+  }
   Gamma_source_ = scene_.agitation && scene_.agitation->calibration ? "calibrated"
                   : scene_.agitation && !scene_.agitation->Gamma_from.empty()
                       ? scene_.agitation->Gamma_from
@@ -165,6 +183,8 @@ void Runner::resume(const CheckpointContent& c) {
             scene_.integrator.dt, double(resumed_at_)));
   }
   out_.emplace(OutputFile::resume(o_.out, checkpoint_));
+  // /parameters holds the run length asked for last (every other key is the checkpoint's).
+  out_->group("parameters").attribute("run.steps", (long long)scene_.steps);
   if (stage_ == production) {
     observers_ = make_observers(scene_);
     for (auto& extra : o_.extra_observers)
@@ -302,11 +322,33 @@ RunResult Runner::run() {
   if (o_.resume && o_.out.empty())
     throw InputError("--resume", "(given)", "needs --out RUN.h5: the checkpoint sits beside it");
   const SignalGuard guard;
-  if (o_.resume && std::filesystem::exists(checkpoint_)) {
+  namespace fs = std::filesystem;
+  const bool has_output = !o_.out.empty() && fs::exists(o_.out);
+  const bool has_checkpoint = !o_.out.empty() && fs::exists(checkpoint_);
+  if (o_.resume && has_checkpoint) {
     const CheckpointContent c = read_checkpoint(checkpoint_);
-    require_same_scene(c.scene, scene_.resolved, checkpoint_, {"integrator.dt"});
+    require_same_scene(c.scene, scene_.resolved, checkpoint_, {"integrator.dt", "run.steps"});
+    if (has_output && finished_at_length(c, scene_.steps)) {
+      log("granudiff: " + o_.out + " has finished its " + std::to_string(scene_.steps) +
+          " production steps: nothing to do (a larger run.steps extends it)");
+      RunResult r;
+      r.already_finished = true;
+      return r;
+    }
     resume(c);
   } else {
+    if (has_output && !o_.force)
+      throw InputError("--out", o_.out,
+                       o_.resume ? "has finished and has no checkpoint " + checkpoint_ +
+                                       " to continue from: give --force to run it again from "
+                                       "the start, or another --out"
+                                 : "exists: give --resume to continue or extend it, --force to "
+                                   "replace it (once the new run is complete), or another --out");
+    if (has_checkpoint && !o_.force)
+      throw InputError("--out", o_.out,
+                       "has the checkpoint " + checkpoint_ +
+                           " of an interrupted run beside it: give --resume to continue it, "
+                           "--force to start over, or another --out");
     if (o_.resume) log("granudiff: no checkpoint " + checkpoint_ + ": starting from the beginning");
     start_fresh();
   }
@@ -360,6 +402,8 @@ RunResult Runner::finish() {
   r.prepared = prepared_;
 
   if (out_) {
+    // The continuation state: production can go on from here to a longer run.steps.
+    if (scene_.checkpoint_every > 0) save_checkpoint();
     for (const auto& ob : observers_)
       ob->write(out_->group(ob->name()));
     const io::Group summary = out_->group("summary");
@@ -436,8 +480,10 @@ RunResult Runner::finish() {
     f.seed = static_cast<long long>(scene_.seed);
     write_final_group(out_->group("final"), f, s, sim_.model->particles().radius);
     out_->finish();
-    std::error_code ignored;
-    std::filesystem::remove(checkpoint_, ignored); // the run is complete
+    if (scene_.checkpoint_every == 0) { // no continuation state: drop an older run's
+      std::error_code ignored;
+      std::filesystem::remove(checkpoint_, ignored);
+    }
   }
   r.sim = std::move(sim_);
   return r;

@@ -14,6 +14,13 @@
 // SIGINT and SIGTERM write one and stop (Interrupted). options.resume continues from the
 // checkpoint beside the output file: the output then equals, dataset for dataset, that of the
 // uninterrupted run (the group /timing, wall-clock figures, aside).
+// Output is never silently replaced: an existing output file (or an interrupted run's
+// checkpoint) without options.resume is refused unless options.force, and a forced run replaces
+// the old file only by the final rename. A finished run keeps its last checkpoint beside it
+// (unless run.checkpoint_every = 0); options.resume then does nothing when run.steps is the
+// finished run's (result.already_finished) and, with a larger run.steps, continues production
+// to the new length: the output equals that of the run asked for at the longer length at once
+// (README "Extending a run").
 #include "src/observables/diffusion_fit.hpp"
 #include "src/observables/observer.hpp"
 #include "src/observables/thermo.hpp"
@@ -32,6 +39,7 @@ namespace granudiff {
 struct RunOptions {
   std::string out;                             // output file ("" for none: no checkpoints either)
   bool resume = false;                         // continue from checkpoint_path(out) when it exists
+  bool force = false;                          // replace an existing output (at the final rename)
   bool progress = false;                       // progress lines on stderr (src/run/progress.hpp)
   std::function<void(const std::string&)> log; // stage messages (the CLI prints them)
   // For tests: behave as if SIGTERM had arrived during this absolute step (-1: never).
@@ -58,7 +66,8 @@ struct RunResult {
   std::int64_t first_step = 0, last_step = 0; // production on the absolute step clock
   std::int64_t resumed_at = -1;               // step of the checkpoint resumed from; -1: none
   bool prepared = false;                      // the packing was prepared in-process
-  Simulation sim;                             // as the run left it
+  bool already_finished = false; // resume of a finished run at its own length: nothing done
+  Simulation sim;                // as the run left it
 };
 
 RunResult run_scene(const Scene& scene, RunOptions& options);

@@ -388,7 +388,7 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
   s.equilibrate = in.integer(kEquilibrate);
   in.require(s.equilibrate >= 0, kEquilibrate, double(s.equilibrate), "must be >= 0 steps");
   if (run) {
-    s.pdf = read_pdf(in, s.steps, s.check_every);
+    s.pdf = read_pdf(in, s.displacement, s.check_every);
     s.traces = read_traces(in, s.check_every);
     s.fields = read_fields(in);
   }
