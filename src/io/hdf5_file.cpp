@@ -104,11 +104,15 @@ void write_attribute(hid_t object, const std::string& name, long long value) {
   attribute(object, name, H5T_NATIVE_LLONG, space.get(), &value);
 }
 
+// A variable-length UTF-8 string, which h5py reads as str (a fixed-length one comes back as
+// bytes).
 void write_attribute(hid_t object, const std::string& name, const std::string& value) {
   Handle space(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
-  check(H5Tset_size(type.get(), value.empty() ? 1 : value.size()), "H5Tset_size");
-  attribute(object, name, type.get(), space.get(), value.empty() ? "" : value.c_str());
+  check(H5Tset_size(type.get(), H5T_VARIABLE), "H5Tset_size");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "H5Tset_cset");
+  const char* text = value.c_str();
+  attribute(object, name, type.get(), space.get(), &text);
 }
 
 void write_attribute(hid_t object, const std::string& name, const std::vector<double>& values) {
@@ -208,8 +212,16 @@ long long read_int_attribute(hid_t object, const std::string& name) {
 std::string read_string_attribute(hid_t object, const std::string& name) {
   Handle attr = open_attribute(object, name);
   Handle type(H5Aget_type(attr.get()), H5Tclose, "H5Aget_type");
-  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
-    throw std::runtime_error("HDF5 attribute " + name + " is not a fixed-length string");
+  if (H5Tget_class(type.get()) != H5T_STRING)
+    throw std::runtime_error("HDF5 attribute " + name + " is not a string");
+  if (H5Tis_variable_str(type.get()) > 0) {
+    char* text = nullptr;
+    check(H5Aread(attr.get(), type.get(), &text), "H5Aread");
+    std::string v = text ? text : "";
+    H5free_memory(text);
+    return v;
+  }
+  // Fixed-length: files of earlier versions.
   std::string v(H5Tget_size(type.get()), '\0');
   check(H5Aread(attr.get(), type.get(), v.data()), "H5Aread");
   while (!v.empty() && v.back() == '\0')

@@ -36,7 +36,9 @@ void write_jam(const std::string& path, const JamResult& r, const Scene& scene) 
       put("contact_number", c.log.contact_number);
       put("energy", c.log.energy);
       put("residual", c.log.residual);
-      put("relaxation_steps", c.log.relaxation_steps);
+      const std::vector<long long> relax(c.log.relaxation_steps.begin(),
+                                         c.log.relaxation_steps.end());
+      h5::write_dataset(s.get(), "relaxation_steps", {relax.size()}, relax.data());
     }
   }
   out.finish();

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <H5Apublic.h>
 #include <H5public.h>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -124,7 +125,11 @@ io::Group OutputFile::group(const std::string& name) const {
 void OutputFile::write_counters(const std::map<std::string, double>& values) {
   for (const auto& [key, v] : values) {
     const auto slash = key.find('/');
-    group(key.substr(0, slash)).attribute(key.substr(slash + 1), v);
+    const io::Group g = group(key.substr(0, slash));
+    if (v == std::floor(v) && std::abs(v) < 9e15) // a count: stored as an integer
+      g.attribute(key.substr(slash + 1), (long long)v);
+    else
+      g.attribute(key.substr(slash + 1), v);
   }
 }
 

@@ -124,7 +124,8 @@ void write_compression_log(const io::Group& g, const CompressionLog& log) {
   g.dataset("contact_number", log.contact_number);
   g.dataset("energy", log.energy);
   g.dataset("residual", log.residual);
-  g.dataset("relaxation_steps", log.relaxation_steps);
+  g.dataset("relaxation_steps", std::vector<long long>(log.relaxation_steps.begin(),
+                                                        log.relaxation_steps.end()));
 }
 
 void write_packing(const std::string& path, const PackingRecord& p, const CompressionLog& log,

@@ -27,7 +27,7 @@ void CollisionObserver::load(const Archive& in) {
 
 void CollisionObserver::write(const io::Group& g) const {
   if (count_ == 0) return;
-  g.attribute("count", double(count_));
+  g.attribute("count", (long long)count_);
   g.attribute("t_start", t_start_);
   if (!std::isnan(t_end_)) g.attribute("t_end", t_end_);
 }

@@ -414,8 +414,8 @@ RunResult Runner::finish() {
     summary.attribute("pressure_contact", r.thermo.pressure_contact.mean);
     summary.attribute("pressure_over_kn", r.thermo.pressure.mean / scene_.kn);
     summary.attribute("contact_number", r.thermo.contact_number.mean);
-    summary.attribute("neighbour_builds", double(r.neighbour_builds));
-    summary.attribute("force_evaluations", double(r.force_evaluations));
+    summary.attribute("neighbour_builds", (long long)r.neighbour_builds);
+    summary.attribute("force_evaluations", (long long)r.force_evaluations);
     summary.attribute("final_time", sim_.state.time);
     const io::Group run = out_->group("run");
     run.attribute("box", std::vector<double>{sim_.model->box().lx, sim_.model->box().ly});
@@ -458,9 +458,9 @@ RunResult Runner::finish() {
       g.attribute("temperature_within_tolerance", (long long)!r.temperature_outside_tolerance);
       g.attribute("equilibration_temperature", c.temperature);
       g.attribute("equilibration_temperature_error", c.temperature_error);
-      g.attribute("equilibration_steps", double(c.equilibration_steps));
+      g.attribute("equilibration_steps", (long long)c.equilibration_steps);
       g.attribute("equilibration_time", c.equilibration_time);
-      g.attribute("rounds", double(c.rounds));
+      g.attribute("rounds", (long long)c.rounds);
     }
     // The final state, so that a later run can start from this file (initial.from); its arrays
     // are written from the State itself (copies of them were the peak memory of a large run).
