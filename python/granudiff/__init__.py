@@ -1,0 +1,18 @@
+"""granudiff from Python: run the binary, read its run files, combine seeds, fit the barrier.
+
+    import granudiff
+    r = granudiff.run("studies/scenes/liquid.toml", set={"run.steps": 20000}, out="a.h5")
+    r = granudiff.open("a.h5")                 # Run: parameters, summary, displacement, pdf, ...
+    e = granudiff.ensemble(["s1.h5", "s2.h5"])  # seeds of one state point: means, errors
+    b = granudiff.arrhenius(T, D, D_error)      # Delta of ln(D / sqrt(T)) = a - Delta / T
+
+README "Python package" shows a first measurement; the file layout is README "Output".
+"""
+from .barrier import arrhenius
+from .groups import Group
+from .run_file import Displacement, Pdf, Run, open
+from .runner import RunError, find_binary, run
+from .seeds import Ensemble, ensemble
+
+__all__ = ["open", "Run", "Displacement", "Pdf", "Group", "ensemble", "Ensemble", "arrhenius",
+           "run", "RunError", "find_binary"]

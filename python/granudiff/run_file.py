@@ -1,0 +1,116 @@
+"""Reading a granudiff run file (README "Output"): granudiff.open(path) -> Run.
+
+Each property reads its group when first asked for and keeps it; the file is open only while a
+group is read. Groups absent from the file give None.
+"""
+import os
+from functools import cached_property
+
+import h5py
+
+from .groups import Group, attributes, dataset_value, decode, read_group
+
+
+class Displacement(Group):
+    """/displacement (README "Output", /displacement in detail): lag_time, lag_steps, origins,
+    d2, d2_error, d2x, d2y, d4, d4_error, d6, alpha2 (all disks) and whatever else the file has;
+    .small and .large the same for each species; .fit the group's attributes (D, D_error,
+    slope, ...; with .units and .definition where the file has them)."""
+
+    @property
+    def fit(self):
+        return self.attrs
+
+
+class Pdf(Group):
+    """/pdf: lag_time, lag_steps, origins, samples, scale, bin_edges, x, y, counts_x, counts_y,
+    outside_x, outside_y, isotropy, ... (one row per lag; README "/pdf in detail")."""
+
+
+class Run:
+    """One run file. Run.path; parameters, summary, run_info, calibration, timing: dicts;
+    displacement, pdf, thermo, traces, fields, final: Groups of numpy arrays (None when absent).
+    """
+
+    def __init__(self, path):
+        self.path = os.fspath(path)
+        if not os.path.isfile(self.path):
+            raise FileNotFoundError("granudiff.open: no file %s" % self.path)
+        with h5py.File(self.path, "r") as f:
+            kind = decode(f.attrs.get("kind", "none"))
+        if kind != "run":
+            raise ValueError("granudiff.open: %s is not a run file (kind = %r; a run file has "
+                             "kind = 'run')" % (self.path, kind))
+
+    def __repr__(self):
+        return "<granudiff.Run %s>" % self.path
+
+    def _attrs(self, name):
+        with h5py.File(self.path, "r") as f:
+            return attributes(f[name]) if name in f else None
+
+    def group(self, name, cls=Group):
+        """Any group of the file, read whole (None when absent)."""
+        with h5py.File(self.path, "r") as f:
+            return read_group(f[name], cls) if name in f else None
+
+    @cached_property
+    def attrs(self):
+        """The file's root attributes (schema_version, granudiff_version, git_revision, ...)."""
+        return self._attrs("/")
+
+    @cached_property
+    def parameters(self):
+        """Every resolved scene key, 'section.key' -> value (the large arrays stored as
+        datasets of /parameters included)."""
+        with h5py.File(self.path, "r") as f:
+            g = f["parameters"]
+            out = attributes(g)
+            out.update({name: dataset_value(ds) for name, ds in g.items()})
+        return out
+
+    @cached_property
+    def summary(self):
+        return self._attrs("summary")
+
+    @cached_property
+    def run_info(self):
+        """/run attributes: box, Gamma, Gamma_source, first_step, last_step, ..."""
+        return self._attrs("run")
+
+    @cached_property
+    def calibration(self):
+        return self._attrs("calibration")
+
+    @cached_property
+    def timing(self):
+        return self._attrs("timing")
+
+    @cached_property
+    def displacement(self):
+        return self.group("displacement", Displacement)
+
+    @cached_property
+    def pdf(self):
+        return self.group("pdf", Pdf)
+
+    @cached_property
+    def thermo(self):
+        return self.group("thermo")
+
+    @cached_property
+    def traces(self):
+        return self.group("traces")
+
+    @cached_property
+    def fields(self):
+        return self.group("fields")
+
+    @cached_property
+    def final(self):
+        return self.group("final")
+
+
+def open(path):  # noqa: A001 (granudiff.open, as h5py.File or gzip.open)
+    """Opens a run file: granudiff.open('run.h5') -> Run."""
+    return Run(path)
