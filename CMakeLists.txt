@@ -64,6 +64,18 @@ install(TARGETS granudiff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/studies/plots/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/granudiff/plots
         OPTIONAL USE_SOURCE_PERMISSIONS FILES_MATCHING PATTERN "*.py")
+# The Python package (python/granudiff, README "Python package") into
+# P/lib/python3.X/dist-packages, X of /usr/bin/python3: on Debian's sys.path for P = /usr and
+# P = /usr/local; another P needs PYTHONPATH=P/lib/python3.X/dist-packages.
+execute_process(COMMAND /usr/bin/python3 -c "import sys; print('%d.%d' % sys.version_info[:2])"
+                OUTPUT_VARIABLE GRANUDIFF_PYTHON_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GRANUDIFF_PYTHON_VERSION)
+  set(GRANUDIFF_PYTHON_VERSION 3)
+endif()
+set(GRANUDIFF_PYTHON_INSTALL_DIR "lib/python${GRANUDIFF_PYTHON_VERSION}/dist-packages"
+    CACHE STRING "Where cmake --install puts the granudiff Python package, relative to the prefix")
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/python/granudiff DESTINATION ${GRANUDIFF_PYTHON_INSTALL_DIR}
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 
 enable_testing()
 add_subdirectory(tests)

@@ -31,3 +31,10 @@ add_test(NAME peer_lammps COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/studies/p
                                   --quick --check)
 set_tests_properties(peer_lammps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT
                      "GRANUDIFF=$<TARGET_FILE:granudiff>;GRANUDIFF_BENCH_CACHE=${CMAKE_BINARY_DIR}/bench")
+
+# The Python package (python/tests, pytest from Debian's python3-pytest): its readers against the
+# HDF5 values of small runs made by this binary, the ensemble, the Arrhenius fit, the runner.
+add_test(NAME python_package COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                                     ${CMAKE_SOURCE_DIR}/python/tests)
+set_tests_properties(python_package PROPERTIES TIMEOUT 600 ENVIRONMENT
+                     "GRANUDIFF=$<TARGET_FILE:granudiff>;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OMP_WAIT_POLICY=passive;PYTHONDONTWRITEBYTECODE=1")
