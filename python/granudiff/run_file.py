@@ -88,7 +88,13 @@ class Run:
 
     @cached_property
     def displacement(self):
-        return self.group("displacement", Displacement)
+        d = self.group("displacement", Displacement)
+        for part in ("small", "large"):  # the species share the lag grid of all disks
+            if d is not None and part in d:
+                for name in ("lag_time", "lag_steps", "origins"):
+                    if name in d and name not in d[part]:
+                        d[part][name] = d[name]
+        return d
 
     @cached_property
     def pdf(self):

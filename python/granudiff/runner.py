@@ -31,10 +31,9 @@ def find_binary(binary=None):
     """The granudiff executable: `binary`, else $GRANUDIFF, else build/granudiff of the source
     tree this package sits in, else bin/granudiff of the prefix it is installed in, else
     `granudiff` on PATH."""
-    if binary is not None:
-        return os.fspath(binary)
-    if os.environ.get("GRANUDIFF"):
-        return os.environ["GRANUDIFF"]
+    given = os.fspath(binary) if binary is not None else os.environ.get("GRANUDIFF")
+    if given:  # a path made absolute now (a bare name is looked up on PATH when run)
+        return os.path.abspath(given) if os.sep in given else given
     source_tree = os.path.join(HERE, "..", "..", "build", "granudiff")
     # Installed as PREFIX/lib/python3.X/dist-packages/granudiff (CMakeLists.txt).
     prefix = os.path.join(HERE, "..", "..", "..", "..", "bin", "granudiff")

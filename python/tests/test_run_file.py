@@ -25,16 +25,22 @@ def plain(value):
 
 
 def equal(read, expected):
+    """Exactly equal, NaN equal to NaN."""
     if isinstance(read, np.ndarray) and read.dtype.kind == "U":
         read = list(read.ravel())
     if isinstance(expected, np.ndarray) or isinstance(read, np.ndarray):
-        return np.shape(read) == np.shape(expected) and np.array_equal(read, expected)
+        nan_ok = np.asarray(expected).dtype.kind == "f"
+        return (np.shape(read) == np.shape(expected)
+                and np.array_equal(read, expected, equal_nan=nan_ok))
+    if isinstance(expected, float) and np.isnan(expected):
+        return isinstance(read, float) and np.isnan(read)
     return type(read) is type(expected) and read == expected
 
 
 def check_group(read, g):
     """Every dataset, subgroup and attribute of h5py group g is in `read`, equal; nothing more."""
-    assert set(read) == set(g)
+    shared = {"lag_time", "lag_steps", "origins"} if g.name.endswith(("/small", "/large")) else set()
+    assert set(read) - shared == set(g)
     for name, obj in g.items():
         if isinstance(obj, h5py.Group):
             check_group(read[name], obj)
@@ -95,7 +101,8 @@ def test_displacement_fields_fit_and_units(one_run):
     with h5py.File(one_run.path) as f:
         g = f["displacement"]
         assert d.fit["D"] == g.attrs["D"] and d.fit["D_error"] == g.attrs["D_error"]
-        assert np.array_equal(d.small.d2, g["small/d2"][()])
+        assert np.array_equal(d.small.d2, g["small/d2"][()], equal_nan=True)
+        assert np.array_equal(d.large.lag_time, g["lag_time"][()])
         assert d.units == g.attrs["units"].decode()
         assert isinstance(d.definition, str)
 
