@@ -66,7 +66,8 @@ for word in "phi 0.8300" "pressure" "contact number" "force residual" "FIRE step
 done
 echo "ran: prepare -> status $status: $(tail -n 1 "$tmp/prep.out")"
 
-# --reuse keeps a packing of the same parameters, and prepares again when they changed.
+# --reuse keeps a packing of the same parameters and refuses one of other parameters (no
+# overwrite); with --force it prepares again.
 cases=$((cases + 1))
 "$bin" prepare "$demo" "${small[@]}" --reuse --out "$packing" >"$tmp/reuse.out" 2>&1
 grep -q "up to date" "$tmp/reuse.out" || fail "prepare --reuse" "did not reuse: $(cat "$tmp/reuse.out")"
@@ -75,7 +76,9 @@ grep -q "up to date" "$tmp/reuse.out" || fail "prepare --reuse" "did not reuse: 
 cp "$tmp/other.h5" "$tmp/stale.h5"
 "$bin" prepare "$demo" "${small[@]}" --reuse --out "$tmp/stale.h5" >"$tmp/reuse3.out" 2>&1
 grep -q "up to date" "$tmp/reuse3.out" && fail "prepare --reuse" "reused a packing of another seed"
-grep -q "wrote" "$tmp/reuse3.out" || fail "prepare --reuse" "did not prepare the stale packing again"
+grep -q -- "--force" "$tmp/reuse3.out" || fail "prepare --reuse" "did not refuse a packing of another seed naming --force"
+"$bin" prepare "$demo" "${small[@]}" --reuse --force --out "$tmp/stale.h5" >"$tmp/reuse4.out" 2>&1
+grep -q "wrote" "$tmp/reuse4.out" || fail "prepare --reuse --force" "did not prepare the packing of another seed again"
 echo "ran: prepare --reuse"
 
 # A calibrated run from the packing: status 0, calibration lines and the frozen Gamma.

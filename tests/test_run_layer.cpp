@@ -97,10 +97,10 @@ std::map<std::string, h5::DoubleArray> require_same_observer_output(const std::s
                                           "fields/interval_time",
                                           "fields/interval_0/position",
                                           "fields/interval_0/displacement",
-                                          "fields/interval_1/position",
-                                          "fields/interval_1/displacement",
-                                          "fields/interval_1/species",
-                                          "fields/interval_1/radius"};
+                                          "fields/interval_end/position",
+                                          "fields/interval_end/displacement",
+                                          "fields/interval_end/species",
+                                          "fields/interval_end/radius"};
   const h5::Handle fa = h5::open_file_readonly(a), fb = h5::open_file_readonly(b);
   std::map<std::string, h5::DoubleArray> out;
   for (const std::string& p : paths) {
@@ -183,8 +183,8 @@ TEST_CASE("run layer: a run interrupted by SIGTERM and resumed equals the uninte
       CHECK(straight_seen[k] == std::int64_t(70 * k));
     CHECK(resumed_seen == straight_seen);
     // The displacement observer (on by default, every run.check_every = 50 steps: 61 samples,
-    // 14 lags from 1 to 60 samples) across the resume.
-    CHECK(require_same_displacement((dir / "a.h5").string(), out) == 3 * 10 * 14);
+    // 13 lags from 1 to 56 samples, the grid points up to 60) across the resume.
+    CHECK(require_same_displacement((dir / "a.h5").string(), out) == 3 * 10 * 13);
     REQUIRE(straight.diffusion);
     REQUIRE(resumed.diffusion);
     CHECK(std::memcmp(&straight.diffusion->D, &resumed.diffusion->D, sizeof(double)) == 0);

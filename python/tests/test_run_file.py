@@ -103,7 +103,7 @@ def test_displacement_fields_fit_and_units(one_run):
         assert d.fit["D"] == g.attrs["D"] and d.fit["D_error"] == g.attrs["D_error"]
         assert np.array_equal(d.small.d2, g["small/d2"][()], equal_nan=True)
         assert np.array_equal(d.large.lag_time, g["lag_time"][()])
-        assert d.units == g.attrs["units"].decode()
+        assert d.units == g.attrs["units"]
         assert isinstance(d.definition, str)
 
 
