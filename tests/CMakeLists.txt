@@ -24,6 +24,8 @@ foreach(script ${cli_scripts})
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:granudiff> ${CMAKE_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 endforeach()
+# The workflow tests skip (exit 77) without snakemake, and the SLURM one when not root.
+set_tests_properties(cli_workflow_local cli_workflow_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # The LAMMPS peer side by side (studies/peers/lammps/compare --quick --check): two-disk impacts and
 # a short agitated N = 2000 run; SKIPPED (exit 77) when lmp (Debian package lammps) is missing.
