@@ -42,10 +42,11 @@ stop_daemons() {
 trap stop_daemons EXIT
 started=$SECONDS
 
-# munged, in the foreground (-F) so that its pid is ours.
+# munged, in the foreground (-F) so that its pid is ours; --force (-f) lets its socket live in
+# the private (mode 700) temporary directory: every client here is root.
 mungekey -c -k "$cluster/munge/munge.key" && chmod 400 "$cluster/munge/munge.key"
 socket=$cluster/munge/munge.socket
-munged -F --key-file="$cluster/munge/munge.key" --socket="$socket" \
+munged -F -f --key-file="$cluster/munge/munge.key" --socket="$socket" \
   --pid-file="$cluster/munge/munged.pid" --log-file="$cluster/munge/munged.log" \
   --seed-file="$cluster/munge/munged.seed" 2>>"$cluster/munge/munged.err" &
 daemons+=($!)
@@ -107,7 +108,10 @@ echo "SLURM node $node idle after $((SECONDS - started)) s (ports $port, $((port
 sweep "$tmp/local" --cores 2 >"$tmp/local.out" 2>&1 || fail "the local sweep failed: $(tail -n 20 "$tmp/local.out")"
 echo "local sweep done after $((SECONDS - started)) s"
 
-# Through SLURM; the victim is cancelled once it has a checkpoint.
+# Through SLURM; the victim is cancelled once it has a checkpoint. CI=true: Snakemake 7.21 then
+# asks for the jobs' states every second instead of every 10 s (its executors' sleep(); it
+# reads CI for nothing else).
+export CI=true
 profile=(--profile "$workflow/slurm" --jobs 2)
 start_sweep "$tmp/slurm" "$tmp/slurm.out" "${profile[@]}"
 job=""
