@@ -62,9 +62,9 @@ def figure(table, path):
         y = [float(t["D"]) for t in pts]
         err = [float(t["D_error"]) if float(t["D_error"]) == float(t["D_error"]) else 0 for t in pts]
         line = ax.errorbar(x, y, yerr=err, marker="o", capsize=2, label=f"phi = {phi:g}")
-        open_x = [xi for xi, t in zip(x, pts) if t["diffusive"].split("/")[0] != t["diffusive"].split("/")[1]]
-        open_y = [yi for yi, t in zip(y, pts) if t["diffusive"].split("/")[0] != t["diffusive"].split("/")[1]]
-        ax.plot(open_x, open_y, "o", mfc="white", color=line[0].get_color())
+        partly = [int(t["diffusive"].split("/")[0]) < int(t["seeds"]) for t in pts]
+        ax.plot([xi for xi, o in zip(x, partly) if o], [yi for yi, o in zip(y, partly) if o], "o",
+                mfc="white", color=line[0].get_color(), zorder=3)
     ax.set_yscale("log")
     ax.set_xlabel("1 / T")
     ax.set_ylabel("D (seeds combined)")
