@@ -34,7 +34,10 @@ chmod 700 "$cluster/munge"
 daemons=()
 stop_daemons() {
   local ids pid
-  ids=$(squeue -h -o %i 2>/dev/null) && [[ -n $ids ]] && scancel $ids 2>/dev/null && sleep 2
+  # jobs left by a failed check: only those of our own controller (never another cluster's)
+  if [[ -n ${ctld_pid:-} ]]; then
+    ids=$(squeue -h -o %i 2>/dev/null) && [[ -n $ids ]] && scancel $ids 2>/dev/null && sleep 2
+  fi
   for pid in "${daemons[@]}"; do kill "$pid" 2>/dev/null; done
   for pid in "${daemons[@]}"; do wait "$pid" 2>/dev/null; done
   rm -rf "$tmp"
@@ -90,7 +93,8 @@ NodeName=$node NodeAddr=127.0.0.1 CPUs=2 RealMemory=4000 State=UNKNOWN
 PartitionName=granudifftest Nodes=$node Default=YES MaxTime=INFINITE State=UP
 CONF
 slurmctld -D -f "$SLURM_CONF" >>"$cluster/slurmctld.err" 2>&1 &
-daemons+=($!)
+ctld_pid=$!
+daemons+=($ctld_pid)
 slurmd -D -f "$SLURM_CONF" >>"$cluster/slurmd.err" 2>&1 &
 daemons+=($!)
 for ((i = 0; i < 60; i++)); do
