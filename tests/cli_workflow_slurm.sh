@@ -60,6 +60,11 @@ wait_for "$socket" 10 || {
 
 node=$(hostname -s)
 port=$((20000 + RANDOM % 20000))
+if command -v ss >/dev/null; then  # two free ports in a row (slurmctld, slurmd)
+  while ss -Hltn | awk '{print $4}' | grep -Eq ":($port|$((port + 1)))\$"; do
+    port=$((20000 + RANDOM % 20000))
+  done
+fi
 export SLURM_CONF=$cluster/slurm.conf
 cat >"$SLURM_CONF" <<CONF
 ClusterName=granudifftest
