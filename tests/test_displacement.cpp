@@ -260,8 +260,9 @@ TEST_CASE("displacement: free Langevin disks follow the exact mean-squared displ
   CHECK(std::abs(fit.D - D) < 4 * fit.D_error);
   CHECK(fit.D_seed() == 4 * fit.D);
   CHECK(std::abs(fit.d4.exponent - 2) < 4 * fit.d4.exponent_error);
-  CHECK_FALSE(fit.slope_below_one);
+  CHECK_FALSE(fit.not_diffusive);
   CHECK(std::isnan(fit.subdiffusive.exponent)); // no subdiffusive stretch
+  CHECK(fit.method == "window");                // and so no crossover fit
   CHECK(std::isnan(fit.t_cross));
 }
 
@@ -308,8 +309,22 @@ TEST_CASE("displacement: the fits find a subdiffusive stretch, its exponent and 
   CHECK(f.D == Approx(D).epsilon(0.02));
   CHECK(f.D_error > 0);
   // A t^0.3 still adds to 4 D t there: the log slope is 0.98, below 1 by far more than its
-  // error, so D is flagged as an upper bound (as it is: the fit takes up part of A t^0.3).
-  CHECK(f.slope_below_one);
+  // error but within the tolerance 0.05, so the window counts as diffusive; its D is 1-2% high
+  // (the additive shape, README "The D fit"). D itself is the crossover fit's.
+  CHECK(f.slope < 0.99);
+  CHECK(f.slope > 0.95);
+  CHECK_FALSE(f.not_diffusive);
+  CHECK(f.method == "crossover");
+  // The crossover form holds A t^0.3 + 4 D t exactly (beta = 1 - eta = 0.7, t_x = 2660); the
+  // ballistic head biases it a little (measured: D +0.14%, t_x +1.6%, eta +0.002, beta +0.005;
+  // tolerances 3 times that).
+  CHECK(f.D == f.crossover.D);
+  CHECK(f.crossover.D == Approx(D).epsilon(0.005));
+  CHECK(f.crossover.t_x == Approx(2660).epsilon(0.05));
+  CHECK(f.crossover.eta == Approx(eta).margin(0.006));
+  CHECK(f.crossover.beta == Approx(1 - eta).margin(0.015));
+  CHECK(f.D_window > D);
+  CHECK(f.D_window == Approx(D).epsilon(0.03));
   REQUIRE(std::isfinite(s.exponent));
   CHECK(std::abs(s.exponent - eta) < 0.05);
   CHECK(s.exponent_error > 0);
@@ -318,7 +333,7 @@ TEST_CASE("displacement: the fits find a subdiffusive stretch, its exponent and 
   CHECK(s.t1 / s.t0 > 100); // two decades at least
   // t_cross is where the two fitted laws meet; eta2's crossover bias (0.35 for 0.3) moves it
   // by a factor ((A / 4 D)^(1 / (1 - eta2)) is steep in eta2): within a factor 2 of 2660.
-  CHECK(f.t_cross == Approx(std::pow(s.prefactor / (4 * f.D), 1 / (1 - s.exponent))));
+  CHECK(f.t_cross == Approx(std::pow(s.prefactor / (4 * f.D_window), 1 / (1 - s.exponent))));
   CHECK(std::abs(std::log(f.t_cross / 2660)) < std::log(2.0));
   // d4 = 2 d2^2 block by block: x = 2 slope (up to the weights, d4's errors are not exactly
   // twice d2's relative ones).

@@ -71,17 +71,25 @@ void print_summary(const Scene& s, const RunResult& r) {
   if (r.diffusion) {
     const DiffusionFit& d = *r.diffusion;
     if (std::isfinite(d.D))
-      std::printf(
-          "  diffusion D (<d^2> = 4 D t)  %.5g +- %.2g over t in [%.4g, %.4g] (D_seed = 4 D "
-          "= %.5g)\n",
-          d.D, d.D_error, d.t0, d.t1, d.D_seed());
+      std::printf("  diffusion D (<d^2> = 4 D t)  %.5g +- %.2g (%s fit; D_seed = 4 D = %.5g)\n",
+                  d.D, d.D_error, d.method.c_str(), d.D_seed());
     else
       std::printf("  diffusion D                  (too few lags: see displacement.every)\n");
-    if (d.slope_below_one)
+    if (std::isfinite(d.crossover.D))
       std::printf(
-          "  warning: the log slope of <d^2> is %.3g +- %.2g over the fit range, not yet 1: "
-          "D is an upper bound\n",
-          d.slope, d.slope_error);
+          "  crossover fit                D %.5g +- %.2g, t_x %.4g, eta %.3g, beta %.3g over "
+          "t in [%.4g, %.4g]\n",
+          d.crossover.D, d.crossover.D_error, d.crossover.t_x, d.crossover.eta, d.crossover.beta,
+          d.crossover.t0, d.crossover.t1);
+    if (std::isfinite(d.D_window))
+      std::printf("  window line fit              D %.5g +- %.2g over t in [%.4g, %.4g], log slope "
+                  "%.3g +- %.2g\n",
+                  d.D_window, d.D_window_error, d.t0, d.t1, d.slope, d.slope_error);
+    if (d.not_diffusive && std::isfinite(d.slope))
+      std::printf("  warning: not diffusive in the fit window (log slope %.3g +- %.2g, not 1 "
+                  "within displacement.diffusive_tolerance): the window's D is not the "
+                  "long-time D\n",
+                  d.slope, d.slope_error);
     if (std::isfinite(d.subdiffusive.exponent))
       std::printf("  subdiffusive <d^2> = A t^eta2 eta2 = %.4g +- %.2g over t in [%.4g, %.4g], "
                   "t_cross %.4g\n",

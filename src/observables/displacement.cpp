@@ -1,6 +1,7 @@
 #include "src/observables/displacement.hpp"
 
 #include "src/core/block_stats.hpp"
+#include "src/core/errors.hpp"
 #include "src/scene/reader.hpp"
 #include "src/scene/scene.hpp"
 
@@ -16,6 +17,13 @@ const Key kEvery{"displacement.every", derived("run.check_every"),
                  "sample positions for the displacement moments every k steps, >= 0 (0: none)"};
 const Key kPointsPerDecade{"displacement.points_per_decade", 8,
                            "lags per decade of the displacement moments, 1 to 20"};
+const Key kFitWindow{"displacement.fit_window",
+                     derived("[] (the decade of lags ending at the longest lag <= run / 16)"),
+                     "[t0, t1]: the lags of the D line fit, 0 < t0 < t1 in time units; t1 also "
+                     "ends the crossover fit"};
+const Key kDiffusiveTolerance{"displacement.diffusive_tolerance", 0.05,
+                              "not_diffusive when the log slope of <d^2> over the fit window "
+                              "differs from 1 by more than max(this, 2 errors); 0 to 1"};
 
 std::int64_t power10(int k) {
   std::int64_t p = 1;
@@ -33,6 +41,19 @@ DisplacementParams read_displacement(Reader& in, std::int64_t check_every) {
   p.points_per_decade = static_cast<int>(in.integer(kPointsPerDecade));
   in.require(p.points_per_decade >= 1 && p.points_per_decade <= 20, kPointsPerDecade,
              p.points_per_decade, "must be 1 to 20");
+  const std::vector<double> window = in.array(kFitWindow, std::vector<double>{});
+  if (!window.empty()) {
+    const bool ok =
+        window.size() == 2 && window[0] > 0 && window[1] > window[0] && std::isfinite(window[1]);
+    if (!ok)
+      throw InputError(kFitWindow.name(), in.shown(kFitWindow),
+                       "must be [] or [t0, t1] with 0 < t0 < t1 (time units)");
+    p.fit.window_t0 = window[0];
+    p.fit.window_t1 = window[1];
+  }
+  p.fit.tolerance = in.number(kDiffusiveTolerance);
+  in.require(p.fit.tolerance >= 0 && p.fit.tolerance < 1, kDiffusiveTolerance, p.fit.tolerance,
+             "must be >= 0 and < 1");
   return p;
 }
 
@@ -293,18 +314,47 @@ void DisplacementObserver::write(const io::Group& g) const {
   g.attribute("species", std::string("small: the first N/2 disks; large: the rest"));
 
   const DiffusionFit f = fit();
+  const CrossoverFit& x = f.crossover;
   g.attribute("D", f.D);
   g.attribute("D_error", f.D_error);
   g.attribute("D_seed", f.D_seed());
   g.attribute("D_seed_error", f.D_seed_error());
-  g.attribute("D_fit_range", std::vector<double>{f.t0, f.t1});
+  g.attribute("D_method", f.method);
   g.attribute("D_definition",
-              std::string("<d^2> = 4 D t + c (2D Einstein), weighted line over the decade of "
-                          "lags ending at the longest lag <= run / 16; D_seed = 4 D (the seed's "
-                          "<d^2> ~ D t)"));
+              std::string("<d^2> = 4 D t (2D Einstein); D is D_crossover where that fit exists "
+                          "(D_method = crossover), else D_window (D_method = window); D_seed = "
+                          "4 D (the seed's <d^2> ~ D t); errors: the fit repeated on the fit "
+                          "blocks, sd / sqrt(K)"));
+  g.attribute("D_window", f.D_window);
+  g.attribute("D_window_error", f.D_window_error);
+  g.attribute("D_fit_range", std::vector<double>{f.t0, f.t1});
+  g.attribute("D_window_definition",
+              std::string("<d^2> = 4 D t + c, weighted line over D_fit_range "
+                          "(displacement.fit_window; default the decade of lags ending at the "
+                          "longest lag <= run / 16)"));
   g.attribute("slope", f.slope);
   g.attribute("slope_error", f.slope_error);
-  g.attribute("D_upper_bound", (long long)(f.slope_below_one ? 1 : 0));
+  g.attribute("not_diffusive", (long long)(f.not_diffusive ? 1 : 0));
+  g.attribute("not_diffusive_definition",
+              std::string("1: not diffusive in the fit window, |slope - 1| > max(tolerance, 2 "
+                          "slope_error) (slope: of ln <d^2> against ln t over D_fit_range; "
+                          "tolerance: displacement.diffusive_tolerance), or no slope"));
+  g.attribute("D_crossover", x.D);
+  g.attribute("D_crossover_error", x.D_error);
+  g.attribute("t_x", x.t_x);
+  g.attribute("t_x_error", x.t_x_error);
+  g.attribute("eta", x.eta);
+  g.attribute("eta_error", x.eta_error);
+  g.attribute("beta", x.beta);
+  g.attribute("beta_error", x.beta_error);
+  g.attribute("crossover_fit_range", std::vector<double>{x.t0, x.t1});
+  g.attribute("crossover_rms_log_residual", x.rms_log_residual);
+  g.attribute("crossover_definition",
+              std::string("<d^2> = 4 D_crossover t (1 + (t_x / t)^beta)^((1 - eta) / beta), "
+                          "least squares on ln <d^2> (lags weighted equally) over "
+                          "crossover_fit_range: from the first lag past the ballistic regime in "
+                          "the lowest 3% of the dip of the local slope below 1 to the end of "
+                          "D_fit_range; NaN without a subdiffusive stretch"));
   g.attribute("x", f.d4.exponent);
   g.attribute("x_error", f.d4.exponent_error);
   g.attribute("x_definition", std::string("<d^4> ~ t^x over D_fit_range"));
@@ -318,7 +368,8 @@ void DisplacementObserver::write(const io::Group& g) const {
                           "local slope + 2 sigma < 1 and in the lower half of its dip below 1, "
                           "after the ballistic regime; NaN: none"));
   g.attribute("t_cross", f.t_cross);
-  g.attribute("t_cross_definition", std::string("A t^eta2 = 4 D t; NaN without eta2"));
+  g.attribute("t_cross_definition",
+              std::string("A t^eta2 = 4 D_window t; NaN without eta2 or when not_diffusive"));
 }
 
 } // namespace granudiff

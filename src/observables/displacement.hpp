@@ -98,7 +98,7 @@ public:
 
   const DisplacementCorrelator& correlator() const { return c_; }
   DiffusionCurves curves() const; // <d^2>, <d^4> of all disks with their block curves
-  DiffusionFit fit() const { return fit_diffusion(curves()); }
+  DiffusionFit fit() const { return fit_diffusion(curves(), params_.fit); }
 
 private:
   DisplacementParams params_;

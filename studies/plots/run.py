@@ -69,19 +69,27 @@ def plot_msd(f, out):
     else:
         ax.plot(t[keep], d2[keep], "o", ms=3, label=r"$\langle d^2 \rangle$")
     ax.plot(t[keep], d4[keep], "s", ms=3, label=r"$\langle d^4 \rangle$")
-    a, missing = attrs(g, ("D", "D_fit_range"))
+    a, missing = attrs(g, ("D_window", "D_fit_range"))
     if a is not None:
         lo, hi = np.asarray(a["D_fit_range"], float)[:2]
         tt = np.geomspace(lo, hi, 50)
-        err = " +- %.3g" % g.attrs["D_error"] if "D_error" in g.attrs else ""
+        err = " +- %.3g" % g.attrs["D_window_error"] if "D_window_error" in g.attrs else ""
         # The fit is <d^2> = 4 D t + c over the range; c (not stored) is taken here as the mean
         # offset of the data from 4 D t over the same range, so the line sits on the points.
         inside = keep & (t >= lo) & (t <= hi)
-        c = float(np.mean(d2[inside] - 4 * a["D"] * t[inside])) if inside.any() else 0.0
-        ax.plot(tt, 4 * a["D"] * tt + c, "k-",
-                label=r"$4 D t + c$, D = %.4g%s" % (a["D"], err))
+        D = a["D_window"]
+        c = float(np.mean(d2[inside] - 4 * D * t[inside])) if inside.any() else 0.0
+        ax.plot(tt, 4 * D * tt + c, "k-", label=r"$4 D t + c$, D = %.4g%s" % (D, err))
     else:
         print("run.py: msd.png without the D line: missing attributes %s" % ", ".join(missing))
+    # The crossover form (README "The D fit"), where it was fitted.
+    a, missing = attrs(g, ("D_crossover", "t_x", "eta", "beta", "crossover_fit_range"))
+    if a is not None and np.isfinite(a["D_crossover"]):
+        lo, hi = np.asarray(a["crossover_fit_range"], float)[:2]
+        tt = np.geomspace(lo, hi, 100)
+        D, tx, eta, beta = (float(a[k]) for k in ("D_crossover", "t_x", "eta", "beta"))
+        ax.plot(tt, 4 * D * tt * (1 + (tx / tt) ** beta) ** ((1 - eta) / beta), "g-",
+                label=r"crossover form, D = %.4g, $t_x$ = %.3g" % (D, tx))
     a, missing = attrs(g, ("A", "eta2", "eta2_fit_range"))
     if a is not None:
         lo, hi = np.asarray(a["eta2_fit_range"], float)[:2]
@@ -90,7 +98,7 @@ def plot_msd(f, out):
                 label=r"$A t^{\eta_2}$, $\eta_2$ = %.3g" % a["eta2"])
     else:
         print("run.py: msd.png without the eta2 line: missing attributes %s" % ", ".join(missing))
-    if "t_cross" in g.attrs:
+    if "t_cross" in g.attrs and np.isfinite(g.attrs["t_cross"]):
         ax.axvline(float(g.attrs["t_cross"]), color="grey", ls=":", label=r"$t_\times$")
     ax.set_xscale("log")
     ax.set_yscale("log")

@@ -10,12 +10,12 @@ Arrhenius barrier (the seed's Eq. dxib: D ~ sigma sqrt(T/m) exp(-Delta(phi)/T)
 (phi_J - phi)^(nu theta)): at fixed phi, Delta = -slope of ln(D / sqrt(T)) against 1/T, a
 weighted straight line (weights from the errors of ln D). Fitting ln D instead would add the
 sqrt(T) prefactor's 1/2 ln T to the barrier, i.e. bias Delta by about T/2. T is the runs' own
-measured T (m <v^2> / 2, README; the seed's T is read as m <v^2>), D the run file's D (2D
-Einstein fit, /displacement) with its block error; runs whose D is flagged an upper bound (log
-slope of <d^2> over the fit decade below 1 by 2 errors) are counted in the tables. They are kept
-in the fits: all runs of a phi have the same fit decade, so D is the same observable for every
-stepper and dt, and its differences between steppers are still measured (at phi = 0.70 and
-T* = 1.16 the slope over [10, 100] is 0.989 +- 0.004: flagged, close to diffusive).
+measured T (m <v^2> / 2, README; the seed's T is read as m <v^2>), D the run file's D_window
+(2D Einstein line fit over the fit decade, /displacement) with its block error; runs flagged
+not_diffusive (log slope of <d^2> over the fit decade off 1 by more than max(0.05, 2 errors))
+are counted in the tables. They are kept in the fits: all runs of a phi have the same fit
+decade, so D_window is the same observable for every stepper and dt, and its differences
+between steppers are still measured.
 
 Errors: per (phi, T*, stepper, dt) the mean of D over seeds, its error the larger of the seeds'
 standard error and the combined block errors. The bias of a stepper at dt is the mean over T* of
@@ -42,7 +42,7 @@ def load(path):
                 continue
             for k in ["phi", "T_target", "dt", "T", "T_error", "D", "D_error", "cpu_seconds"]:
                 r[k] = float(r[k])
-            r["seed"], r["D_upper_bound"] = int(r["seed"]), int(r["D_upper_bound"])
+            r["seed"], r["not_diffusive"] = int(r["seed"]), int(r["not_diffusive"])
             rows.append(r)
     return rows
 
@@ -63,7 +63,7 @@ def state_points(rows):
             sem = np.std(d, ddof=1) / np.sqrt(n) if n > 1 else np.nan
             d_err = np.nanmax([block, sem])
         out.append(dict(phi=phi, T_target=tt, stepper=stepper, dt=dt, seeds=len(rs),
-                        upper_bounds=sum(r["D_upper_bound"] for r in rs), T=t.mean(),
+                        not_diffusive=sum(r["not_diffusive"] for r in rs), T=t.mean(),
                         T_error=np.std(t, ddof=1) / np.sqrt(len(t)) if len(t) > 1 else rs[0]["T_error"],
                         D=d.mean() if n else np.nan, D_error=d_err if n else np.nan))
     return out
@@ -119,7 +119,7 @@ def analyse(results):
                 shift = delta - ref_delta if bias else np.nan
                 shift_err = float(np.hypot(delta_err, ref_delta_err)) if bias else np.nan
                 barriers.append(dict(phi=phi, stepper=stepper, dt=dt, temperatures=len(sel),
-                                     upper_bounds=sum(p["upper_bounds"] for p in sel),
+                                     not_diffusive=sum(p["not_diffusive"] for p in sel),
                                      Delta=delta, Delta_error=delta_err, D_bias=b, D_bias_error=sb,
                                      within=("reference" if not bias and stepper == "heun" else
                                              int(abs(b) < 2 * sb) if bias else ""),
@@ -132,14 +132,14 @@ def analyse(results):
     cpu = sum(r["cpu_seconds"] for r in rows)
     with open(os.path.join(results, "table.md"), "w") as fh:
         fh.write(f"{len(rows)} runs, CPU {cpu / 3600:.2f} h\n\n")
-        fh.write("| phi | stepper | dt | T points | D upper bounds | Delta | Delta - Delta_ref | "
+        fh.write("| phi | stepper | dt | T points | D not diffusive | Delta | Delta - Delta_ref | "
                  "Delta within 2 sigma | D bias vs heun (smallest dt) | D within 2 sigma |\n")
         fh.write("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
         for b in barriers:
             shift = ("" if b["Delta_within"] == "" else
                      f"{b['Delta_shift']:+.3f} +- {b['Delta_shift_error']:.3f}")
             fh.write(f"| {b['phi']:g} | {b['stepper']} | {b['dt']:g} | {b['temperatures']} | "
-                     f"{b['upper_bounds']} | {b['Delta']:.3f} +- {b['Delta_error']:.3f} | "
+                     f"{b['not_diffusive']} | {b['Delta']:.3f} +- {b['Delta_error']:.3f} | "
                      f"{shift} | {b['Delta_within']} | "
                      f"{b['D_bias']:+.4f} +- {b['D_bias_error']:.4f} | {b['within']} |\n")
         fh.write("\nLargest dt from which on each stepper's D bias stays within 2 sigma:\n\n")

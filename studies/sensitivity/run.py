@@ -6,8 +6,8 @@
                                               [--workers W] [--estimate]
 
 The job list is every (seed, phi, stepper, dt, T) of the plan, cheapest first within a seed.
-Each finished run appends one row of small results (T, D, its block error, the upper-bound flag,
-P, z, costs; never trajectories) to DIR/runs.csv; a rerun skips the jobs already there. The
+Each finished run appends one row of small results (T, D_window, its block error, the
+not_diffusive flag, P, z, costs; never trajectories) to DIR/runs.csv; a rerun skips the jobs already there. The
 calibration of each (phi, T) (verlet, dt = 5e-4, one seed) is done once and kept in
 DIR/calibration.csv: every run of that state point uses its Gamma (a fixed SDE), and reports
 its own measured T. --estimate prints the projected CPU time of what is left and exits.
@@ -49,7 +49,7 @@ PLANS = {
 }
 
 RUN_FIELDS = ["phi", "T_target", "seed", "stepper", "dt", "Gamma", "T", "T_error", "D",
-              "D_error", "D_upper_bound", "slope", "slope_error", "D_fit_t0", "D_fit_t1",
+              "D_error", "not_diffusive", "slope", "slope_error", "D_fit_t0", "D_fit_t1",
               "pressure", "contact_number", "force_evaluations", "production_seconds",
               "cpu_seconds", "t_run"]
 
@@ -143,7 +143,8 @@ def run_job(plan, j, gamma_big, scratch):
     with gd.open_run(out) as f:
         s, d = f["/summary"].attrs, f["/displacement"].attrs
         row = dict(j, Gamma=gamma_big, T=float(s["temperature"]), T_error=float(s["temperature_error"]),
-                   D=float(d["D"]), D_error=float(d["D_error"]), D_upper_bound=int(d["D_upper_bound"]),
+                   D=float(d["D_window"]), D_error=float(d["D_window_error"]),
+                   not_diffusive=int(d["not_diffusive"]),
                    slope=float(d["slope"]), slope_error=float(d["slope_error"]),
                    D_fit_t0=float(d["D_fit_range"][0]), D_fit_t1=float(d["D_fit_range"][1]),
                    pressure=float(s["pressure"]), contact_number=float(s["contact_number"]),
@@ -163,7 +164,7 @@ def report(runs_csv, k, n_left, j, row):
     append_csv(runs_csv, RUN_FIELDS, {f: row.get(f, "") for f in RUN_FIELDS})
     print(f"[{k + 1}/{n_left}] phi {j['phi']} T* {j['T_target']} seed {j['seed']} "
           f"{j['stepper']} dt {j['dt']}: T {row['T']} D {row.get('D')} "
-          f"(upper bound {row.get('D_upper_bound', '')}) cpu {row['cpu_seconds']} s", flush=True)
+          f"(not diffusive {row.get('not_diffusive', '')}) cpu {row['cpu_seconds']} s", flush=True)
 
 
 def work(plan, j):
