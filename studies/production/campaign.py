@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""The production campaign: every series of the study through the Snakemake workflow, in an
+order whose partial results are usable, its extracts written into the repository.
+
+  studies/production/campaign.py WORKDIR [--cores K] [--series NAME ...] [--dry-run]
+                                         [--snakemake "OPTIONS"]
+
+Series, in order (config.yaml with the overlay series/NAME.yaml; README "Production study"):
+dt-check (the stepper's dt near jamming, before the sweep is trusted there), then the sweep
+seed by seed (all points of seed 1 first), then delta-dt, delta-stepper, size-2000, gas,
+fast-compression, size-4000. Each series has its own working directory WORKDIR/NAME (packings,
+calibrations, run files, checkpoints: never committed) and writes one extract per run into
+studies/production/results/extracts/NAME/ (committed). Only runs whose extract is missing are
+asked for, so a campaign continued on a machine that has lost WORKDIR redoes no finished run;
+one that still has WORKDIR continues killed runs from their checkpoints (every run passes
+--resume; snakemake is started with --rerun-incomplete). Stop it at any time (Ctrl-C, SIGTERM:
+the runs write checkpoints).
+"""
+import argparse
+import os
+import shlex
+import subprocess
+import sys
+
+import yaml
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ORDER = ["dt-check", "sweep", "delta-dt", "delta-stepper", "size-2000", "gas",
+         "fast-compression", "size-4000"]
+EXTRACTS = os.path.join(HERE, "results", "extracts")
+
+
+def tag(x):
+    return f"{float(x):g}"  # as the Snakefile spells a grid value
+
+
+def load(series):
+    with open(os.path.join(HERE, "config.yaml")) as fh:
+        config = yaml.safe_load(fh)
+    files = [os.path.join(HERE, "config.yaml")]
+    if series != "sweep":
+        overlay = os.path.join(HERE, "series", series + ".yaml")
+        with open(overlay) as fh:
+            config.update(yaml.safe_load(fh))
+        files.append(overlay)
+    return config, files
+
+
+def missing(config, results, seeds):
+    return [os.path.join(results, f"phi{tag(p)}_T{tag(t)}_seed{s}.json")
+            for s in seeds for p in config["phi"] for t in config["temperature"]
+            if not os.path.exists(os.path.join(results, f"phi{tag(p)}_T{tag(t)}_seed{s}.json"))]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("workdir")
+    ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument("--series", nargs="*", default=ORDER, choices=ORDER)
+    ap.add_argument("--dry-run", action="store_true")
+    ap.add_argument("--snakemake", default="", help="extra snakemake options")
+    a = ap.parse_args()
+    for series in [s for s in ORDER if s in a.series]:
+        config, files = load(series)
+        results = os.path.join(EXTRACTS, series)
+        os.makedirs(results, exist_ok=True)
+        workdir = os.path.join(os.path.abspath(a.workdir), series)
+        os.makedirs(workdir, exist_ok=True)
+        for seeds in ([[s] for s in config["seeds"]] if series == "sweep" else [config["seeds"]]):
+            targets = missing(config, results, seeds)
+            if not targets:
+                continue
+            cmd = (["snakemake", "-s", os.path.join(HERE, "Snakefile"), "-d", workdir,
+                    "--cores", str(a.cores), "--rerun-incomplete", "--keep-going",
+                    "--configfile", *files, "--config", f"results={results}", f"tag={series}"]
+                   + shlex.split(a.snakemake) + (["-n"] if a.dry_run else []) + targets)
+            print(f"campaign: {series} seeds {seeds}: {len(targets)} runs", flush=True)
+            subprocess.run(["snakemake", "-s", os.path.join(HERE, "Snakefile"), "-d", workdir,
+                            "--unlock"], capture_output=True)
+            status = subprocess.run(cmd).returncode
+            if status != 0 and not a.dry_run:
+                print(f"campaign: {series} ended with status {status} (see {workdir}/logs)",
+                      flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,5 @@
+# Delta(phi) with a second stepper: the 5 temperatures of phi = 0.815 with verlet at dt = 1e-3.
+tag: delta-stepper
+phi: [0.815]
+stepper: verlet
+figure_runs: []
