@@ -70,10 +70,11 @@ def main():
             targets = missing(config, results, seeds)
             if not targets:
                 continue
-            cmd = (["snakemake", "-s", os.path.join(HERE, "Snakefile"), "-d", workdir,
-                    "--cores", str(a.cores), "--rerun-incomplete", "--keep-going",
-                    "--configfile", *files, "--config", f"results={results}", f"tag={series}"]
-                   + shlex.split(a.snakemake) + (["-n"] if a.dry_run else []) + targets)
+            # The targets first: --configfile and --config take every argument after them.
+            cmd = (["snakemake", *targets, "-s", os.path.join(HERE, "Snakefile"), "-d", workdir,
+                    "--cores", str(a.cores), "--rerun-incomplete", "--keep-going"]
+                   + shlex.split(a.snakemake) + (["-n"] if a.dry_run else [])
+                   + ["--configfile", *files, "--config", f"results={results}", f"tag={series}"])
             print(f"campaign: {series} seeds {seeds}: {len(targets)} runs", flush=True)
             subprocess.run(["snakemake", "-s", os.path.join(HERE, "Snakefile"), "-d", workdir,
                             "--unlock"], capture_output=True)
