@@ -17,6 +17,7 @@ one that still has WORKDIR continues killed runs from their checkpoints (every r
 the runs write checkpoints).
 """
 import argparse
+import json
 import os
 import shlex
 import subprocess
@@ -46,10 +47,27 @@ def load(series):
     return config, files
 
 
+def run_steps(config, phi):
+    for k, v in config["run_time"].items():
+        if tag(k) == tag(phi):
+            return int(round(float(v) / float(config["dt"])))
+    raise ValueError(f"config: no run_time for phi = {phi}")
+
+
 def missing(config, results, seeds):
-    return [os.path.join(results, f"phi{tag(p)}_T{tag(t)}_seed{s}.json")
-            for s in seeds for p in config["phi"] for t in config["temperature"]
-            if not os.path.exists(os.path.join(results, f"phi{tag(p)}_T{tag(t)}_seed{s}.json"))]
+    """The extracts to make: those absent, and those of runs shorter than the config asks for
+    (run_time raised: the run is extended from its kept checkpoint where WORKDIR still has it)."""
+    out = []
+    for s in seeds:
+        for p in config["phi"]:
+            for t in config["temperature"]:
+                path = os.path.join(results, f"phi{tag(p)}_T{tag(t)}_seed{s}.json")
+                if os.path.exists(path):
+                    with open(path) as fh:
+                        if json.load(fh)["run"]["steps"] >= run_steps(config, p):
+                            continue
+                out.append(path)
+    return out
 
 
 def main():

@@ -1,20 +1,16 @@
-"""The one place where the sweep reads granudiff's HDF5 files (README "Output").
+"""The numbers of one run file that go into its summary row, read through the granudiff Python
+package (python/granudiff; README "Python package"), the one reader of the files.
 
-read_row(path) gives the numbers of one run file that go into its summary row. The displacement
-flag is read under either name: `not_diffusive` (1 when the D fit window is not diffusive) or
-the older `D_upper_bound`; the row stores `diffusive` = 1 - flag.
+read_row(path) -> dict. The displacement flag is read under either name: `not_diffusive` (1 when
+the D fit window is not diffusive) or the older `D_upper_bound`; the row stores `diffusive` =
+1 - flag.
 """
-import h5py
-import numpy as np
+import os
+import sys
 
-
-def _scalar(v):
-    v = v.item() if hasattr(v, "item") and np.ndim(v) == 0 else v
-    return v.decode() if isinstance(v, bytes) else v
-
-
-def _attrs(f, group):
-    return {k: _scalar(v) for k, v in f[group].attrs.items()} if group in f else {}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
+                                "python"))
+import granudiff  # noqa: E402
 
 
 def not_diffusive(displacement_attrs):
@@ -26,12 +22,11 @@ def not_diffusive(displacement_attrs):
 
 
 def read_row(path):
-    with h5py.File(path, "r") as f:
-        root, p = _attrs(f, "/"), _attrs(f, "/parameters")
-        s, d, r = _attrs(f, "/summary"), _attrs(f, "/displacement"), _attrs(f, "/run")
-        return dict(
-            N=int(p["system.n"]), stepper=p["integrator.stepper"], dt=float(p["integrator.dt"]),
-            steps=int(p["run.steps"]), T_measured=float(s["temperature"]),
-            T_error=float(s["temperature_error"]), D=float(d["D"]), D_error=float(d["D_error"]),
-            diffusive=1 - not_diffusive(d), P=float(s["pressure"]), z=float(s["contact_number"]),
-            Gamma=float(r["Gamma"]), git_revision=root["git_revision"])
+    r = granudiff.open(path)
+    p, s, d = r.parameters, r.summary, r.displacement.fit
+    return dict(
+        N=int(p["system.n"]), stepper=p["integrator.stepper"], dt=float(p["integrator.dt"]),
+        steps=int(p["run.steps"]), T_measured=float(s["temperature"]),
+        T_error=float(s["temperature_error"]), D=float(d["D"]), D_error=float(d["D_error"]),
+        diffusive=1 - not_diffusive(d), P=float(s["pressure"]), z=float(s["contact_number"]),
+        Gamma=float(r.run_info["Gamma"]), git_revision=r.attrs["git_revision"])
