@@ -89,8 +89,8 @@ public:
       out.virial += s.virial;
       out.contacts += s.contacts;
       out.max_overlap = std::max(out.max_overlap, s.max_overlap);
+      note_overlap(s);
     }
-    note_overlap(out.max_overlap);
   }
 
   void event_functions(const State& state, std::vector<double>& out) const override {
@@ -179,7 +179,11 @@ private:
     }
     sums.virial += g.r * f.fn;
     ++sums.contacts;
-    sums.max_overlap = std::max(sums.max_overlap, g.delta / reach);
+    if (const double overlap = g.delta / reach; overlap > sums.max_overlap) { // deepest so far
+      sums.max_overlap = overlap;
+      sums.max_i = i;
+      sums.max_j = j;
+    }
     return true;
   }
 

@@ -36,6 +36,13 @@ struct BlockSums {
   double virial = 0;
   int contacts = 0;
   double max_overlap = 0;
+  int max_i = -1, max_j = -1; // the pair of max_overlap
+};
+
+// The largest delta / (R_i + R_j) met, and its pair (-1, -1: none touching).
+struct PeakOverlap {
+  double value = 0;
+  int i = -1, j = -1;
 };
 
 struct Forces {
@@ -62,10 +69,10 @@ public:
   virtual long neighbour_builds() const = 0;
 
   // Stability diagnostic, never read by the dynamics: the largest delta / (R_i + R_j) met by any
-  // evaluation since the last call, so a blow-up between two checks is not missed.
-  double take_peak_overlap() const {
-    const double p = peak_overlap_;
-    peak_overlap_ = 0;
+  // evaluation since the last call, and its pair, so a blow-up between two checks is not missed.
+  PeakOverlap take_peak_overlap() const {
+    const PeakOverlap p = peak_overlap_;
+    peak_overlap_ = {};
     return p;
   }
 
@@ -97,14 +104,16 @@ public:
 protected:
   Model(Particles p, Box b, std::optional<Agitation> a)
       : particles_(std::move(p)), box_(b), agitation_(a) {}
-  void note_overlap(double overlap) const { peak_overlap_ = std::max(peak_overlap_, overlap); }
+  void note_overlap(const BlockSums& s) const {
+    if (s.max_overlap > peak_overlap_.value) peak_overlap_ = {s.max_overlap, s.max_i, s.max_j};
+  }
 
   Particles particles_;
   Box box_;
   std::optional<Agitation> agitation_;
 
 private:
-  mutable double peak_overlap_ = 0;
+  mutable PeakOverlap peak_overlap_;
 };
 
 // Makes the evaluated trial histories the state's (a swap: f.history is left stale).

@@ -56,7 +56,7 @@ void print_summary(const Scene& s, const RunResult& r) {
     const CalibrationResult& c = *r.calibration;
     std::printf("  calibrated Gamma (frozen)    %.6g (free-disk guess %.6g; target T = %g)\n",
                 c.Gamma, c.Gamma_initial, c.temperature_target);
-    std::printf("  equilibration                %lld steps (t = %.4g) in %d rounds\n",
+    std::printf("  calibration                  %lld steps (t = %.4g) in %d rounds\n",
                 (long long)c.equilibration_steps, c.equilibration_time, c.rounds);
     if (r.temperature_outside_tolerance)
       std::printf("  warning: the production T misses the target %g by more than "
@@ -300,6 +300,19 @@ int tile(const std::string& source, const std::string& copies, const std::string
   return 0;
 }
 
+// `--set KEY VALUE` (a space for the "="): the one line that says the form that works, instead
+// of the parser's "argument was not expected". Empty when the arguments have no such pair.
+std::string misspelt_set(int argc, char** argv) {
+  for (int k = 1; k + 2 < argc; ++k) {
+    const std::string flag = argv[k], key = argv[k + 1], value = argv[k + 2];
+    if (flag == "--set" && key.find('=') == std::string::npos && !value.empty() &&
+        value.rfind("--", 0) != 0)
+      return "--set " + key + " " + value + ": write --set " + key + "=" + value +
+             " (a key and its TOML value joined by =)";
+  }
+  return "";
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -367,6 +380,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (const std::string hint = misspelt_set(argc, argv); !hint.empty()) {
+      std::fprintf(stderr, "granudiff: error: %s\n", hint.c_str());
+      return 2;
+    }
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }

@@ -15,7 +15,9 @@ struct InputError : std::runtime_error {
 
 // A run that went numerically unstable: the CLI prints what() and exits with status 3.
 struct UnstableRun : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit UnstableRun(const std::string& what, double dt = 0)
+      : std::runtime_error(what), suggested_dt(dt) {}
+  double suggested_dt; // the integrator.dt the message suggests (0: none)
 };
 
 } // namespace granudiff

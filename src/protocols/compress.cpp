@@ -61,7 +61,7 @@ FireResult Packing::relax() {
                          " > prepare.force_tolerance = " + show(o.force_tolerance) +
                          "; raise prepare.max_relax_steps or prepare.force_tolerance, or "
                          "lower system.phi");
-  if (model_->take_peak_overlap() > 0.2)
+  if (model_->take_peak_overlap().value > 0.2)
     throw UnstableRun(
         "unstable relaxation: an overlap above 0.2 (R_i + R_j) at phi = " + show(phi()) +
         "; reduce prepare.fire_dt (now " + show(o.dt_start) + ") or prepare.dphi");

@@ -28,6 +28,11 @@ using Clock = std::chrono::steady_clock;
 
 enum Stage : std::int64_t { calibrate = 0, equilibrate = 1, production = 2 };
 
+// One name per stage, in the progress lines and the summary (README "Running a scene").
+const char* stage_name(Stage s) {
+  return s == calibrate ? "calibration" : s == equilibrate ? "equilibration" : "production";
+}
+
 std::string fmt(const char* format, double a, double b = 0, double c = 0) {
   char buffer[256];
   std::snprintf(buffer, sizeof buffer, format, a, b, c);
@@ -52,6 +57,8 @@ private:
   void enter(Stage stage);
   void begin_observers(bool fresh);
   void step_once();
+  void check_stability(std::int64_t step);
+  std::string continue_advice(double dt) const;
   void observe();
   void save_checkpoint();
   void stop_for_signal(int signal);
@@ -76,6 +83,8 @@ private:
   StageSeconds seconds_;
   Clock::time_point stage_clock_ = Clock::now();
   std::int64_t resumed_at_ = -1;
+  Stage checkpoint_stage_ = calibrate; // of the last checkpoint written or resumed from
+  std::int64_t checkpoint_step_ = -1;
   bool prepared_ = false;
   std::string Gamma_source_ = "scene";
 };
@@ -98,7 +107,7 @@ void Runner::start_fresh() {
     // The packing, by the protocol and with the bits of `granudiff prepare`.
     log(fmt("granudiff: preparing the packing in-process: %.0f disks to phi %.4f", scene_.n,
             *scene_.phi));
-    progress_.stage("prepare", 0, 0);
+    progress_.stage("preparation", 0, 0);
     const PreparedPacking p = prepare_packing(scene_, [&](const CompressionStep& s) {
       progress_.update(s.index, 0, 0, s.measures.pressure);
     });
@@ -167,7 +176,8 @@ void Runner::resume(const CheckpointContent& c) {
     cal_.emplace(*ag.calibration, ag.gamma, scene_.mass, scene_.integrator.dt, scene_.check_every);
     cal_->load(c.parts.at("calibration"));
   }
-  resumed_at_ = sim_.state.step;
+  resumed_at_ = checkpoint_step_ = sim_.state.step;
+  checkpoint_stage_ = stage_;
   const double dt_before = checkpoint_dt(c.scene);
   if (dt_before != scene_.integrator.dt) {
     // Lag times of /displacement and /pdf are lag steps x dt: one dt per production.
@@ -193,7 +203,10 @@ void Runner::resume(const CheckpointContent& c) {
       ob->load(c.parts.at("observer." + ob->name()));
     begin_observers(false);
   }
-  log("granudiff: resumed from " + checkpoint_ + " at step " + std::to_string(resumed_at_));
+  log("granudiff: resumed from " + checkpoint_ + " at step " + std::to_string(resumed_at_) + " (" +
+      stage_name(stage_) + ")");
+  progress_.stage(stage_name(stage_), resumed_at_,
+                  stage_ == calibrate ? 0 : std::max<std::int64_t>(0, stage_last_ - resumed_at_));
 }
 
 // ---- stages ------------------------------------------------------------------------------------
@@ -212,14 +225,14 @@ void Runner::enter(Stage stage) {
   const std::int64_t now = sim_.state.step;
   if (stage == calibrate) {
     stage_last_ = -1; // open-ended
-    progress_.stage("calibrate", now, 0);
+    progress_.stage(stage_name(stage), now, 0);
   } else if (stage == equilibrate) {
     stage_last_ = now + scene_.equilibrate;
-    if (scene_.equilibrate > 0) progress_.stage("equilibrate", now, scene_.equilibrate);
+    if (scene_.equilibrate > 0) progress_.stage(stage_name(stage), now, scene_.equilibrate);
   } else {
     first_ = now;
     last_ = stage_last_ = now + scene_.steps;
-    progress_.stage("production", now, scene_.steps);
+    progress_.stage(stage_name(stage), now, scene_.steps);
     observers_ = make_observers(scene_);
     for (auto& extra : o_.extra_observers)
       observers_.push_back(std::move(extra));
@@ -264,7 +277,7 @@ void Runner::step_once() {
     else
       sim_.model->set_kick_strength(cal_->Gamma());
   }
-  if (check) guard_->check(sim_, s);
+  if (check) check_stability(s);
   if (stage_ == production) observe();
   if (checkpoint) save_checkpoint();
   if (const int signal = pending_signal()) stop_for_signal(signal);
@@ -279,8 +292,36 @@ void Runner::step_once() {
   }
 }
 
+// The guard's verdict, with the command that continues with the dt it suggests.
+void Runner::check_stability(std::int64_t step) {
+  try {
+    guard_->check(sim_, step);
+  } catch (const UnstableRun& e) {
+    if (e.suggested_dt <= 0) throw;
+    throw UnstableRun(std::string(e.what()) + "; " + continue_advice(e.suggested_dt),
+                      e.suggested_dt);
+  }
+}
+
+// How to go on at integrator.dt = dt: from the last checkpoint where there is one (README
+// "Checkpoint and resume": in production with /displacement or /pdf, whose lag times need one
+// dt, as a new run from it; else with --resume).
+std::string Runner::continue_advice(double dt) const {
+  const std::string set = "--set integrator.dt=" + fmt("%.3g", dt);
+  if (o_.out.empty() || checkpoint_step_ < 0)
+    return "run again with " + set + " (no checkpoint to continue from)";
+  const bool lag_observers = scene_.displacement.every > 0 || scene_.pdf.every > 0;
+  const std::string at = " (step " + std::to_string(checkpoint_step_) + ")";
+  if (checkpoint_stage_ == production && lag_observers)
+    return "start a new run from the last checkpoint" + at + ": the same command with " + set +
+           " --set initial.from=" + checkpoint_ + " and another --out";
+  return "continue from the last checkpoint" + at + ": the same command with --resume " + set;
+}
+
 void Runner::save_checkpoint() {
   close_stage_clock();
+  checkpoint_stage_ = stage_;
+  checkpoint_step_ = sim_.state.step;
   CheckpointContent c;
   c.scene = scene_text(scene_.resolved);
   c.parts["state"] = save_state(sim_.state);

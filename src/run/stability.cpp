@@ -80,7 +80,7 @@ std::string fastest_disks(const State& s) {
 }
 
 std::string describe(const PairView& w) {
-  return "disks " + std::to_string(w.i) + " and " + std::to_string(w.j) + " (overlap " +
+  return "disks " + std::to_string(w.i) + " and " + std::to_string(w.j) + " (overlap now " +
          show(w.overlap, 3) + " (R_i + R_j), relative normal speed " + show(w.vn) + ")";
 }
 } // namespace
@@ -132,46 +132,49 @@ void StabilityGuard::check(const Simulation& sim, std::int64_t step) {
               ", the Hertz collision time is t_c = " + show(tc) + " and " + stepper +
               " is stable up to about " + show(limit / tc, 3) + " t_c = " + show(limit);
     }
-    return text + ": use integrator.dt = " + show(suggest) +
-           " (a run with run.checkpoint_every continues from its last checkpoint with --resume "
-           "--set integrator.dt=" +
-           show(suggest) + ")";
+    return UnstableRun(text + ": use integrator.dt = " + show(suggest), suggest);
   };
 
   if (!s.position.allFinite() || !s.velocity.allFinite() || !s.omega.allFinite())
-    throw UnstableRun(suggestion("unstable run: non-finite positions or velocities" + at));
+    throw suggestion("unstable run: non-finite positions or velocities" + at);
 
-  const double peak = sim.model->take_peak_overlap();
-  if (peak > kUnstableOverlap) {
+  const PeakOverlap peak = sim.model->take_peak_overlap();
+  if (peak.value > kUnstableOverlap) {
     const PairView w = worst_pair(sim);
-    const std::string what =
-        "unstable run: overlap " + show(peak, 3) + " (R_i + R_j)" + at + " exceeds 0.2";
+    // The pair that tripped, with the overlap it reached (a force evaluation since the last
+    // check); its state now may differ.
+    const std::string pair =
+        peak.i >= 0 ? " of disks " + std::to_string(peak.i) + " and " + std::to_string(peak.j)
+                    : std::string();
+    const std::string what = "unstable run: overlap " + show(peak.value, 3) + " (R_i + R_j)" +
+                             pair + ", met" + at + ", exceeds 0.2";
     if (w.i >= 0 && w.impact > 0 &&
         dt <= fraction * damping_factor(sc.gamma_n, sc.kn, w.m_eff, w.impact) *
                   hertz_collision_time(sc.kn, w.m_eff, w.impact)) {
       // The step resolves this impact (the stepper's measured limit at its speed): the overlap is
       // the model's own, whatever the dt.
-      const double deepest = std::max(peak, w.max_overlap);
+      const double deepest = std::max(peak.value, w.max_overlap);
       const double kn_needed = sc.kn * std::pow(deepest / kUnstableOverlap, 2.5);
-      throw UnstableRun(what + ": " + describe(w) + " meet at an impact speed of " +
+      throw UnstableRun(what + "; the hardest impact now: " + describe(w) + " meet at a speed of " +
                         show(w.impact) +
                         ", whose undamped Hertz overlap delta_max = " + show(w.max_overlap, 3) +
                         " (R_i + R_j) is beyond the model: its contact cannot hold this impact at "
                         "any dt; raise contact.kn (above " +
                         show(kn_needed, 3) + ") or lower the speed");
     }
-    throw UnstableRun(suggestion(what + (w.i >= 0 ? ", at " + describe(w) : std::string()) +
-                                 ", fastest " + fastest_disks(s)));
+    throw suggestion(what +
+                     (w.i >= 0 ? "; the hardest impact now: " + describe(w) : std::string()) +
+                     ", fastest " + fastest_disks(s));
   }
 
   if (conservative_ && reference_energy_ > 0) {
     const double e = total_energy(sim);
     if (e > kEnergyGrowth * reference_energy_) {
       const PairView w = worst_pair(sim);
-      throw UnstableRun(suggestion(
+      throw suggestion(
           "unstable run: the total energy grew from " + show(reference_energy_) + " to " + show(e) +
           at + " in a scene without energy input (no [agitation]), fastest " + fastest_disks(s) +
-          (w.i >= 0 && w.overlap > 0 ? ", deepest contact " + describe(w) : "")));
+          (w.i >= 0 && w.overlap > 0 ? ", deepest contact " + describe(w) : ""));
     }
   }
   note_speeds(sim);
