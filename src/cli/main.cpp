@@ -81,6 +81,9 @@ void print_summary(const Scene& s, const RunResult& r) {
           "t in [%.4g, %.4g]\n",
           d.crossover.D, d.crossover.D_error, d.crossover.t_x, d.crossover.eta, d.crossover.beta,
           d.crossover.t0, d.crossover.t1);
+    if (d.crossover.t_x > d.crossover.t1)
+      std::printf("  warning: t_x is beyond the crossover fit's range: D_crossover is an "
+                  "extrapolation (README \"The D fit\": run longer)\n");
     if (std::isfinite(d.D_window))
       std::printf("  window line fit              D %.5g +- %.2g over t in [%.4g, %.4g], log slope "
                   "%.3g +- %.2g\n",
@@ -90,11 +93,15 @@ void print_summary(const Scene& s, const RunResult& r) {
                   "within displacement.diffusive_tolerance): the window's D is not the "
                   "long-time D\n",
                   d.slope, d.slope_error);
-    if (std::isfinite(d.subdiffusive.exponent))
-      std::printf("  subdiffusive <d^2> = A t^eta2 eta2 = %.4g +- %.2g over t in [%.4g, %.4g], "
-                  "t_cross %.4g\n",
+    if (std::isfinite(d.subdiffusive.exponent)) {
+      std::printf("  subdiffusive <d^2> = A t^eta2 eta2 = %.4g +- %.2g over t in [%.4g, %.4g], ",
                   d.subdiffusive.exponent, d.subdiffusive.exponent_error, d.subdiffusive.t0,
-                  d.subdiffusive.t1, d.t_cross);
+                  d.subdiffusive.t1);
+      if (std::isfinite(d.t_cross))
+        std::printf("t_cross %.4g\n", d.t_cross);
+      else
+        std::printf("no t_cross (the window is not diffusive)\n");
+    }
   }
   const StageSeconds& w = r.seconds;
   std::printf("  wall time                    %.3g s (prepare %.3g, calibration %.3g, "

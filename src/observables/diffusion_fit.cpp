@@ -312,13 +312,19 @@ DiffusionFit fit_diffusion(const DiffusionCurves& c, const DiffusionFitParams& p
     f.subdiffusive = {q.slope.mean, q.slope.error, A, A * q.intercept.error, c.t[a], c.t[b]};
     if (!f.not_diffusive && f.D_window > 0 && f.subdiffusive.exponent < 1)
       f.t_cross = std::pow(A / (4 * f.D_window), 1 / (1 - f.subdiffusive.exponent));
-    // The crossover fit, from the first lag in the lowest tenth of the dip (past the ballistic
-    // regime's influence) to the window's end.
-    std::size_t from = first;
-    while (from < s.size() && !(s[from] <= s_min + kCrossoverStart * (1 - s_min)))
-      ++from;
-    if (window && from < hi)
-      f.crossover = fit_crossover(c, lt, from, hi, f.D_window, f.subdiffusive.exponent);
+    // The crossover fit, from the first lag in the lowest 3% of the dip within the fit range
+    // (past the ballistic regime's influence; the noisy lags beyond the range play no part) to
+    // the window's end.
+    if (window) {
+      double dip = 1;
+      for (std::size_t k = first; k < hi; ++k)
+        if (s[k] < dip) dip = s[k];
+      std::size_t from = first;
+      while (from < hi && !(s[from] <= dip + kCrossoverStart * (1 - dip)))
+        ++from;
+      if (from < hi)
+        f.crossover = fit_crossover(c, lt, from, hi, f.D_window, f.subdiffusive.exponent);
+    }
   }
 
   // The reported D (README, "The D fit": the crossover fit has the smaller bias).

@@ -18,7 +18,8 @@
 //    <d^2> = 4 D t (1 + (t_x / t)^beta)^((1 - eta) / beta), i.e. A t^eta (A = 4 D t_x^(1-eta))
 //    at t << t_x and 4 D t at t >> t_x, beta the sharpness (beta = 1 - eta: the additive
 //    A t^eta + 4 D t); t_start the first lag past the ballistic regime whose local slope is in
-//    the lowest 3% of the dip below 1, s <= s_min + 0.03 (1 - s_min). Nonlinear least squares
+//    the lowest 3% of the dip below 1 within [.., t1], s <= s_min + 0.03 (1 - s_min) with s_min
+//    the least local slope up to t1. Nonlinear least squares
 //    on ln <d^2>, every lag weighted the same (gsl_multifit_nlinear, trust region, started at
 //    beta = 0.5, 1, 2, 4, the least sum of squares kept). None (NaN) without a subdiffusive
 //    stretch, with fewer than 6 lags, or when it fails or gives eta >= 1.
