@@ -3,6 +3,7 @@
 #include "src/core/errors.hpp"
 #include "src/core/threads.hpp"
 #include "src/core/version.hpp"
+#include "src/io/file_schema.hpp"
 
 #include <Eigen/Core>
 #include <H5Apublic.h>
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 
 namespace granudiff {
 
@@ -138,6 +140,17 @@ void OutputFile::flush() {
 }
 
 void OutputFile::finish() {
+  // Every group and dataset gets its units and description (src/io/file_schema.hpp). An object
+  // the table does not know is a bug of this program: the file is still completed (a finished
+  // run is worth more than its labels), with the object marked undescribed and a warning.
+  const std::vector<std::string> undescribed = describe_objects(file_.get());
+  if (!undescribed.empty()) {
+    std::string list;
+    for (const std::string& p : undescribed)
+      list += (list.empty() ? "" : ", ") + p;
+    std::cerr << "granudiff: warning: " << path_ << ": no units and description for " << list
+              << " (an entry is missing in src/io/file_schema.cpp; please report it)\n";
+  }
   flush();
   file_.reset();
   std::filesystem::rename(partial_, path_);

@@ -4,6 +4,8 @@
 // partial file). Every file starts with the provenance attributes on /: schema_version,
 // granudiff_version, git_revision, library_versions, kind, and its /parameters group (every
 // resolved scene key as an attribute "section.key"; arrays of more than 64 numbers as datasets).
+// finish() writes `units` and `description` on every group and dataset from the one table of
+// src/io/file_schema.hpp.
 #include "src/io/group.hpp"
 #include "src/io/hdf5_file.hpp"
 

@@ -1,0 +1,323 @@
+#include "src/io/file_schema.hpp"
+
+#include "src/io/hdf5_file.hpp"
+
+#include <stdexcept>
+
+namespace granudiff {
+
+namespace {
+
+// Units of recurring quantities (README "The model"; 2D: pressure is force per length).
+constexpr const char* kEnergy = "mass length^2/time^2";
+constexpr const char* kPressure = "mass/time^2";
+constexpr const char* kForce = "mass length/time^2";
+constexpr const char* kReducedPressure = "length^(1/2)"; // P / Kn, Kn in force/length^(3/2)
+constexpr const char* kKick = "mass^2 length^2/time^3";  // Gamma: impulse sqrt(Gamma dt) per step
+constexpr const char* kGroup = "n/a (no attributes with a unit; units on each dataset)";
+
+constexpr const char* kUnitSystem =
+    "the scene's units: length = small-disk diameter, mass = disk mass m, time = the unit of "
+    "integrator.dt (Kn, gamma_n, gamma, Gamma given in it); attributes: schema_version, threads: "
+    "count; the others text";
+
+constexpr const char* kPackingAttributes =
+    "n: count; box: length; phi: 1; pressure: mass/time^2 (contact virial); contact_number: 1; "
+    "energy: mass length^2/time^2 (elastic, per disk); force_residual: mass length/time^2; "
+    "max_overlap: length; seed: 1; compression_steps: steps; relaxation_steps: count (FIRE); "
+    "preparation_key: text";
+
+std::vector<ObjectSchema> build_table() {
+  std::vector<ObjectSchema> t;
+  const auto add = [&](std::string path, std::string units, std::string description) {
+    t.push_back({std::move(path), std::move(units), std::move(description)});
+  };
+
+  // Every file.
+  add("/", kUnitSystem,
+      "a granudiff output file; attribute kind: run, packing or jam (README \"Output\")");
+  add("/parameters", "each attribute in the units of its scene key (README \"Scene keys\")",
+      "every resolved scene key as an attribute section.key (defaults included); arrays of more "
+      "than 64 numbers as datasets");
+  add("/parameters/initial.position", "length", "scene key initial.position: [N, 2] positions");
+  add("/parameters/initial.velocity", "length/time",
+      "scene key initial.velocity: [N, 2] velocities");
+  add("/parameters/initial.omega", "1/time", "scene key initial.omega: [N] spins");
+  add("/parameters/pdf.lags", "steps", "scene key pdf.lags: the PDF lags");
+  add("/parameters/fields.intervals", "steps", "scene key fields.intervals: the field intervals");
+
+  // Run file: the observers' groups.
+  add("/thermo", kGroup,
+      "thermo series, one sample every run.check_every absolute steps of production");
+  add("/thermo/step", "steps", "absolute step of each sample");
+  add("/thermo/time", "time", "simulated time of each sample");
+  add("/thermo/temperature", kEnergy, "T = sum m v^2 / (2 N), translation");
+  add("/thermo/pressure", kPressure, "pressure: kinetic + contact virial, per unit area");
+  add("/thermo/pressure_over_kn", kReducedPressure, "pressure / Kn");
+  add("/thermo/pressure_contact", kPressure, "contact (virial) part of the pressure");
+  add("/thermo/contact_number", "1", "contacts per disk, 2 x touching pairs / N");
+  add("/thermo/kinetic_energy", kEnergy, "kinetic energy per disk, translation and spin");
+  add("/thermo/elastic_energy", kEnergy, "elastic energy per disk, Hertz + Mindlin");
+
+  add("/trajectory", kGroup,
+      "frames at production start and every run.trajectory_every absolute steps");
+  add("/trajectory/time", "time", "[F] simulated time of each frame");
+  add("/trajectory/step", "steps", "[F] absolute step of each frame");
+  add("/trajectory/position", "length", "[F, N, 2] positions, unwrapped");
+  add("/trajectory/velocity", "length/time", "[F, N, 2] velocities");
+  add("/trajectory/omega", "1/time", "[F, N] spins, counter-clockwise positive");
+
+  add("/pdf", "every: steps; origins_per_window: count; isotropy_max: 1; moments_definition: text",
+      "single-disk displacement PDFs P(d_x, t), P(d_y, t), centre of mass removed, time-origin "
+      "averaged, at the lags the run reached (README \"/pdf in detail\")");
+  add("/pdf/lag_steps", "steps", "[L] lag of each PDF");
+  add("/pdf/lag_time", "time", "[L] lag_steps x integrator.dt");
+  add("/pdf/origins", "count", "[L] time origins of each lag");
+  add("/pdf/samples", "count", "[L] displacements per component: origins x N");
+  add("/pdf/scale", "length", "[L] sigma_L, rms component of the first origin: the bins' unit");
+  add("/pdf/bin_edges", "length", "[L, 121] bin edges, +-sigma_L u_k");
+  add("/pdf/x", "1/length", "[L, 120] density of d_x (unit area when nothing is outside)");
+  add("/pdf/y", "1/length", "[L, 120] density of d_y (unit area when nothing is outside)");
+  add("/pdf/counts_x", "count", "[L, 120] raw counts of d_x");
+  add("/pdf/counts_y", "count", "[L, 120] raw counts of d_y");
+  add("/pdf/outside_x", "count", "[L] d_x beyond the last edge");
+  add("/pdf/outside_y", "count", "[L] d_y beyond the last edge");
+  add("/pdf/isotropy", "1", "[L] largest |c_x - c_y| / sqrt(c_x + c_y) over the bins");
+  add("/pdf/d2x", "length^2", "[L] <d_x^2> of the same displacements, exact");
+  add("/pdf/d2y", "length^2", "[L] <d_y^2> of the same displacements, exact");
+  add("/pdf/d4x", "length^4", "[L] <d_x^4> of the same displacements, exact");
+  add("/pdf/d4y", "length^4", "[L] <d_y^4> of the same displacements, exact");
+  add("/pdf/lags_not_reached", "steps", "lags of pdf.lags longer than the run");
+
+  add("/traces", "every: steps",
+      "squared displacements of K = min(50, N) disks chosen by run.seed, every traces.every "
+      "steps from production start t0");
+  add("/traces/disk", "index", "[K] the disks traced");
+  add("/traces/time", "time", "[F] simulated time of each record");
+  add("/traces/step", "steps", "[F] absolute step of each record");
+  add("/traces/d2", "length^2", "[F, K] |r_i(t) - r_i(t0) - (R(t) - R(t0))|^2, R centre of mass");
+  add("/traces/d2_raw", "length^2", "[F, K] |r_i(t) - r_i(t0)|^2");
+
+  add("/fields", kGroup,
+      "displacement fields over each interval of fields.intervals from production start that "
+      "the run reached, and interval_end when an interval is longer than the run");
+  add("/fields/interval_steps", "steps", "[K] length of each field's interval");
+  add("/fields/interval_time", "time", "[K] interval_steps x integrator.dt");
+  add("/fields/interval_end", "interval_steps: steps; interval_time: time; capped: 0 or 1",
+      "the field from production start to the run's end (capped = 1): some interval is longer "
+      "than the run");
+  add("/fields/interval_<k>", "interval_steps: steps; interval_time: time; capped: 0 or 1",
+      "the field over interval k of fields.intervals from production start");
+  add("/fields/interval_<k>/position", "length",
+      "[N, 2] positions at the start, folded into the box");
+  add("/fields/interval_<k>/displacement", "length",
+      "[N, 2] displacements over the interval, unwrapped, centre of mass removed");
+  add("/fields/interval_<k>/species", "1", "[N] 0 small, 1 large");
+  add("/fields/interval_<k>/radius", "length", "[N] radii");
+
+  // /displacement: all disks, and small/ (the first N/2) and large/ (the rest).
+  add("/displacement",
+      "lag_time in time units (lag_steps x integrator.dt); d2 in length^2, d4 length^4, d6 "
+      "length^6; attributes every: steps; points_per_decade, samples: count; D, D_error, D_seed, "
+      "D_seed_error: length^2/time; D_fit_range, eta2_fit_range, t_cross: time; slope, "
+      "slope_error, x, x_error, eta2, eta2_error: 1; A, A_error: length^2/time^eta2; "
+      "D_upper_bound: 0 or 1; *definition, species: text",
+      "displacement moments over a logarithmic grid of lags (centre of mass removed) and the "
+      "diffusion numbers fitted to them (README \"Output\", /displacement)");
+  add("/displacement/lag_time", "time", "[lag] lag_steps x integrator.dt");
+  add("/displacement/lag_steps", "steps", "[lag] lag of each point");
+  add("/displacement/origins", "count", "[lag] time origins averaged at each lag");
+  for (const std::string species : {"", "/small", "/large"}) {
+    const std::string p = "/displacement" + species;
+    const std::string of = species.empty()       ? "all disks"
+                           : species == "/small" ? "the small disks (first N/2)"
+                                                 : "the large disks (the rest)";
+    if (!species.empty()) add(p, kGroup, "the moments of " + of + ", on the lags of /displacement");
+    add(p + "/d2", "length^2", "[lag] <d^2>, " + of);
+    add(p + "/d2_error", "length^2", "[lag] error of d2 from the time blocks of origins");
+    add(p + "/d2x", "length^2", "[lag] <d_x^2>, " + of);
+    add(p + "/d2y", "length^2", "[lag] <d_y^2>, " + of);
+    add(p + "/d4", "length^4", "[lag] <d^4>, " + of);
+    add(p + "/d4_error", "length^4", "[lag] error of d4 from the time blocks of origins");
+    add(p + "/d6", "length^6", "[lag] <d^6>, " + of);
+    add(p + "/alpha2", "1", "[lag] non-Gaussian parameter <d^4> / (2 <d^2>^2) - 1 (2D), " + of);
+    add(p + "/d2_raw", "length^2", "[lag] <d^2> without the centre of mass removed, " + of);
+    add(p + "/d4_raw", "length^4", "[lag] <d^4> without the centre of mass removed, " + of);
+  }
+  add("/displacement/blocks",
+      "block_samples: count (samples of displacement.every); definition: text",
+      "means over the origins of each time block, all disks, for refits with the same errors");
+  add("/displacement/blocks/d2", "length^2", "[block, lag] block means of <d^2>");
+  add("/displacement/blocks/d4", "length^4", "[block, lag] block means of <d^4>");
+  add("/displacement/blocks/origins", "count", "[block, lag] origins of each block and lag");
+
+  // Run file: the run layer's groups.
+  add("/final", std::string(kPackingAttributes) + "; time: time; step: steps",
+      "the final state; a later run can start from it (initial.from)");
+  add("/final/position", "length", "[N, 2] positions, unwrapped");
+  add("/final/velocity", "length/time", "[N, 2] velocities");
+  add("/final/omega", "1/time", "[N] spins, counter-clockwise positive");
+  add("/final/radius", "length", "[N] radii");
+  add("/final/pairs", "index", "[P, 2] the touching pairs (i < j), sorted");
+  add("/final/history", "length", "[P] tangential contact histories s (zeros without friction)");
+  add("/summary",
+      "temperature, temperature_error: mass length^2/time^2; pressure, pressure_error, "
+      "pressure_contact: mass/time^2; pressure_over_kn: length^(1/2); contact_number: 1; "
+      "neighbour_builds, force_evaluations: count; final_time: time",
+      "production averages over its second half, with block-average errors, and the run's "
+      "counters");
+  add("/run",
+      std::string("box: length; Gamma: ") + kKick +
+          "; Gamma_source: text; first_step, last_step: steps; prepared_in_process: 0 or 1",
+      "what the run decided: box, production Gamma and its source, production's first and last "
+      "absolute steps");
+  add("/timing",
+      "wall_seconds, prepare_seconds, calibration_seconds, equilibration_seconds, "
+      "production_seconds: s (wall clock); particle_steps_per_second: 1/s (wall clock)",
+      "wall-clock figures only (they differ between identical runs)");
+  add("/integrator",
+      "steps, step_attempts, rhs_evaluations, error_test_failures, projections, resets, "
+      "root_returns: count",
+      "the stepper's own counters (ARKODE)");
+  add("/collision", "count: count; t_start, t_end: time",
+      "contact events located by the stepper (two disks): onsets, the first onset, the first "
+      "release after it");
+  add("/calibration",
+      std::string("temperature_target, temperature, temperature_error, equilibration_temperature, "
+                  "equilibration_temperature_error: ") +
+          kEnergy + "; Gamma, Gamma_initial: " + kKick +
+          "; temperature_within_tolerance: 0 or 1; equilibration_steps: steps; "
+          "equilibration_time: time; rounds: count",
+      "the calibration of Gamma to agitation.temperature and the production T it gave");
+  add("/resumes", "meaning: text", "resumes that changed integrator.dt");
+  add("/resumes/step", "steps", "absolute step from which dt_after applies");
+  add("/resumes/dt_before", "time", "integrator.dt before the resume");
+  add("/resumes/dt_after", "time", "integrator.dt after the resume");
+
+  // A packing: /packing of a packing file, /preparation of a run that prepared in-process.
+  for (const std::string g : {"/packing", "/preparation"}) {
+    add(g, kPackingAttributes,
+        g == "/packing"
+            ? "the packing at rest after compression to system.phi"
+            : "the packing this run prepared in-process, as /packing of a packing file");
+    add(g + "/position", "length", "[N, 2] positions, folded into [0, Lx) x [0, Ly)");
+    add(g + "/radius", "length", "[N] radii");
+    add(g + "/pairs", "index", "[P, 2] the touching pairs (i < j), sorted");
+    add(g + "/history", "length", "[P] tangential contact histories s (zeros without friction)");
+  }
+  add("/tiling", "source, source_preparation_key: text; copies, source_n: count",
+      "provenance of a tiled packing (granudiff tile); /parameters and /compression are the "
+      "source's");
+
+  // Compression logs (packing file, in-process preparation) and jam curves: one entry per
+  // compression step.
+  const auto log = [&](const std::string& g, const char* pressure_units,
+                       const char* pressure_text) {
+    add(g + "/phi", "1", "area fraction after each compression step");
+    add(g + "/pressure", pressure_units, pressure_text);
+    add(g + "/contact_number", "1", "contacts per disk after each relaxation");
+    add(g + "/energy", kEnergy, "elastic energy per disk after each relaxation");
+    add(g + "/residual", kForce, "largest net force (and torque / R) after each relaxation");
+    add(g + "/relaxation_steps", "count", "FIRE iterations of each relaxation");
+  };
+  for (const std::string g : {"/compression", "/preparation/compression"}) {
+    add(g, kGroup, "the compression log, one entry per compression step");
+    log(g, kPressure, "contact virial pressure after each relaxation");
+  }
+  add("/jam",
+      std::string("phi_J, phi_J_std, phi_J_error, dphi: 1; seeds: count; pressure_threshold, "
+                  "pressure_stop: ") +
+          kReducedPressure + " (P / Kn); wall_seconds: s (wall clock)",
+      "the jamming point: phi_J mean, spread and standard error over the seeds, and every "
+      "compression curve");
+  add("/jam/phi_J", "1", "[k] phi_J of each packing");
+  add("/jam/z_J", "1", "[k] contact number at phi_J of each packing");
+  add("/jam/seed", "1", "[k] run.seed of each packing");
+  add("/jam/seed_<s>", kGroup, "the compression curve of the packing of seed s");
+  log("/jam/seed_<s>", kReducedPressure, "P / Kn (contact virial) after each relaxation");
+  return t;
+}
+
+bool has_placeholder(std::string_view s) {
+  return s.find('<') != std::string_view::npos;
+}
+
+// One component against one pattern component (at most one placeholder in it).
+bool component_matches(std::string_view pattern, std::string_view name) {
+  const std::size_t open = pattern.find('<');
+  if (open == std::string_view::npos) return pattern == name;
+  const std::size_t close = pattern.find('>', open);
+  if (close == std::string_view::npos) throw std::logic_error("file schema: unclosed placeholder");
+  const std::string_view head = pattern.substr(0, open), tail = pattern.substr(close + 1);
+  return name.size() > head.size() + tail.size() && name.substr(0, head.size()) == head &&
+         name.substr(name.size() - tail.size()) == tail;
+}
+
+std::vector<std::string_view> components(std::string_view path) {
+  std::vector<std::string_view> out;
+  std::size_t start = 1; // after the leading '/'
+  while (start <= path.size()) {
+    const std::size_t end = std::min(path.find('/', start), path.size());
+    if (end > start) out.push_back(path.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+void describe(hid_t object, const std::string& path, std::vector<std::string>& undescribed) {
+  const ObjectSchema* s = find_schema(path);
+  if (!s) undescribed.push_back(path);
+  h5::write_attribute(object, "units", s ? s->units : std::string());
+  h5::write_attribute(object, "description",
+                      s ? s->description
+                        : std::string("UNDESCRIBED: no entry in src/io/file_schema.cpp"));
+}
+
+// Describes every member of `group` (at `path`), depth first.
+void describe_members(hid_t group, const std::string& path, std::vector<std::string>& undescribed) {
+  for (const std::string& name : h5::members(group)) {
+    const std::string member = (path == "/" ? "/" : path + "/") + name;
+    h5::Handle object(H5Oopen(group, name.c_str(), H5P_DEFAULT), H5Oclose, "H5Oopen");
+    describe(object.get(), member, undescribed);
+    if (H5Iget_type(object.get()) == H5I_GROUP) describe_members(object.get(), member, undescribed);
+  }
+}
+
+} // namespace
+
+const std::vector<ObjectSchema>& file_schema() {
+  static const std::vector<ObjectSchema> table = build_table();
+  return table;
+}
+
+bool schema_matches(std::string_view pattern, std::string_view path) {
+  const auto p = components(pattern), q = components(path);
+  if (p.size() != q.size() || pattern.empty() || path.empty() || pattern[0] != '/' ||
+      path[0] != '/')
+    return false;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (!component_matches(p[k], q[k])) return false;
+  return true;
+}
+
+const ObjectSchema* find_schema(std::string_view path) {
+  const ObjectSchema* pattern = nullptr;
+  for (const ObjectSchema& s : file_schema()) {
+    if (!has_placeholder(s.path)) {
+      if (s.path == path) return &s;
+    } else if (!pattern && schema_matches(s.path, path)) {
+      pattern = &s;
+    }
+  }
+  return pattern;
+}
+
+std::vector<std::string> describe_objects(hid_t file) {
+  std::vector<std::string> undescribed;
+  h5::Handle root = h5::open_group(file, "/");
+  describe(root.get(), "/", undescribed);
+  describe_members(root.get(), "/", undescribed);
+  return undescribed;
+}
+
+} // namespace granudiff
