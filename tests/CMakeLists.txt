@@ -10,6 +10,7 @@ foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source} $<TARGET_OBJECTS:catch_main>)
   target_link_libraries(${name} PRIVATE granudiff_core Catch2::Catch2 GSL::gsl)
+  target_compile_definitions(${name} PRIVATE GRANUDIFF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # --warn NoAssertions: a test case that asserts nothing fails (it could not have failed).
   # OMP_WAIT_POLICY=passive: ctest -j runs tests side by side, more threads than cores, where
   # spinning waits stall (README "Threads"); the results do not depend on it.
