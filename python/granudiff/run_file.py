@@ -62,10 +62,10 @@ class Run:
     @cached_property
     def parameters(self):
         """Every resolved scene key, 'section.key' -> value (the large arrays stored as
-        datasets of /parameters included)."""
+        datasets of /parameters included; the group's own units and description are not keys)."""
         with h5py.File(self.path, "r") as f:
             g = f["parameters"]
-            out = attributes(g)
+            out = {k: v for k, v in attributes(g).items() if k not in ("units", "description")}
             out.update({name: dataset_value(ds) for name, ds in g.items()})
         return out
 

@@ -55,7 +55,8 @@ def check_group(read, g):
 def test_parameters_are_the_files_with_strings_as_str(one_run):
     with h5py.File(one_run.path) as f:
         g = f["parameters"]
-        expected = {k: plain(g.attrs[k]) for k in g.attrs}
+        # Every attribute but the group's own units and description (README "Output").
+        expected = {k: plain(g.attrs[k]) for k in g.attrs if k not in ("units", "description")}
         expected.update({k: plain(d[()]) for k, d in g.items()})
     assert set(one_run.parameters) == set(expected)
     for key, value in expected.items():

@@ -17,9 +17,9 @@ constexpr const char* kKick = "mass^2 length^2/time^3";  // Gamma: impulse sqrt(
 constexpr const char* kGroup = "n/a (no attributes with a unit; units on each dataset)";
 
 constexpr const char* kUnitSystem =
-    "the scene's units: length = small-disk diameter, mass = disk mass m, time = the unit of "
-    "integrator.dt (Kn, gamma_n, gamma, Gamma given in it); attributes: schema_version, threads: "
-    "count; the others text";
+    "the scene's units (length = small-disk diameter, mass = disk mass m, time = the unit of "
+    "integrator.dt, in which Kn, gamma_n, gamma and Gamma are given); schema_version, threads: "
+    "count; granudiff_version, git_revision, library_versions, kind: text";
 
 constexpr const char* kPackingAttributes =
     "n: count; box: length; phi: 1; pressure: mass/time^2 (contact virial); contact_number: 1; "
@@ -118,7 +118,7 @@ std::vector<ObjectSchema> build_table() {
   // /displacement: all disks, and small/ (the first N/2) and large/ (the rest).
   add("/displacement",
       "lag_time in time units (lag_steps x integrator.dt); d2 in length^2, d4 length^4, d6 "
-      "length^6; attributes every: steps; points_per_decade, samples: count; D, D_error, D_seed, "
+      "length^6; every: steps; points_per_decade, samples: count; D, D_error, D_seed, "
       "D_seed_error: length^2/time; D_fit_range, eta2_fit_range, t_cross: time; slope, "
       "slope_error, x, x_error, eta2, eta2_error: 1; A, A_error: length^2/time^eta2; "
       "D_upper_bound: 0 or 1; *definition, species: text",

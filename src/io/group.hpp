@@ -44,6 +44,9 @@ public:
   void attribute(const std::string& name, const std::vector<double>& v) const {
     h5::write_attribute(handle_.get(), name, v);
   }
+  void attribute(const std::string& name, const std::vector<long long>& v) const {
+    h5::write_attribute(handle_.get(), name, v);
+  }
   // A dataset of the given shape (row-major); a 1-D one by default.
   void dataset(const std::string& name, const std::vector<double>& v,
                std::vector<hsize_t> shape = {}) const {

@@ -122,6 +122,13 @@ void write_attribute(hid_t object, const std::string& name, const std::vector<do
   attribute(object, name, H5T_NATIVE_DOUBLE, space.get(), values.empty() ? &none : values.data());
 }
 
+void write_attribute(hid_t object, const std::string& name, const std::vector<long long>& values) {
+  const hsize_t n = values.size();
+  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "H5Screate_simple");
+  static const long long none = 0;
+  attribute(object, name, H5T_NATIVE_LLONG, space.get(), values.empty() ? &none : values.data());
+}
+
 namespace {
 // One dataset of the given file type written from memory of the given type (HDF5 converts).
 void write_typed(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,

@@ -47,6 +47,7 @@ void write_attribute(hid_t object, const std::string& name, double value);
 void write_attribute(hid_t object, const std::string& name, long long value);
 void write_attribute(hid_t object, const std::string& name, const std::string& value);
 void write_attribute(hid_t object, const std::string& name, const std::vector<double>& values);
+void write_attribute(hid_t object, const std::string& name, const std::vector<long long>& values);
 
 // A fixed-size double dataset with the given shape.
 void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,

@@ -124,8 +124,8 @@ void write_compression_log(const io::Group& g, const CompressionLog& log) {
   g.dataset("contact_number", log.contact_number);
   g.dataset("energy", log.energy);
   g.dataset("residual", log.residual);
-  g.dataset("relaxation_steps", std::vector<long long>(log.relaxation_steps.begin(),
-                                                        log.relaxation_steps.end()));
+  g.dataset("relaxation_steps",
+            std::vector<long long>(log.relaxation_steps.begin(), log.relaxation_steps.end()));
 }
 
 void write_packing(const std::string& path, const PackingRecord& p, const CompressionLog& log,
@@ -252,7 +252,7 @@ void write_tiled_packing(const std::string& path, const PackingRecord& t, const 
   write_packing_group(out.group("packing"), t);
   const io::Group g = out.group("tiling");
   g.attribute("source", source);
-  g.attribute("copies", std::vector<double>{double(ax), double(by)});
+  g.attribute("copies", std::vector<long long>{ax, by});
   g.attribute("source_n", source_n);
   g.attribute("source_preparation_key", source_key);
   out.finish();
