@@ -27,6 +27,10 @@ rc=$?
 grep -q "cannot hold this impact at any dt" "$tmp/a.err" || fail "(a) no 'at any dt': $(cat "$tmp/a.err")"
 grep -q "raise contact.kn" "$tmp/a.err" || fail "(a) no 'raise contact.kn'"
 grep -q "disks 0 and 1" "$tmp/a.err" || fail "(a) the disks are not named"
+# The overlap named is the one that tripped, of the pair that reached it (not a pair's overlap now).
+overlap=$(sed -n 's/.*unstable run: overlap \([0-9.e+-]*\) (R_i + R_j) of disks 0 and 1.*/\1/p' "$tmp/a.err")
+"$py" -c "import sys; sys.exit(not float('${overlap:-0}') > 0.2)" ||
+  fail "(a) the tripped overlap and its pair are not named: $(cat "$tmp/a.err")"
 grep -q "reduce\|use integrator.dt" "$tmp/a.err" && fail "(a) suggests a smaller dt for a physical overlap"
 "$bin" run "$two" --set 'initial.velocity=[[40,0],[-40,0]]' --set integrator.dt=1e-6 \
   --set run.steps=10000 "${quiet[@]}" >/dev/null 2>"$tmp/a80.err" ||
@@ -82,9 +86,17 @@ ok = list(g["step"][...]) == [100] and list(g["dt_before"][...]) == [5e-3] \
 print("resumes:", g["step"][...], g["dt_before"][...], g["dt_after"][...])
 sys.exit(not ok)
 PY
-# In production with /displacement on, lag times are steps x dt: a change is refused.
+# In production with /displacement on, lag times are steps x dt: a change is refused, and the
+# unstable run's message says what works instead: a new run from its last checkpoint.
 "$bin" run "$two" "${scene[@]}" --set integrator.dt=5e-3 --out "$tmp/p.h5" --quiet \
-  >/dev/null 2>&1
+  >/dev/null 2>"$tmp/p0.err"
+advice=$(sed -n 's/.*: the same command with \(.*\) and another --out.*/\1/p' "$tmp/p0.err")
+grep -q -- "--set initial.from=$tmp/p.checkpoint.h5" <<<"$advice" ||
+  fail "unstable in production: no new run from the checkpoint advised: $(cat "$tmp/p0.err")"
+# shellcheck disable=SC2086
+"$bin" run "$two" "${scene[@]}" $advice --out "$tmp/p-new.h5" --quiet >/dev/null 2>"$tmp/p-new.err" ||
+  fail "the advised command failed: $advice: $(cat "$tmp/p-new.err")"
+echo "ran: unstable in production, advised: $advice"
 "$bin" run "$two" "${scene[@]}" --set integrator.dt="$dt" --out "$tmp/p.h5" --resume --quiet \
   >/dev/null 2>"$tmp/p.err"
 rc=$?

@@ -312,9 +312,18 @@ std::string Runner::continue_advice(double dt) const {
     return "run again with " + set + " (no checkpoint to continue from)";
   const bool lag_observers = scene_.displacement.every > 0 || scene_.pdf.every > 0;
   const std::string at = " (step " + std::to_string(checkpoint_step_) + ")";
-  if (checkpoint_stage_ == production && lag_observers)
-    return "start a new run from the last checkpoint" + at + ": the same command with " + set +
-           " --set initial.from=" + checkpoint_ + " and another --out";
+  if (checkpoint_stage_ == production && lag_observers) {
+    // The keys of a start that exclude initial.from (the checkpoint gives box and state).
+    std::string unset;
+    for (const char* key : {"system.box", "initial.position", "initial.placement",
+                            "initial.velocity", "initial.omega"}) {
+      const std::string k = key;
+      const auto* section = scene_.resolved[k.substr(0, k.find('.'))].as_table();
+      if (section && section->contains(k.substr(k.find('.') + 1))) unset += " --unset " + k;
+    }
+    return "start a new run from the last checkpoint" + at + ": the same command with" + unset +
+           " " + set + " --set initial.from=" + checkpoint_ + " and another --out";
+  }
   return "continue from the last checkpoint" + at + ": the same command with --resume " + set;
 }
 

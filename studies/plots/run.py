@@ -80,6 +80,12 @@ def plot_msd(f, out):
         D = a["D_window"]
         c = float(np.mean(d2[inside] - 4 * D * t[inside])) if inside.any() else 0.0
         ax.plot(tt, 4 * D * tt + c, "k-", label=r"$4 D t + c$, D = %.4g%s" % (D, err))
+        # The window itself, marked when it is not diffusive (README "The D fit").
+        flagged = int(g.attrs.get("not_diffusive", 0)) == 1
+        slope = float(g.attrs.get("slope", np.nan))
+        ax.axvspan(lo, hi, color="red" if flagged else "grey", alpha=0.12,
+                   label=("fit window NOT diffusive (log slope %.2f)" % slope) if flagged
+                   else "fit window (log slope %.2f)" % slope)
     else:
         print("run.py: msd.png without the D line: missing attributes %s" % ", ".join(missing))
     # The crossover form (README "The D fit"), where it was fitted.
@@ -176,7 +182,8 @@ def plot_pdf_xy(f, out):
         ax.plot(c[px[k] > 0], px[k][px[k] > 0], "-", lw=1, color=colours[k],
                 label="t = %.3g (isotropy %.2g)" % (t[k], iso[k]))
         ax.plot(c[py[k] > 0], py[k][py[k] > 0], "--", lw=1, color=colours[k])
-    ax.set_xscale("symlog", linthresh=max(float(np.min(np.abs(edges[:, edges.shape[1] // 2 + 1]))), 1e-12))
+    # A linear d axis: the tails are what the figure shows (a symlog axis crowded its tick
+    # labels around 0).
     ax.set_yscale("log")
     ax.set_xlabel(r"$d$ (solid: $d_x$, dashed: $d_y$)")
     ax.set_ylabel("P(d, t)")
