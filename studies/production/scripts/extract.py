@@ -118,7 +118,9 @@ def extract(path, tag, target, figure):
         box = np.asarray(info["box"], dtype=float)
         fields = []
         for name, g in sorted(f.items()):
-            if not name.startswith("interval_"):
+            # The intervals are the subgroups interval_<k> and interval_end; the datasets
+            # interval_steps and interval_time beside them list the intervals.
+            if not name.startswith("interval_") or not isinstance(g, dict):
                 continue
             disp = np.asarray(g["displacement"])
             pos = np.asarray(g["position"])
