@@ -2,12 +2,13 @@
 """The production study's scaling analysis (issue "The production study", items 3 to 5;
 README "Production study" and studies/production/REPORT.md):
 
-    analyse.py [--extracts DIR] [--out DIR]
+    analyse.py [--extracts DIR] [--out DIR] [--report REPORT.md]
 
 reads every per-run extract (scripts/extract.py; DIR/<series>/phi*_T*_seed*.json or a flat
 DIR/*.json, the series then from run.tag) and writes into --out: diffusion.csv (D per state
 point, seeds combined), summary.json (every fitted number with its error), claims.md (the seed's
-value beside ours for every claim) and the figures (*.png). Every fit follows the seed's own
+value beside ours for every claim, also put into REPORT.md between its markers) and the figures
+(*.png). Every fit follows the seed's own
 equations, cited by their labels in the seed's source:
   Eq. x2t   <d^2> ~ A t^eta2 (t << t_xi), ~ D t (t >> t_xi): the seed's D has no factor 4;
             the run files' D is Einstein's, <d^2> = 4 D t, so D_seed = 4 D wherever compared;
@@ -1341,9 +1342,12 @@ def claims_table(R, have, of):
     def both(entry_list, digits=3):
         if not entry_list:
             return ny, ny
-        a = "; ".join(f"{e['equal_phi']['phi']:g}: {fmt(e['equal_phi']['value'], e['equal_phi']['error'], digits)}"
+        def at(q):  # our phi, and the wanted one where the grid has nothing within 0.003
+            far = abs(q["phi"] - q["wanted_phi"]) > 0.003
+            return f"{q['phi']:g}" + (f" (nearest to {q['wanted_phi']:.4g})" if far else "")
+        a = "; ".join(f"{at(e['equal_phi'])}: {fmt(e['equal_phi']['value'], e['equal_phi']['error'], digits)}"
                       for e in entry_list)
-        b = "; ".join(f"{e['equal_distance']['phi']:g} (for {e['seed_phi']:g}): "
+        b = "; ".join(f"{at(e['equal_distance'])} for {e['seed_phi']:g}: "
                       f"{fmt(e['equal_distance']['value'], e['equal_distance']['error'], digits)}"
                       for e in entry_list if "equal_distance" in e) or "needs phi_J"
         return a, b
@@ -1360,10 +1364,10 @@ def claims_table(R, have, of):
     pc = R.get("pdf_collapse")
     add("PDF tail a stretched exponential", "\"more similar to a stretched exponential\"",
         fmt(pc["tail"]["beta"], pc["tail"]["beta_error"]) if pc and pc.get("tail") else ny, "",
-        "pooled |u| >= 1.5 fit of f, exponent beta (Gaussian 2)")
+        "pooled fit of f over abs(u) >= 1.5, exponent beta (Gaussian 2)")
     iso = R.get("isotropy")
     add("isotropic PDFs", "P(d_x) = P(d_y)", fmt(iso) if iso is not None else ny, "",
-        "largest |<d_x^2>/<d_y^2> - 1| over the collapse's points")
+        "largest abs(<d_x^2>/<d_y^2> - 1) over the collapse's points")
     tot = R.get("arrhenius_total")
     add("Delta independent of T (Eq. dxib)", "assumed",
         f"chi2/dof = {fmt(tot['chi2'])}/{tot['dof']}, p = {fmt(tot['p_value'], digits=2)}" if tot and tot["dof"] else ny,
@@ -1413,7 +1417,8 @@ def claims_table(R, have, of):
     add("mobile regions sparser closer to phi_J", "fewer movers at 0.8319 than 0.822", a, b,
         "mobile fraction at the interval nearest t_xi")
     tc = R.get("t_cross_summary")
-    add("t_cross ~ t_xi", "t_xi sets the crossover", f"t_cross/t_xi {fmt(tc['min'])} to {fmt(tc['max'])}" if tc else ny,
+    add("t_cross ~ t_xi", "t_xi sets the crossover", f"t_cross/t_xi {fmt(tc['min'])} to {fmt(tc['max'])}" if tc
+        else ("none: no run diffusive in its window (t_cross needs one)" if R.get("scales") else ny),
         "", "measured t_cross (diffusive runs only) against t_xi of Eq. txi")
     gas = R["checks"].get("gas")
     add("granular gas D ~ sqrt(T/(m phi)) sigma_bar (Eq. diff)", "up to O(1)",
@@ -1462,11 +1467,33 @@ def checks_table(C, ageing_rows, prep, have_counts, expected):
     return "\n".join(rows) + "\n"
 
 
+CLAIMS_BEGIN, CLAIMS_END = "<!-- claims.md begins (analyse.py) -->", "<!-- claims.md ends -->"
+
+
+def include_claims(report, text):
+    """Puts claims.md's text into REPORT.md between its two markers (README "Production study")."""
+    with open(report) as fh:
+        old = fh.read()
+    if CLAIMS_BEGIN not in old or CLAIMS_END not in old:
+        print(f"analyse.py: {report} has no claims markers; not updated", file=sys.stderr)
+        return
+    head, rest = old.split(CLAIMS_BEGIN, 1)
+    tail = rest.split(CLAIMS_END, 1)[1]
+    with open(report + ".partial", "w") as fh:
+        fh.write(head + CLAIMS_BEGIN + "\n" + text + CLAIMS_END + tail)
+    os.replace(report + ".partial", report)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--extracts", default=os.path.join(HERE, "results", "extracts"))
     ap.add_argument("--out", default=os.path.join(HERE, "results"))
+    ap.add_argument("--report", default=None,
+                    help="REPORT.md to include claims.md in (default: REPORT.md beside analyse.py "
+                         "when --out is the default, else none)")
     a = ap.parse_args(argv)
+    if a.report is None and os.path.abspath(a.out) == os.path.join(HERE, "results"):
+        a.report = os.path.join(HERE, "REPORT.md")
     if not os.path.isdir(a.extracts):
         print(f"analyse.py: --extracts {a.extracts}: not a directory; give the extracts' directory", file=sys.stderr)
         return 2
@@ -1580,12 +1607,14 @@ def main(argv=None):
     R["figures"] = [os.path.basename(f) for f in figs]
     with open(os.path.join(a.out, "summary.json"), "w") as fh:
         json.dump(clean(R), fh, indent=1)
+    text = ("<!-- generated by studies/production/analyse.py; do not edit -->\n"
+            + "Runs analysed: " + ", ".join(f"{s} {counts.get(s, 0)} of {expected[s]}" for s in expected)
+            + ".\n\n" + claims_table(R, have, of) + "\nChecks of the study itself:\n\n"
+            + checks_table(R["checks"], R["ageing"], R["preparation"], counts, expected))
     with open(os.path.join(a.out, "claims.md"), "w") as fh:
-        fh.write("<!-- generated by studies/production/analyse.py; do not edit -->\n")
-        fh.write(f"Runs analysed: " + ", ".join(f"{s} {counts.get(s, 0)} of {expected[s]}" for s in expected) + ".\n\n")
-        fh.write(claims_table(R, have, of))
-        fh.write("\nChecks of the study itself:\n\n")
-        fh.write(checks_table(R["checks"], R["ageing"], R["preparation"], counts, expected))
+        fh.write(text)
+    if a.report:
+        include_claims(a.report, text)
     print(f"analyse.py: wrote diffusion.csv, summary.json, claims.md and {len(figs)} figures into {a.out}")
     return 0
 
