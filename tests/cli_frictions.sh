@@ -74,7 +74,7 @@ import sys, h5py
 a = h5py.File(sys.argv[1], "r")["calibration"].attrs["Gamma"]
 b = h5py.File(sys.argv[2], "r")["run"].attrs["Gamma"]
 print("calibrated Gamma", a, "-> the second continuation's", b)
-sys.exit(a != b)
+sys.exit(int(a != b))
 PY
 
 # scripts/demo with an existing binary and an output folder.

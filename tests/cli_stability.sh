@@ -44,7 +44,7 @@ rc=$?
 grep -q "total energy grew" "$tmp/b.err" || fail "(b) no energy message: $(cat "$tmp/b.err")"
 grep -q "by step 100 " "$tmp/b.err" || fail "(b) not caught by the first check (step 100)"
 grep -q "disks [01] (speed [0-9.e+]*) and [01] (speed" "$tmp/b.err" || fail "(b) disks and speeds not named"
-dt=$(sed -n 's/.*use integrator.dt = \([0-9.e+-]*\) .*/\1/p' "$tmp/b.err")
+dt=$(sed -n 's/.*use integrator.dt = \([0-9.e+-]*\).*/\1/p' "$tmp/b.err")
 [[ -n $dt ]] || fail "(b) no suggested dt"
 dt=${dt:-1e-4}
 "$py" -c "import sys; sys.exit(not 0 < $dt < 5e-3)" || fail "(b) suggestion $dt not below 5e-3"
@@ -68,7 +68,7 @@ rc=$?
 [[ $rc == 3 ]] || fail "resume: the first run's exit status $rc, expected 3"
 [[ -f $tmp/r.checkpoint.h5 ]] || fail "resume: the last checkpoint is gone"
 [[ -e $tmp/r.h5 ]] && fail "resume: an unstable run left an output file"
-dt=$(sed -n 's/.*use integrator.dt = \([0-9.e+-]*\) .*/\1/p' "$tmp/r.err")
+dt=$(sed -n 's/.*use integrator.dt = \([0-9.e+-]*\).*/\1/p' "$tmp/r.err")
 dt=${dt:-1e-4}
 "$bin" run "$two" "${scene[@]}" --set integrator.dt=5e-3 --set contact.kn=3e5 --out "$tmp/r.h5" \
   --resume "${quiet[@]}" >/dev/null 2>"$tmp/r-kn.err"
@@ -88,6 +88,8 @@ sys.exit(not ok)
 PY
 # In production with /displacement on, lag times are steps x dt: a change is refused, and the
 # unstable run's message says what works instead: a new run from its last checkpoint.
+# (periodic here: a start file must be periodic; the two-disk box is much wider than the disks)
+scene+=(--set system.periodic=true)
 "$bin" run "$two" "${scene[@]}" --set integrator.dt=5e-3 --out "$tmp/p.h5" --quiet \
   >/dev/null 2>"$tmp/p0.err"
 advice=$(sed -n 's/.*: the same command with \(.*\) and another --out.*/\1/p' "$tmp/p0.err")

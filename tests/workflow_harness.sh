@@ -72,5 +72,5 @@ check_resumed() {
   grep -q "resumed from" "$1/logs/run/$victim.log" ||
     fail "$victim did not resume from its checkpoint: $(tail -n 3 "$1/logs/run/$victim.log")"
   grep "resumed from" "$1/logs/run/$victim.log" | sed 's/^/  /'
-  [[ -e $1/runs/$victim.checkpoint.h5 ]] && fail "$victim: checkpoint left after the complete run"
+  [[ -e $1/runs/$victim.checkpoint.h5 ]] || fail "$victim: no continuation checkpoint kept after the complete run"
 }

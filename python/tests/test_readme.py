@@ -47,4 +47,6 @@ def test_first_measurement_block_runs(tmp_path, monkeypatch, binary):
     assert len(lines) == 3 and lines[0].startswith("Gamma = 3.0: T = ")
     delta, error = map(float, re.fullmatch(r"Delta = (\S+) \+- (\S+)", lines[2]).groups())
     assert math.isfinite(delta) and math.isfinite(error) and error > 0
-    assert len(list(tmp_path.glob("liquid-G*-s*.h5"))) == 4
+    runs = [p for p in tmp_path.glob("liquid-G*-s*.h5") if not p.name.endswith(".checkpoint.h5")]
+    assert len(runs) == 4  # and beside each its continuation checkpoint (README "Extending a run")
+    assert len(list(tmp_path.glob("liquid-G*-s*.checkpoint.h5"))) == 4

@@ -312,6 +312,10 @@ std::string Runner::continue_advice(double dt) const {
     return "run again with " + set + " (no checkpoint to continue from)";
   const bool lag_observers = scene_.displacement.every > 0 || scene_.pdf.every > 0;
   const std::string at = " (step " + std::to_string(checkpoint_step_) + ")";
+  if (checkpoint_stage_ == production && lag_observers && !scene_.periodic)
+    return "run again with " + set +
+           " (the checkpoint is in production with /displacement or "
+           "/pdf, whose lag times need one dt, and a start file must be periodic)";
   if (checkpoint_stage_ == production && lag_observers) {
     // The keys of a start that exclude initial.from (the checkpoint gives box and state).
     std::string unset;
@@ -452,8 +456,9 @@ RunResult Runner::finish() {
   r.prepared = prepared_;
 
   if (out_) {
-    // The continuation state: production can go on from here to a longer run.steps.
-    if (scene_.checkpoint_every > 0) save_checkpoint();
+    // The continuation state: production can go on from here to a longer run.steps (kept
+    // whatever run.checkpoint_every, so that extending needs no option of the first run).
+    save_checkpoint();
     for (const auto& ob : observers_)
       ob->write(out_->group(ob->name()));
     const io::Group summary = out_->group("summary");
@@ -530,10 +535,6 @@ RunResult Runner::finish() {
     f.seed = static_cast<long long>(scene_.seed);
     write_final_group(out_->group("final"), f, s, sim_.model->particles().radius);
     out_->finish();
-    if (scene_.checkpoint_every == 0) { // no continuation state: drop an older run's
-      std::error_code ignored;
-      std::filesystem::remove(checkpoint_, ignored);
-    }
   }
   r.sim = std::move(sim_);
   return r;

@@ -17,7 +17,7 @@
 // Output is never silently replaced: an existing output file (or an interrupted run's
 // checkpoint) without options.resume is refused unless options.force, and a forced run replaces
 // the old file only by the final rename. A finished run keeps its last checkpoint beside it
-// (unless run.checkpoint_every = 0); options.resume then does nothing when run.steps is the
+// (whatever run.checkpoint_every); options.resume then does nothing when run.steps is the
 // finished run's (result.already_finished) and, with a larger run.steps, continues production
 // to the new length: the output equals that of the run asked for at the longer length at once
 // (README "Extending a run").
