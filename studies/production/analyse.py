@@ -1014,6 +1014,14 @@ def figure_file(out, name):
     return plt, os.path.join(out, name)
 
 
+def save(fig, path):
+    """Every figure: laid out, written at 110 dpi, closed."""
+    import matplotlib.pyplot as plt
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def placeholder(out, name, title, message):
     """A figure without its data: a PNG that says what is missing (README links stay valid)."""
     plt, path = figure_file(out, name)
@@ -1057,9 +1065,7 @@ def fig_fields(runs, out):
             ax.set_xlim(0, box[0]), ax.set_ylim(0, box[1]), ax.set_aspect("equal")
             ax.set_title(f"phi = {r['run']['phi']:g}, T = {r['run']['temperature_target']:g}, "
                          f"t = {i['interval_time']:g} ({i['interval_time'] / r['run']['dt']:.3g} steps)", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -1078,9 +1084,7 @@ def fig_traces(runs, out):
         ax.set_xscale("log"), ax.set_yscale("log")
         ax.set_xlabel("t"), ax.set_ylabel("d^2 of one disk")
         ax.set_title(f"phi = {r['run']['phi']:g}, T = {r['run']['temperature_target']:g}", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -1104,9 +1108,7 @@ def fig_moments(points, phi_J, out):
         ax.set_xscale("log"), ax.set_yscale("log"), ax.set_xlabel("t"), ax.set_ylabel(lab)
     axes[0].legend(fontsize=6)
     axes[0].set_title(f"T = {Tn:g} (target)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -1136,9 +1138,7 @@ def fig_pdfs(points, out):
     axes[0].set_title(f"phi = {p['phi']:g}, T = {p['T_target']:g}, seed {p['runs'][0]['run']['seed']}", fontsize=9)
     axes[1].set_xlabel("d"), axes[1].set_ylabel("P"), axes[1].legend(fontsize=7)
     axes[1].set_title(f"isotropy at t = {e['t']:g}", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -1160,9 +1160,7 @@ def fig_delta_extraction(points, arrh, out):
         ax.plot(xx, b["ln_prefactor"] - b["Delta"] * xx, color=line[0].get_color(), lw=0.8)
     ax.set_xlabel("1 / T"), ax.set_ylabel("ln(D / sqrt(T))  (D Einstein)")
     ax.legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -1185,9 +1183,7 @@ def fig_delta_phi(arrh, line, phi_J, out):
     ax.set_xlabel("(phi - phi_J) / phi_J"), ax.set_ylabel("Delta / Delta_J")
     ax.set_title(f"phi_J = {phi_J:.4f}, Delta_J = {line['Delta_J']:.2f} +- {line['Delta_J_error']:.2f}", fontsize=9)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -1214,9 +1210,7 @@ def fig_nu(points, arrh, pj, out):
             label=f"joint: nu theta = {j['p']:.3f} +- {j['p_error']:.3f}, phi_J = {j['phi_J']:.4f}")
     ax.set_xlabel("ln(phi_J - phi)"), ax.set_ylabel("ln(D exp(Delta/T) / sqrt(T))")
     ax.legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -1235,9 +1229,7 @@ def fig_collapse_d2(fit, out):
         ax.loglog(y, np.exp(G_model(fit["G"]["params"], y)), "k--", lw=1.2, label="G fit")
     ax.set_xlabel("t / t_xi"), ax.set_ylabel("<d^2> / xi^2")
     ax.legend(fontsize=4, ncol=2)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -1266,9 +1258,7 @@ def fig_collapse_pdf(shapes, pc, out):
     axes[0].set_xlabel("d_x"), axes[0].set_ylabel("P(d_x)")
     axes[1].set_xlabel("d_x / sqrt(<d_x^2>)"), axes[1].set_ylabel("sqrt(<d_x^2>) P")
     axes[1].set_ylim(1e-5, 2), axes[1].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
@@ -1289,9 +1279,7 @@ def fig_prediction(pred, out):
         axes[1].semilogy(q["d_x"], q["P_measured"], "o", ms=3, mfc="none", label=f"measured t = {q['lag_time']:g}")
         axes[1].semilogy(q["d_x"], q["P_predicted"], "-", lw=1, label=f"predicted t = {q['lag_time']:g}")
     axes[1].set_xlabel("d_x"), axes[1].set_ylabel("P(d_x)"), axes[1].legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return path
 
 
