@@ -20,8 +20,11 @@ def test_installed_package_imports_and_finds_its_binary(binary, tmp_path):
     env = {"PATH": "/usr/bin:/bin", "PYTHONPATH": str(site), "PYTHONDONTWRITEBYTECODE": "1"}
     out = subprocess.run(["/usr/bin/python3", "-c",
                           "import granudiff; print(granudiff.__file__); "
-                          "print(granudiff.find_binary())"],
+                          "print(granudiff.find_binary()); "
+                          "print(granudiff.plots._module().__file__)"],
                          cwd=tmp_path, env=env, capture_output=True, text=True, check=True)
-    where, found = out.stdout.split()
+    where, found, plots = out.stdout.split()
     assert where == str(site / "granudiff" / "__init__.py")
     assert found == str(prefix / "bin" / "granudiff")
+    # The installed plots, not the source tree's.
+    assert os.path.samefile(plots, prefix / "share" / "granudiff" / "plots" / "run.py")

@@ -272,23 +272,31 @@ def plot_packing(f, out):
     save(fig, out, "packing.png")
 
 
+def draw(run, out=None):
+    """Every figure of the run file `run` into `out` (default: RUN's directory/figures); returns
+    the directory. SystemExit with a message for a file that is not a run file. Also called by
+    the Python package (granudiff.plot)."""
+    out = out or os.path.join(os.path.dirname(os.path.abspath(run)), "figures")
+    os.makedirs(out, exist_ok=True)
+    try:
+        f = h5py.File(run, "r")
+    except OSError as e:
+        sys.exit("run.py: error: cannot open %s: %s" % (run, e))
+    with f:
+        if f.attrs.get("kind", b"") not in ("run", b"run"):
+            sys.exit("run.py: error: %s is not a granudiff run file (attribute kind)" % run)
+        for plot in (plot_msd, plot_alpha2, plot_pdf, plot_pdf_xy, plot_traces, plot_fields,
+                     plot_packing):
+            plot(f, out)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run", help="granudiff run file (HDF5)")
     ap.add_argument("--out", help="directory for the PNGs (default: RUN's directory/figures)")
     args = ap.parse_args()
-    out = args.out or os.path.join(os.path.dirname(os.path.abspath(args.run)), "figures")
-    os.makedirs(out, exist_ok=True)
-    try:
-        f = h5py.File(args.run, "r")
-    except OSError as e:
-        sys.exit("run.py: error: cannot open %s: %s" % (args.run, e))
-    with f:
-        if f.attrs.get("kind", b"") not in ("run", b"run"):
-            sys.exit("run.py: error: %s is not a granudiff run file (attribute kind)" % args.run)
-        for plot in (plot_msd, plot_alpha2, plot_pdf, plot_pdf_xy, plot_traces, plot_fields,
-                     plot_packing):
-            plot(f, out)
+    draw(args.run, args.out)
 
 
 if __name__ == "__main__":
