@@ -342,12 +342,10 @@ TEST_CASE("lie and strang kicks: exact one-step maps on free disks (1e-12)", "[a
 // on or inside the cap is returned unchanged, relative slack 1e-12) for every pair after every
 // step, and history and pair list of equal length, in an agitated frictional packing whose
 // neighbour list is rebuilt several times (each rebuild re-lays out the history, so the
-// integrator's vectors are resized), with both splittings. The runs must stay finite, and their
-// temperatures agree within 20% (two splittings of the same dynamics, 100 disks).
+// integrator's vectors are resized), with both splittings. The runs must stay finite.
 TEST_CASE("lie and strang both run an agitated frictional packing through neighbour-list "
           "rebuilds",
           "[arkode][kicks][friction]") {
-  std::map<std::string, double> temperature;
   for (const std::string splitting : {"lie", "strang"}) {
     {
       CAPTURE(splitting);
@@ -360,7 +358,6 @@ TEST_CASE("lie and strang both run an agitated frictional packing through neighb
       Simulation sim = granudiff::build_simulation(granudiff::parse_scene(t.str(), {}));
       granudiff::Forces f;
       long contacts = 0, violations = 0, mismatched = 0;
-      double t_sum = 0;
       const int steps = 600;
       for (int k = 0; k < steps; ++k) {
         sim.stepper->step(sim.state, *sim.model);
@@ -371,7 +368,6 @@ TEST_CASE("lie and strang both run an agitated frictional packing through neighb
           if (std::abs(f.history[q] - sim.state.history[q]) >
               1e-12 * std::abs(sim.state.history[q]) + 1e-300)
             ++violations;
-        if (k >= steps / 2) t_sum += 0.5 * sim.state.velocity.square().sum() / sim.state.size();
       }
       CAPTURE(contacts, violations, mismatched, sim.model->neighbour_builds());
       REQUIRE(sim.state.velocity.allFinite());
@@ -385,12 +381,61 @@ TEST_CASE("lie and strang both run an agitated frictional packing through neighb
       CHECK(k.at("integrator/steps") == steps);
       CHECK(k.at("integrator/rhs_evaluations") + k.at("integrator/projections") ==
             double(sim.stepper->force_evaluations()));
-      temperature[splitting] = t_sum / (steps / 2);
     }
   }
-  CAPTURE(temperature["lie"], temperature["strang"]);
-  CHECK(temperature["lie"] > 0.1);
-  CHECK(temperature["lie"] == Approx(temperature["strang"]).epsilon(0.2));
+}
+
+// Reference: the two splittings discretise the same SDE with the same kicks R^n, so their
+// temperatures differ by a splitting error of first order in dt; for free disks the exact
+// stationary values (arkode_erk.hpp) give T_lie / T_strang - 1 = gamma dt + O((gamma dt)^2).
+// The agitated frictional packing above (from rest, T averaged over the second half of
+// 0.3 time units) at dt = 5e-4 / 2^j, j = 0..3: the relative difference D_j must be positive
+// and fall as dt^p with p = 1 +- 0.2 (the fitted slope over the four levels; measured 1.05,
+// D_0 = 7.2e-4 = 1.4 gamma dt). A kick of the wrong size in either splitting (e.g. a Strang half
+// kick of 0.55) leaves an O(1) difference that does not fall with dt.
+TEST_CASE("lie and strang temperatures of an agitated frictional packing differ at first "
+          "order in dt",
+          "[arkode][kicks][friction]") {
+  const double gamma = 1.0;
+  std::vector<double> log_dt, log_difference;
+  for (int level = 0; level < 4; ++level) {
+    const double dt = 5e-4 / (1 << level);
+    const int steps = 600 << level;
+    std::map<std::string, double> temperature;
+    for (const std::string splitting : {"lie", "strang"}) {
+      std::ostringstream t;
+      t << "[system]\nn = 100\nbox = [11.39, 20.39]\n" // area fraction 0.5
+        << "[contact]\nkn = 2e5\nkt = 2e5\nmu = 0.1\ngamma_n = 5.0\n"
+        << "[agitation]\ngamma = " << gamma << "\nGamma = 6.0\n"
+        << "[initial]\nplacement = \"random\"\n"
+        << "[integrator]\nstepper = \"arkode\"\ndt = " << dt << "\nsplitting = \"" << splitting
+        << "\"\n[run]\nsteps = 0\nseed = 20261213\n";
+      Simulation sim = granudiff::build_simulation(granudiff::parse_scene(t.str(), {}));
+      double t_sum = 0;
+      for (int k = 0; k < steps; ++k) {
+        sim.stepper->step(sim.state, *sim.model);
+        if (k >= steps / 2) t_sum += 0.5 * sim.state.velocity.square().sum() / sim.state.size();
+      }
+      REQUIRE(sim.state.velocity.allFinite());
+      temperature[splitting] = t_sum / (steps / 2);
+    }
+    const double difference = temperature["lie"] / temperature["strang"] - 1;
+    CAPTURE(level, dt, temperature["lie"], temperature["strang"], difference / (gamma * dt));
+    CHECK(difference > 0);
+    log_dt.push_back(std::log(dt));
+    log_difference.push_back(std::log(std::abs(difference)));
+  }
+  // Least-squares slope of log D against log dt.
+  const double n = static_cast<double>(log_dt.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t j = 0; j < log_dt.size(); ++j) {
+    sx += log_dt[j];
+    sy += log_difference[j];
+    sxx += log_dt[j] * log_dt[j];
+    sxy += log_dt[j] * log_difference[j];
+  }
+  const double order = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  CHECK(order == Approx(1.0).margin(0.2));
 }
 
 // Reference: free flight is exact (x1 = x0 + v dt). A State changed between steps, with the step

@@ -3,7 +3,10 @@
 // only non-smooth ingredient. (With normal damping the force jumps from 0 to gamma_n |v_n| at
 // contact onset, and every fixed-step scheme is first order there, with an error of order
 // gamma_n |v_n| h / m_eff per collision that depends on where in the step the contact begins.)
-// Reference: stepper heun at dt = 4e-7 (about 4e4 steps per contact).
+// Reference: stepper heun at dt = 4e-7 (about 4e4 steps per contact); for the asymptotic steps
+// dt = 2e-6 .. 2.5e-7 (rows with `asymptotic`, sticking impact) heun at dt = 1e-7, which differs
+// from heun at 4e-7 by 1.9e-9, below a fifth of the smallest error there (1.0e-8), so that the
+// fitted order is biased by less than 0.1.
 // Error: |(v_0, v_1, w_0, w_1) - reference| after separation. Every registered stepper; what is
 // asserted of its order is its row's `tangential` in tests/problems/steppers.hpp (and every
 // stepper must converge: the error at the smallest step below that at the largest).
@@ -48,6 +51,7 @@ TEST_CASE(
     "1 +- 0.3) - reference heun at dt = 4e-7",
     "[stepper][deterministic]") {
   const std::vector<double> steps = {2.56e-4, 1.28e-4, 6.4e-5, 3.2e-5};
+  const std::vector<double> asymptotic_steps = {2e-6, 1e-6, 5e-7, 2.5e-7};
   for (int sliding = 0; sliding < 2; ++sliding) {
     TwoDisk p;
     p.gamma_n = 0.0;
@@ -56,6 +60,7 @@ TEST_CASE(
     p.v1 = {-1.0, 0.0};
     p.w0 = sliding ? 3.0 : 0.0; // |v_t| / |v_n| = 0.09 (sticks) or 0.75 (slides on the cap)
     const Eigen::VectorXd ref = after_collision(p, "heun", 4e-7);
+    const Eigen::VectorXd fine_ref = sliding ? ref : after_collision(p, "heun", 1e-7);
     {
       // Where the Coulomb cap binds: |F_t| = mu F_n with F = fn n + ft t on disk 0.
       TwoDisk q = p;
@@ -85,14 +90,17 @@ TEST_CASE(
     }
     for (const auto& name : steppers_under_test()) {
       const TangentialOrder expected = traits(name).tangential;
+      const bool asymptotic = expected.asymptotic && !sliding;
+      const auto& dts = asymptotic ? asymptotic_steps : steps;
       std::vector<double> errors;
-      for (double dt : steps)
-        errors.push_back((after_collision(p, name, dt) - ref).norm());
-      const double s = slope(steps, errors);
-      std::printf("%s %-6s errors %.2e .. %.2e  order %.2f\n", sliding ? "sliding " : "sticking",
-                  name.c_str(), errors.front(), errors.back(), s);
+      for (double dt : dts)
+        errors.push_back((after_collision(p, name, dt) - (asymptotic ? fine_ref : ref)).norm());
+      const double s = slope(dts, errors);
+      std::printf("%s %-6s errors %.2e .. %.2e  order %.2f%s\n", sliding ? "sliding " : "sticking",
+                  name.c_str(), errors.front(), errors.back(), s,
+                  asymptotic ? " (asymptotic steps)" : "");
       INFO(name << (sliding ? " sliding" : " sticking") << ": order " << s);
-      if (expected.order == 0)
+      if (expected.order == 0 || (expected.asymptotic && sliding))
         std::printf("  %s: order not asserted (%s)\n", name.c_str(), expected.reason);
       else if (expected.at_least)
         CHECK(s >= expected.order);

@@ -40,7 +40,9 @@
 //    harmonic trap <x^2>, <v^2>; 0 = exact at every h).
 //  - tangential: the deterministic order on oblique frictional impacts without damping
 //    (test_stepper_deterministic): asserted as order +- 0.3, or as a lower bound (at_least), or
-//    not at all (order 0, with the reason).
+//    not at all (order 0, with the reason); `asymptotic`: the order is reached only at small
+//    steps, and asserted in the sticking impact over the test's asymptotic steps (the sliding
+//    impact then only has to converge, with the reason).
 #include "integrators/arkode/arkode_erk.hpp"
 #include "integrators/stepper.hpp"
 #include "src/scene/scene.hpp"
@@ -72,7 +74,8 @@ struct WeakOrders {
 struct TangentialOrder {
   double order = 0;        // 0: not asserted (reason)
   bool at_least = false;   // a lower bound: slope >= order
-  const char* reason = ""; // why not asserted
+  const char* reason = ""; // why not asserted (for `asymptotic`: in the sliding impact)
+  bool asymptotic = false; // asserted over the asymptotic steps, sticking impact only
 };
 
 struct StepperTraits {
@@ -163,11 +166,16 @@ inline Step arkode_lie_step(double x, double v, double xi, const LinearProblem& 
 
 // One row per stepper (also rows for steppers not registered in this build).
 inline const std::vector<StepperTraits>& stepper_traits_table() {
-  // Measured slopes over dt = 2.56e-4 .. 3.2e-5 (test_stepper_deterministic): verlet, baoab and
-  // gjf 1.90 sticking and 3.47 sliding, pre-asymptotic.
-  static const char* const kHalfStep =
-      "first order in the slip rate (half-step velocities) asymptotically, while the measured "
-      "slopes (1.9 sticking, 3.5 sliding) are pre-asymptotic: only convergence is asserted";
+  // verlet, baoab and gjf (Verlet bit for bit without agitation): the slip rate from half-step
+  // velocities makes them first order asymptotically. Measured (test_stepper_deterministic):
+  // sticking local slopes 1.9 over dt = 2.56e-4 .. 3.2e-5, falling to 0.96 .. 1.00 over
+  // dt = 2e-6 .. 2.5e-7 (asserted there); sliding slopes erratic (6.8 .. 0.9) down to the
+  // reference's floor (~1e-9) at dt ~ 4e-6.
+  static const TangentialOrder kHalfStep{
+      1, false,
+      "sliding: errors erratic (pre-asymptotic slopes 6.8 .. 0.9) down to the reference's floor: "
+      "only convergence is asserted",
+      true};
   static const std::vector<StepperTraits> rows = {
       // verlet: the kick after an exact decay biases <v^2> by ~gamma h (agitation.hpp free_v2)
       // and D by (gamma h / (1 - exp(-gamma h)))^2.
@@ -179,7 +187,7 @@ inline const std::vector<StepperTraits>& stepper_traits_table() {
        "",
        verlet_step,
        {1, 1, 1, 1, 1},
-       {0, false, kHalfStep}},
+       kHalfStep},
       {"euler",
        1,
        false,
@@ -208,7 +216,7 @@ inline const std::vector<StepperTraits>& stepper_traits_table() {
        "",
        baoab_step,
        {0, 0, 2, 0, 2},
-       {0, false, kHalfStep}},
+       kHalfStep},
       // G-JF: v decays by a = (1 - gamma h/2)/(1 + gamma h/2) per step; D and trap <x^2> exact.
       {"gjf",
        2,
@@ -218,7 +226,7 @@ inline const std::vector<StepperTraits>& stepper_traits_table() {
        "",
        gjf_step,
        {0, 2, 0, 0, 2},
-       {0, false, kHalfStep}},
+       kHalfStep},
       // SUNDIALS ERK, fixed step: the order of the default integrator.table (dormand-prince, 5),
       // which the tests use. Not symplectic. In two-disk scenes it restarts at contact onset,
       // release and clamp (root finding), so its collisions converge as dt^{5/2}. Free disk with
