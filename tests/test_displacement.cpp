@@ -11,6 +11,8 @@
 //      (1 - 1/N) T / (m gamma), x within 4 standard errors of 2, no subdiffusive stretch;
 //  (d) the fits on a synthetic curve with a subdiffusive stretch: eta2, D, t_cross.
 #include "src/core/block_stats.hpp"
+#include "src/io/group.hpp"
+#include "src/io/hdf5_file.hpp"
 #include "src/observables/displacement.hpp"
 #include "src/run/simulation.hpp"
 #include "src/scene/scene.hpp"
@@ -18,6 +20,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -266,21 +271,52 @@ TEST_CASE("displacement: free Langevin disks follow the exact mean-squared displ
     CHECK(c.mean(l, C::all, C::dx2) + c.mean(l, C::all, C::dy2) ==
           Approx(c.mean(l, C::all, C::d2)).epsilon(1e-12));
     ++checked;
-    if (k < 100) continue;
-    // alpha_2 at long lags: its block values give its error.
-    std::vector<double> a;
-    for (int b = 0; b < C::kBlocks; ++b)
-      if (c.origins(l, b) > 0) {
-        const double m2 = c.block_mean(l, b, C::all, C::d2);
-        a.push_back(c.block_mean(l, b, C::all, C::d4) / (2 * m2 * m2) - 1);
-      }
-    const double m2 = c.mean(l, C::all, C::d2);
-    const double alpha2 = c.mean(l, C::all, C::d4) / (2 * m2 * m2) - 1;
-    const MeanError ae = mean_error(a);
-    INFO("alpha_2 = " << alpha2 << " +- " << ae.error);
-    CHECK(std::abs(alpha2) < 4 * ae.error);
   }
   CHECK(checked == 7);
+
+  // The written /displacement/alpha2 (all disks, small, large): the 2D non-Gaussian parameter
+  // <d^4> / (2 <d^2>^2) - 1 of the written d2 and d4 at every lag (the same doubles: within
+  // 4 ulps of the ratio), and, the reference, 0 for these Gaussian displacements at lags from
+  // 100 steps to run / 16 (within 4 block errors, the blocks' alpha_2 from the correlator;
+  // beyond run / 16 the block errors are too small, as for <d^2> above).
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "granudiff_test_displacement_alpha2.h5";
+  std::filesystem::remove(file);
+  ob.write(io::Group(h5::create_file(file.string())).group("displacement"));
+  const h5::Handle h = h5::open_file_readonly(file.string());
+  const auto lag_steps = h5::read_ints(h.get(), "displacement/lag_steps").data;
+  std::map<long long, std::size_t> lag_index; // written lag -> correlator lag
+  for (std::size_t l = 0; l < c.lags().size(); ++l)
+    if (c.origins(l) > 0) lag_index[c.lags()[l]] = l;
+  REQUIRE(lag_steps.size() == lag_index.size());
+  int long_lags = 0;
+  for (const std::string group : {"displacement", "displacement/small", "displacement/large"}) {
+    const auto alpha2 = h5::read_doubles(h.get(), group + "/alpha2").data;
+    const auto d2 = h5::read_doubles(h.get(), group + "/d2").data;
+    const auto d4 = h5::read_doubles(h.get(), group + "/d4").data;
+    REQUIRE(alpha2.size() == lag_steps.size());
+    for (std::size_t j = 0; j < lag_steps.size(); ++j) {
+      const double ratio = d4[j] / (2 * d2[j] * d2[j]);
+      INFO(group << " lag " << lag_steps[j] << ": alpha2 " << alpha2[j] << ", from d2 and d4 "
+                 << ratio - 1);
+      CHECK(std::abs(alpha2[j] - (ratio - 1)) <=
+            4 * std::numeric_limits<double>::epsilon() * ratio);
+      if (group != "displacement" || lag_steps[j] < 100 || lag_steps[j] > steps / 16) continue;
+      const std::size_t l = lag_index.at(lag_steps[j]);
+      std::vector<double> a;
+      for (int b = 0; b < C::kBlocks; ++b)
+        if (c.origins(l, b) > 0) {
+          const double m2 = c.block_mean(l, b, C::all, C::d2);
+          a.push_back(c.block_mean(l, b, C::all, C::d4) / (2 * m2 * m2) - 1);
+        }
+      const MeanError ae = mean_error(a);
+      INFO("block error " << ae.error);
+      CHECK(std::abs(alpha2[j]) < 4 * ae.error);
+      ++long_lags;
+    }
+  }
+  CHECK(long_lags >= 10);
+  std::filesystem::remove(file);
 
   // D against T / (m gamma) with the scheme's exact T, times 1 - 1/N (centre of mass removed).
   // verlet's exact long-time D differs from T / (m gamma) by gamma dt (1 + rho) / (2 (1 - rho))
@@ -296,7 +332,9 @@ TEST_CASE("displacement: free Langevin disks follow the exact mean-squared displ
   CHECK(fit.D_error > 0);
   CHECK(fit.D_error < 0.05 * D);
   CHECK(std::abs(fit.D - D) < 4 * fit.D_error);
-  CHECK(fit.D_seed() == 4 * fit.D);
+  // The seed's convention <d^2> ~ D_seed t (2D): D_seed = 4 T / (m gamma) (1 - 1/N).
+  CHECK(std::abs(fit.D_seed() - 4 * D) < 4 * fit.D_seed_error());
+  CHECK(fit.D_seed_error() > 0);
   CHECK(std::abs(fit.d4.exponent - 2) < 4 * fit.d4.exponent_error);
   CHECK_FALSE(fit.not_diffusive);
   CHECK(std::isnan(fit.subdiffusive.exponent)); // no subdiffusive stretch
@@ -356,7 +394,9 @@ TEST_CASE("displacement: the fits find a subdiffusive stretch, its exponent and 
   // The crossover form holds A t^0.3 + 4 D t exactly (beta = 1 - eta = 0.7, t_x = 2660); the
   // ballistic head biases it a little (measured: D +0.14%, t_x +1.6%, eta +0.002, beta +0.005;
   // tolerances 3 times that).
-  CHECK(f.D == f.crossover.D);
+  // The reported D is the crossover fit's: within its bias of the generating D, which the
+  // window's D (1-2% high) is not.
+  CHECK(f.D == Approx(D).epsilon(0.005));
   CHECK(f.crossover.D == Approx(D).epsilon(0.005));
   CHECK(f.crossover.t_x == Approx(2660).epsilon(0.05));
   CHECK(f.crossover.eta == Approx(eta).margin(0.006));

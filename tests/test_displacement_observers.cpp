@@ -168,13 +168,18 @@ TEST_CASE("traces and fields equal the displacements recomputed from /trajectory
   fs::remove_all(dir);
 }
 
-TEST_CASE("pdf: default lags on the /displacement grid, moments equal brute force from /trajectory",
+TEST_CASE("pdf: default lags on the /displacement grid, moments and counts per bin equal brute "
+          "force from /trajectory",
           "[observables]") {
   // Reference: <d_x^2>, <d_y^2>, <d_x^4>, <d_y^4> recomputed from /trajectory (every 100 steps,
   // the PDF's own sampling) over the same origins (every sample: spacing max(1, L / 3200) x 100)
-  // in the same order of summation: equal to relative 1e-12. The lags: the half-decade points of
-  // the /displacement grid, 10 and 32 samples = 1000 and 3200 steps, each also a /displacement
-  // lag; 10000 and longer not reached by the 8000-step run.
+  // in the same order of summation: equal to relative 1e-12. The multi-origin histograms
+  // counts_x, counts_y and outside_x, outside_y: the same displacements binned by the file's
+  // bin_edges (bin b holds edges[b] <= d < edges[b + 1]), equal count for count; the displacements
+  // differ from the observer's by a few ulps of the largest coordinate (delta below), so none may
+  // lie within delta of an edge (checked) for the counts to be exact. The lags: the half-decade
+  // points of the /displacement grid, 10 and 32 samples = 1000 and 3200 steps, each also a
+  // /displacement lag; 10000 and longer not reached by the 8000-step run.
   const fs::path dir = scratch("pdf_moments");
   const int n = 120;
   const std::string file = run_to_file(
@@ -199,8 +204,32 @@ TEST_CASE("pdf: default lags on the /displacement grid, moments equal brute forc
   for (int q = 0; q < 4; ++q)
     stored[q] = h5::read_doubles(f.get(), names[q]).data;
   const auto origins = h5::read_ints(f.get(), "pdf/origins").data;
+  const auto edges = h5::read_doubles(f.get(), "pdf/bin_edges"); // [lag, bins + 1]
+  const auto counts_x = h5::read_ints(f.get(), "pdf/counts_x"),  // [lag, bins]
+      counts_y = h5::read_ints(f.get(), "pdf/counts_y");
+  const auto outside_x = h5::read_ints(f.get(), "pdf/outside_x").data,
+             outside_y = h5::read_ints(f.get(), "pdf/outside_y").data;
+  REQUIRE(edges.shape.at(0) == lags.size());
+  const std::size_t bins = edges.shape.at(1) - 1;
+  REQUIRE(counts_x.shape == std::vector<hsize_t>{lags.size(), bins});
+  double big = 0;
+  for (double v : pos.data)
+    big = std::max(big, std::abs(v));
+  const double delta = 32 * std::numeric_limits<double>::epsilon() * big;
   for (std::size_t l = 0; l < lags.size(); ++l) {
     const std::size_t L = std::size_t(lags[l] / 100);
+    const double* e = &edges.data[l * (bins + 1)];
+    std::vector<long long> brute_x(bins, 0), brute_y(bins, 0);
+    long long brute_outside_x = 0, brute_outside_y = 0, near_edge = 0;
+    auto tally = [&](double d, std::vector<long long>& counts, long long& outside) {
+      const double* up = std::upper_bound(e, e + bins + 1, d);
+      if (up != e + bins + 1 && *up - d < delta) ++near_edge;
+      if (up != e && d - *(up - 1) < delta) ++near_edge;
+      if (up == e || up == e + bins + 1)
+        ++outside;
+      else
+        ++counts[std::size_t(up - e) - 1];
+    };
     double sum[4] = {};
     std::int64_t count = 0;
     for (std::size_t o = 0; o + L < 81; ++o, ++count) {
@@ -212,6 +241,8 @@ TEST_CASE("pdf: default lags on the /displacement grid, moments equal brute forc
       for (int i = 0; i < n; ++i) {
         const double dx = x(o + L, i, 0) - x(o, i, 0) - cx, dy = x(o + L, i, 1) - x(o, i, 1) - cy;
         m[0] += dx * dx, m[1] += dy * dy, m[2] += dx * dx * dx * dx, m[3] += dy * dy * dy * dy;
+        tally(dx, brute_x, brute_outside_x);
+        tally(dy, brute_y, brute_outside_y);
       }
       for (int q = 0; q < 4; ++q)
         sum[q] += m[q] / n;
@@ -222,6 +253,20 @@ TEST_CASE("pdf: default lags on the /displacement grid, moments equal brute forc
       INFO(names[q] << ": stored " << stored[q][l] << ", brute force " << sum[q] / count);
       CHECK(stored[q][l] == Approx(sum[q] / count).epsilon(1e-12));
     }
+    REQUIRE(near_edge == 0);
+    const std::vector<long long> file_x(counts_x.data.begin() + long(l * bins),
+                                        counts_x.data.begin() + long((l + 1) * bins)),
+        file_y(counts_y.data.begin() + long(l * bins),
+               counts_y.data.begin() + long((l + 1) * bins));
+    CHECK(file_x == brute_x);
+    CHECK(file_y == brute_y);
+    CHECK(outside_x[l] == brute_outside_x);
+    CHECK(outside_y[l] == brute_outside_y);
+    long long binned = 0;
+    for (long long c : brute_x)
+      binned += c;
+    CHECK(binned + brute_outside_x == count * n);
+    CHECK(binned > count * n / 2); // most displacements fall in a bin
   }
   fs::remove_all(dir);
 }
