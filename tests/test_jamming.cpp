@@ -14,6 +14,14 @@
 // N = 128; up to +- 0.35 at N = 256, where more rearrangements fall in the range), so the
 // assertion is on the mean, and each seed is only required to lie within 1.5 +- 0.4. A Hookean
 // law (b = 1) fails by 0.5.
+//
+// phi_J, reference: the README "Jamming point" table, N = 256, mu = 0.1, prepare.dphi = 1e-3 (the
+// same protocol, measured by `granudiff jam` over 10 other seeds): 0.8204 +- 0.0012, single
+// packings spread 0.0037, which shrinks as N^{-1/2} (README), so 0.0037 sqrt(2) at N = 128. The
+// fit's phi_J lies in the bracket below the jam command's first jammed phi, at most one
+// compression step (1e-3) lower. Tolerances: each seed within 3 spreads (+ 1e-3) of 0.8204; the
+// mean of the 4 seeds within 3 standard errors of the difference, 3 sqrt(spread^2 / 4 +
+// 0.0012^2) (+ 1e-3). Measured: 0.825, 0.819, 0.8155, 0.8102 (mean 0.8174).
 #include "src/protocols/compress.hpp"
 #include "src/scene/scene.hpp"
 
@@ -77,7 +85,9 @@ BranchFit fit_seed(std::uint64_t seed) {
 } // namespace
 
 TEST_CASE("jamming: Hertzian pressure rises as (phi - phi_J)^{3/2} above jamming", "[jam]") {
-  double mean = 0;
+  const double readme_phi_J = 0.8204, readme_error = 0.0012, readme_spread_256 = 0.0037;
+  const double spread = readme_spread_256 * std::sqrt(256.0 / 128.0), step = 1e-3;
+  double mean = 0, mean_phi_J = 0;
   const int seeds = 4;
   for (int seed = 1; seed <= seeds; ++seed) {
     const BranchFit f = fit_seed(seed);
@@ -85,10 +95,13 @@ TEST_CASE("jamming: Hertzian pressure rises as (phi - phi_J)^{3/2} above jamming
                  << f.rms << " over " << f.points << " points");
     CHECK(f.points >= 12); // the branch spans a decade and a half of phi - phi_J
     CHECK(f.exponent == Approx(1.5).margin(0.4));
-    CHECK(f.phi_J > 0.79);
-    CHECK(f.phi_J < 0.85);
+    CHECK(std::abs(f.phi_J - readme_phi_J) < 3 * spread + step);
     mean += f.exponent / seeds;
+    mean_phi_J += f.phi_J / seeds;
   }
   INFO("mean exponent " << mean);
   CHECK(mean == Approx(1.5).margin(0.2));
+  INFO("mean phi_J " << mean_phi_J << ", README " << readme_phi_J << " +- " << readme_error);
+  CHECK(std::abs(mean_phi_J - readme_phi_J) <
+        3 * std::sqrt(spread * spread / seeds + readme_error * readme_error) + step);
 }
