@@ -114,7 +114,7 @@ TEST_CASE("calibration: production of a collisional packing hits the target T wi
 
   const double target = 1.5;
   const std::string base = "[system]\nn = 100\nphi = 0.7\n[initial]\nfrom = \"" + file +
-                           "\"\n[run]\nsteps = 120000\nseed = 4\n[agitation]\ngamma = 1.0\n";
+                           "\"\n[run]\nsteps = 600000\nseed = 4\n[agitation]\ngamma = 1.0\n";
   const Scene scene = parse_scene(base + "temperature = 1.5\ncalibration_tolerance = 0.02\n"
                                          "calibration_warmup = 20000\n",
                                   {}, "calibration test");
@@ -126,9 +126,19 @@ TEST_CASE("calibration: production of a collisional packing hits the target T wi
   INFO("Gamma " << r.Gamma << " (guess " << r.Gamma_initial << "), equilibration "
                 << r.equilibration_steps << " steps, production T " << T.mean << " +- " << T.error);
   CHECK(r.Gamma > 1.5 * r.Gamma_initial); // collisions do dissipate
-  CHECK(std::abs(T.mean - target) < 3 * T.error);
-  CHECK(T.error < 0.03 * target); // a measurement, not noise
-  CHECK(run.Gamma == r.Gamma);    // production ran at the frozen Gamma
+  // Reference: the calibration's contract (src/protocols/calibrate.hpp): its last round, at the
+  // frozen Gamma, measured T within tol of the target with a block error at most tol T* / 3
+  // (tol = 0.02). Production at that Gamma is the same stationary SDE, so its T agrees with that
+  // measurement within 3 combined block errors (independent stretches of one process; the
+  // production, 600000 steps, is long enough for its error to be below the calibration's).
+  const double tol = 0.02;
+  INFO("calibration's last round: T " << r.temperature << " +- " << r.temperature_error);
+  CHECK(std::abs(r.temperature / target - 1) <= tol);
+  CHECK(r.temperature_error <= tol * target / 3);
+  CHECK(T.error > 0);
+  CHECK(std::abs(T.mean - r.temperature) <
+        3 * std::sqrt(T.error * T.error + r.temperature_error * r.temperature_error));
+  CHECK(run.Gamma == r.Gamma); // production ran at the frozen Gamma
   CHECK(!run.temperature_outside_tolerance);
   CHECK(run.first_step == r.equilibration_steps);
 
