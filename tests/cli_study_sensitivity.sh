@@ -60,7 +60,13 @@ v_delta, v_err, _ = analyse.arrhenius(verlet)
 v_free = analyse.arrhenius([dict(p, D=p["T"]) for p in verlet])[0]
 check(abs(v_delta - v_free) < 3 * v_err,
       f"verlet dt 0.2 Delta {v_delta:.3f} +- {v_err:.3f} vs free gas at its own T {v_free:.3f}")
-check(bar[("heun", 0.2)]["within"] == "1", f"heun dt 0.2 D bias {float(bar[('heun', 0.2)]['D_bias']):+.4f} within")
+# heun's D is exact (README "Steppers"): its bias at dt = 0.2 within 2 sigma of 0, measured
+# precisely enough to resolve a quarter of verlet's (about gamma dt = 0.2, README), so that a
+# missing or noise-dominated measurement (no bias, NaN, a huge error) fails.
+hb, hs = float(bar[("heun", 0.2)]["D_bias"]), float(bar[("heun", 0.2)]["D_bias_error"])
+check(bar[("heun", 0.2)]["within"] == "1" and np.isfinite(hb) and 0 < hs < 0.2 / 4 / 2,
+      f"heun dt 0.2 D bias {hb:+.4f} +- {hs:.4f}: within 2 sigma of 0, sigma below 0.025")
+print(f"heun dt 0.2 D bias {hb:+.4f} +- {hs:.4f}; verlet {float(bar[('verlet', 0.2)]['D_bias']):+.4f}")
 finish()
 PY
 exit $((failures > 0))
