@@ -47,6 +47,13 @@ file(GLOB_RECURSE granudiff_sources CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/models/*.cpp ${CMAKE_SOURCE_DIR}/integrators/*.cpp)
 list(FILTER granudiff_sources EXCLUDE REGEX "/src/cli/")
 add_library(granudiff_core STATIC ${granudiff_sources})
+if(GRANUDIFF_SANITIZE AND GRANUDIFF_WERROR)
+  # GCC 12 at -O1 with ASan reports -Wmaybe-uninitialized inside libstdc++'s <regex>
+  # (std::function in regex_automaton.h): in the system headers' inlined code, not ours, so in
+  # the files that use std::regex it stays a warning (tests/CMakeLists.txt: Catch2's main).
+  set_source_files_properties(src/protocols/tile.cpp PROPERTIES COMPILE_OPTIONS
+                              -Wno-error=maybe-uninitialized)
+endif()
 target_include_directories(granudiff_core PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
 # Only version.cpp sees the provenance, so a new revision recompiles one file.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS

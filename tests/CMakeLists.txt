@@ -3,6 +3,11 @@
 include(Catch)
 add_library(catch_main OBJECT test_main.cpp)
 target_link_libraries(catch_main PUBLIC Catch2::Catch2)
+if(GRANUDIFF_SANITIZE AND GRANUDIFF_WERROR)
+  # libstdc++'s <regex> under GCC 12, -O1 and ASan, instantiated by Catch2's main: see
+  # GRANUDIFF_WERROR in ../CMakeLists.txt.
+  target_compile_options(catch_main PRIVATE -Wno-error=maybe-uninitialized)
+endif()
 
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(REMOVE_ITEM test_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
