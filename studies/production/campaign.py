@@ -6,9 +6,9 @@ order whose partial results are usable, its extracts written into the repository
                                          [--snakemake "OPTIONS"]
 
 Series, in order (config.yaml with the overlay series/NAME.yaml; README "Production study"):
-dt-check (the stepper's dt near jamming, before the sweep is trusted there), then the sweep
-seed by seed (all points of seed 1 first), then delta-dt, delta-stepper, size-2000, gas,
-fast-compression, size-4000. Each series has its own working directory WORKDIR/NAME (packings,
+dt-check (the stepper's dt near jamming, before the sweep is trusted there), the sweep's
+first seed (every point), then gas, delta-dt, delta-stepper, size-2000, fast-compression,
+size-4000 (so that every part of the analysis has data early), then the sweep's other seeds. Each series has its own working directory WORKDIR/NAME (packings,
 calibrations, run files, checkpoints: never committed) and writes one extract per run into
 studies/production/results/extracts/NAME/ (committed). Only runs whose extract is missing are
 asked for, so a campaign continued on a machine that has lost WORKDIR redoes no finished run;
@@ -26,8 +26,8 @@ import sys
 import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ORDER = ["dt-check", "sweep", "delta-dt", "delta-stepper", "size-2000", "gas",
-         "fast-compression", "size-4000"]
+SERIES = ["dt-check", "sweep", "gas", "delta-dt", "delta-stepper", "size-2000",
+          "fast-compression", "size-4000"]
 EXTRACTS = os.path.join(HERE, "results", "extracts")
 
 
@@ -70,21 +70,29 @@ def missing(config, results, seeds):
     return out
 
 
+def stages(chosen):
+    """(series, seeds) in campaign order; seeds None means all of the series' seeds."""
+    sweep_seeds = load("sweep")[0]["seeds"]
+    first = [(s, [sweep_seeds[0]] if s == "sweep" else None) for s in chosen]
+    rest = [("sweep", [s]) for s in sweep_seeds[1:]] if "sweep" in chosen else []
+    return first + rest
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("workdir")
     ap.add_argument("--cores", type=int, default=2)
-    ap.add_argument("--series", nargs="*", default=ORDER, choices=ORDER)
+    ap.add_argument("--series", nargs="*", default=SERIES, choices=SERIES)
     ap.add_argument("--dry-run", action="store_true")
     ap.add_argument("--snakemake", default="", help="extra snakemake options")
     a = ap.parse_args()
-    for series in [s for s in ORDER if s in a.series]:
+    for series, seeds in stages([s for s in SERIES if s in a.series]):
         config, files = load(series)
         results = os.path.join(EXTRACTS, series)
         os.makedirs(results, exist_ok=True)
         workdir = os.path.join(os.path.abspath(a.workdir), series)
         os.makedirs(workdir, exist_ok=True)
-        for seeds in ([[s] for s in config["seeds"]] if series == "sweep" else [config["seeds"]]):
+        for seeds in [seeds or config["seeds"]]:
             targets = missing(config, results, seeds)
             if not targets:
                 continue
