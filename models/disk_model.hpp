@@ -93,6 +93,23 @@ public:
     }
   }
 
+  double elastic_energy(const State& state) const override {
+    const bool history = Law::has_history && state.history.size() == state.pairs.size();
+    double energy = 0;
+    for (std::size_t k = 0; k < state.pairs.size(); ++k) {
+      const Pair& p = state.pairs[k];
+      const auto s = separation<Periodic>(box_, state.position, p.i, p.j);
+      ContactGeometry g{};
+      g.delta = particles_.radius[p.i] + particles_.radius[p.j] - std::sqrt(s.r2());
+      if (g.delta <= 0) continue;
+      g.sqrt_delta = std::sqrt(g.delta);
+      energy += law_.normal.energy(g);
+      if (history) energy += law_.tangential.energy(g, state.history[k]);
+    }
+    return energy;
+  }
+  double normal_stiffness() const override { return law_.normal.kn; }
+
   void event_functions(const State& state, std::vector<double>& out) const override {
     out.assign(2 * state.pairs.size(), 1.0);
     const auto& x = state.position;

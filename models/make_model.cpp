@@ -29,7 +29,7 @@ std::unique_ptr<Model> with_periodicity(Parts parts, Damping damping, Tangential
 }
 
 template <class Damping>
-std::unique_ptr<Model> with_friction(const Scene& s, Parts parts, Damping damping) {
+std::unique_ptr<Model> with_friction(const ModelParams& s, Parts parts, Damping damping) {
   if (s.frictional())
     return with_periodicity(std::move(parts), damping, MindlinCoulomb{s.kt, s.mu}, s.kn);
   return with_periodicity(std::move(parts), damping, Frictionless{}, s.kn);
@@ -37,7 +37,7 @@ std::unique_ptr<Model> with_friction(const Scene& s, Parts parts, Damping dampin
 
 } // namespace
 
-std::unique_ptr<Model> make_model(const Scene& s, const Box& box, bool agitated) {
+std::unique_ptr<Model> make_model(const ModelParams& s, const Box& box, bool agitated) {
   Parts parts;
   parts.particles = Particles::binary(s.n, s.r_small, s.r_large, s.mass);
   parts.box = box;

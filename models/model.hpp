@@ -67,6 +67,11 @@ public:
   virtual void evaluate(const State& state, double h, Forces& out) const = 0;
   virtual bool has_history() const = 0;
   virtual long neighbour_builds() const = 0;
+  // The elastic energy of the contacts at the state's positions and stored histories, the
+  // potential of the contact law (README "Model"); pure, one pass over the pair list.
+  virtual double elastic_energy(const State& state) const = 0;
+  // The normal law's stiffness Kn: the unit of the reduced pressure P / Kn.
+  virtual double normal_stiffness() const = 0;
 
   // Stability diagnostic, never read by the dynamics: the largest delta / (R_i + R_j) met by any
   // evaluation since the last call, and its pair, so a blow-up between two checks is not missed.

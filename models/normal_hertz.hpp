@@ -9,6 +9,10 @@ namespace granudiff {
 struct HertzNormal {
   double kn;
   double elastic(const ContactGeometry& g) const { return kn * g.delta * g.sqrt_delta; }
+  // Its potential, (2/5) Kn delta^{5/2}.
+  double energy(const ContactGeometry& g) const {
+    return 0.4 * kn * g.delta * g.delta * g.sqrt_delta;
+  }
 };
 
 } // namespace granudiff

@@ -29,12 +29,17 @@ struct MindlinCoulomb {
     if (stiffness * std::abs(s_trial) > cap) s_trial = std::copysign(cap / stiffness, s_trial);
     return {-stiffness * s_trial, s_trial};
   }
+  // The spring's energy at fixed overlap, (1/2) Kt delta^{1/2} s^2, for history s.
+  double energy(const ContactGeometry& g, double s) const {
+    return 0.5 * kt * g.sqrt_delta * s * s;
+  }
 };
 
 // mu = 0 or kt = 0: no tangential force and no history table.
 struct Frictionless {
   static constexpr bool has_history = false;
   TangentialResult evaluate(const ContactGeometry&, double, double) const { return {0.0, 0.0}; }
+  double energy(const ContactGeometry&, double) const { return 0.0; }
 };
 
 } // namespace granudiff

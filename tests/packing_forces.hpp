@@ -43,7 +43,7 @@ inline State state_of(const PackingRecord& p) {
 // Forces of `p` under `scene`'s contact law (no agitation) at history step h; the state after
 // the list rebuild is returned in `state` (its pairs and merged histories).
 inline Forces forces_of(const Scene& scene, const PackingRecord& p, double h, State& state) {
-  auto model = make_model(scene, Box{p.lx, p.ly, true}, false);
+  auto model = make_model(scene.model_params(), Box{p.lx, p.ly, true}, false);
   state = state_of(p);
   model->refresh_pairs(state);
   Forces f;

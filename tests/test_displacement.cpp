@@ -13,6 +13,7 @@
 #include "src/core/block_stats.hpp"
 #include "src/io/group.hpp"
 #include "src/io/hdf5_file.hpp"
+#include "src/core/lag_grid.hpp"
 #include "src/observables/displacement.hpp"
 #include "src/run/simulation.hpp"
 #include "src/scene/scene.hpp"
@@ -69,7 +70,7 @@ TEST_CASE("displacement: the correlator equals brute force at every lag", "[disp
   const std::int64_t B = 128;
   CHECK(c.block_samples() == B);
   for (std::size_t l = 0; l + 1 < lags.size(); ++l) {
-    const std::int64_t stride = std::int64_t(std::pow(10, C::level_of(lags[l])));
+    const std::int64_t stride = std::int64_t(std::pow(10, lag_level(lags[l])));
     CHECK(lags[l] % stride == 0);
     CHECK(lags[l + 1] > lags[l]);
     const double i = std::round(8 * std::log10(double(lags[l])));
@@ -78,7 +79,7 @@ TEST_CASE("displacement: the correlator equals brute force at every lag", "[disp
   const int half = n / 2;
   for (std::size_t l = 0; l < lags.size(); ++l) {
     const std::int64_t lag = lags[l];
-    const std::int64_t stride = std::int64_t(std::pow(10, C::level_of(lag)));
+    const std::int64_t stride = std::int64_t(std::pow(10, lag_level(lag)));
     // Brute force: per-origin disk means over all origins o = 0, stride, ... with o + lag < J.
     std::vector<double> per_block_sum(C::kBlocks * int(C::groups) * C::moments, 0.0);
     std::vector<std::int64_t> per_block_count(C::kBlocks, 0);
@@ -122,7 +123,7 @@ TEST_CASE("displacement: the correlator equals brute force at every lag", "[disp
       }
   }
   // Memory is bounded by the levels: 3 levels (strides 1, 10, 100) for lags up to 2999.
-  CHECK(C::level_of(lags.back()) == 2);
+  CHECK(lag_level(lags.back()) == 2);
 }
 
 TEST_CASE("displacement: a correlator saved and continued equals one run straight through",
@@ -235,7 +236,7 @@ TEST_CASE("displacement: free Langevin disks follow the exact mean-squared displ
   DisplacementObserver ob(scene.displacement);
   const std::vector<ContactEvent> none;
   const std::int64_t first = sim.state.step;
-  ob.begin({scene, *sim.model, first, first + steps}, nullptr);
+  ob.begin({*sim.model, first, first + steps, scene.integrator.dt, scene.seed}, nullptr);
   const auto sample = [&] {
     if (ob.wants(sim.state.step)) ob.observe({sim.state, *sim.model, nullptr, none});
   };

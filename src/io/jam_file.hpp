@@ -3,12 +3,28 @@
 // phi_J_error, seeds, pressure_threshold, pressure_stop, dphi, wall_seconds; datasets phi_J,
 // z_J, seed [k]; per seed /jam/seed_<s>/ phi, pressure (P / Kn), contact_number, energy,
 // residual, relaxation_steps.
-#include "src/protocols/jam.hpp"
+#include "src/io/packing_file.hpp"
 #include "src/scene/scene.hpp"
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace granudiff {
+
+// The result of src/protocols/jam.hpp (measure_jamming), per seed and over seeds.
+struct JamCurve {
+  std::uint64_t seed = 0;
+  CompressionLog log;
+  double phi_J = 0; // start of the final branch with P / Kn above the threshold
+  double z_J = 0;   // contact number there
+};
+
+struct JamResult {
+  std::vector<JamCurve> curves;
+  double phi_J_mean = 0, phi_J_std = 0, phi_J_error = 0; // std: over seeds (0 for one seed)
+  double seconds = 0;
+};
 
 void write_jam(const std::string& path, const JamResult& result, const Scene& scene);
 

@@ -8,6 +8,63 @@
 
 namespace granudiff {
 
+void write_run_end(OutputFile& out, const RunFileEnd& e, const State& state,
+                   const Eigen::ArrayXd& radius) {
+  const io::Group summary = out.group("summary");
+  summary.attribute("temperature", e.temperature.mean);
+  summary.attribute("temperature_error", e.temperature.error);
+  summary.attribute("pressure", e.pressure.mean);
+  summary.attribute("pressure_error", e.pressure.error);
+  summary.attribute("pressure_contact", e.pressure_contact);
+  summary.attribute("pressure_over_kn", e.pressure_over_kn);
+  summary.attribute("contact_number", e.contact_number);
+  summary.attribute("neighbour_builds", (long long)e.neighbour_builds);
+  summary.attribute("force_evaluations", (long long)e.force_evaluations);
+  summary.attribute("final_time", e.final_time);
+  const io::Group run = out.group("run");
+  run.attribute("box", std::vector<double>{e.lx, e.ly});
+  run.attribute("Gamma", e.Gamma);
+  run.attribute("Gamma_source", e.Gamma_source);
+  run.attribute("first_step", (long long)e.first_step);
+  run.attribute("last_step", (long long)e.last_step);
+  run.attribute("prepared_in_process", (long long)e.prepared_in_process);
+  const io::Group timing = out.group("timing");
+  timing.attribute("wall_seconds", e.prepare_seconds + e.calibration_seconds +
+                                       e.equilibration_seconds + e.production_seconds);
+  timing.attribute("prepare_seconds", e.prepare_seconds);
+  timing.attribute("calibration_seconds", e.calibration_seconds);
+  timing.attribute("equilibration_seconds", e.equilibration_seconds);
+  timing.attribute("production_seconds", e.production_seconds);
+  timing.attribute("particle_steps_per_second", e.particle_steps_per_second);
+  out.write_counters(e.counters);
+  if (!e.dt_change_step.empty()) {
+    const io::Group g = out.group("resumes");
+    g.dataset("step", e.dt_change_step);
+    g.dataset("dt_before", e.dt_before);
+    g.dataset("dt_after", e.dt_after);
+    g.attribute("meaning", std::string("resumes that changed integrator.dt: the absolute step "
+                                       "from which dt_after applies"));
+  }
+  if (e.calibration) {
+    const CalibrationRecord& c = *e.calibration;
+    const io::Group g = out.group("calibration");
+    g.attribute("temperature_target", c.temperature_target);
+    g.attribute("Gamma", c.Gamma);
+    g.attribute("Gamma_initial", c.Gamma_initial);
+    g.attribute("temperature", c.temperature.mean);
+    g.attribute("temperature_error", c.temperature.error);
+    g.attribute("temperature_within_tolerance", (long long)c.temperature_within_tolerance);
+    g.attribute("equilibration_temperature", c.equilibration_temperature.mean);
+    g.attribute("equilibration_temperature_error", c.equilibration_temperature.error);
+    g.attribute("equilibration_steps", (long long)c.equilibration_steps);
+    g.attribute("equilibration_time", c.equilibration_time);
+    g.attribute("rounds", (long long)c.rounds);
+  }
+  // The final state, so that a later run can start from this file (initial.from); its arrays
+  // are written from the State itself (copies of them were the peak memory of a large run).
+  write_final_group(out.group("final"), e.final_attributes, state, radius);
+}
+
 double read_calibrated_Gamma(const std::string& path, const std::string& key) {
   const std::string shown = "\"" + path + "\"";
   if (!std::filesystem::is_regular_file(path)) throw InputError(key, shown, "no such file");

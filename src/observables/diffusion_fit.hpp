@@ -38,6 +38,8 @@
 // has all the lags of its range (same weights); the error is sd(block results) / sqrt(K), K >= 2
 // (NaN otherwise). This takes the correlations between lags into account, which the fits' own
 // covariance would not.
+#include "src/scene/observer_params.hpp"
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -49,12 +51,6 @@ struct DiffusionCurves {
   std::vector<double> d2, d2_error, d4, d4_error;
   std::vector<std::vector<double>> d2_blocks, d4_blocks; // [fit block][lag], NaN where empty
   double run_time = 0;                                   // the production's length
-};
-
-// The fit keys of [displacement] (src/observables/displacement_params.hpp).
-struct DiffusionFitParams {
-  double window_t0 = NAN, window_t1 = NAN; // the D window; NaN: the default decade
-  double tolerance = 0.05;                 // on |slope - 1| for not_diffusive
 };
 
 struct PowerLaw {

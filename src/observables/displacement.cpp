@@ -2,8 +2,7 @@
 
 #include "src/core/block_stats.hpp"
 #include "src/core/errors.hpp"
-#include "src/scene/reader.hpp"
-#include "src/scene/scene.hpp"
+#include "src/core/lag_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,72 +10,13 @@
 
 namespace granudiff {
 
-namespace {
-
-const Key kEvery{"displacement.every", derived("run.check_every"),
-                 "sample positions for the displacement moments every k steps, >= 0 (0: none)"};
-const Key kPointsPerDecade{"displacement.points_per_decade", 8,
-                           "lags per decade of the displacement moments, 1 to 20"};
-const Key kFitWindow{"displacement.fit_window",
-                     derived("[] (the decade of lags ending at the longest lag <= run / 16)"),
-                     "[t0, t1]: the lags of the D line fit, 0 < t0 < t1 in time units; t1 also "
-                     "ends the crossover fit"};
-const Key kDiffusiveTolerance{"displacement.diffusive_tolerance", 0.05,
-                              "not_diffusive when the log slope of <d^2> over the fit window "
-                              "differs from 1 by more than max(this, 2 errors); 0 to 1"};
-
-std::int64_t power10(int k) {
-  std::int64_t p = 1;
-  while (k-- > 0)
-    p *= 10;
-  return p;
-}
-
-} // namespace
-
-DisplacementParams read_displacement(Reader& in, std::int64_t check_every) {
-  DisplacementParams p;
-  p.every = in.integer(kEvery, check_every);
-  in.require(p.every >= 0, kEvery, double(p.every), "must be >= 0 steps (0: no observer)");
-  p.points_per_decade = static_cast<int>(in.integer(kPointsPerDecade));
-  in.require(p.points_per_decade >= 1 && p.points_per_decade <= 20, kPointsPerDecade,
-             p.points_per_decade, "must be 1 to 20");
-  const std::vector<double> window = in.array(kFitWindow, std::vector<double>{});
-  if (!window.empty()) {
-    const bool ok =
-        window.size() == 2 && window[0] > 0 && window[1] > window[0] && std::isfinite(window[1]);
-    if (!ok)
-      throw InputError(kFitWindow.name(), in.shown(kFitWindow),
-                       "must be [] or [t0, t1] with 0 < t0 < t1 (time units)");
-    p.fit.window_t0 = window[0];
-    p.fit.window_t1 = window[1];
-  }
-  p.fit.tolerance = in.number(kDiffusiveTolerance);
-  in.require(p.fit.tolerance >= 0 && p.fit.tolerance < 1, kDiffusiveTolerance, p.fit.tolerance,
-             "must be >= 0 and < 1");
-  return p;
-}
-
 // ---- the correlator ----------------------------------------------------------------------------
-
-int DisplacementCorrelator::level_of(std::int64_t lag) {
-  int k = 0;
-  while (lag >= power10(k + 2))
-    ++k;
-  return k;
-}
-
-std::int64_t DisplacementCorrelator::grid_point(int i, int points_per_decade) {
-  const double g = std::round(std::pow(10.0, double(i) / points_per_decade));
-  const std::int64_t stride = power10(level_of(std::int64_t(g)));
-  return std::max<std::int64_t>(1, std::llround(g / double(stride)) * stride);
-}
 
 std::vector<std::int64_t> DisplacementCorrelator::lag_grid(std::int64_t max_lag,
                                                            int points_per_decade) {
   std::vector<std::int64_t> out;
   for (int i = 0;; ++i) {
-    const std::int64_t lag = grid_point(i, points_per_decade);
+    const std::int64_t lag = lag_grid_point(i, points_per_decade);
     if (lag > max_lag) break;
     if (out.empty() || lag > out.back()) out.push_back(lag);
   }
@@ -90,7 +30,7 @@ DisplacementCorrelator::DisplacementCorrelator(int n, int points_per_decade)
 }
 
 void DisplacementCorrelator::add_lag(std::int64_t lag) {
-  const int level = level_of(lag);
+  const int level = lag_level(lag);
   if (level_lags_.size() <= std::size_t(level)) level_lags_.resize(level + 1);
   level_lags_[level].push_back(lags_.size());
   lags_.push_back(lag);
@@ -107,7 +47,7 @@ void DisplacementCorrelator::grow(std::int64_t j) {
   }
   // The lags that sample j reaches.
   while (true) {
-    const std::int64_t lag = grid_point(next_grid_, ppd_);
+    const std::int64_t lag = lag_grid_point(next_grid_, ppd_);
     if (lag > j) break;
     if (lags_.empty() || lag > lags_.back()) add_lag(lag);
     ++next_grid_;
@@ -239,9 +179,9 @@ bool DisplacementObserver::wants(std::int64_t step) const {
 void DisplacementObserver::begin(const ObserverInfo& info, const io::Group*) {
   first_ = info.first_step;
   last_ = info.last_step;
-  dt_ = info.scene.integrator.dt;
+  dt_ = info.dt;
   if (started_) return; // resumed: load() has rebuilt the correlator
-  c_ = DisplacementCorrelator(info.scene.n, params_.points_per_decade);
+  c_ = DisplacementCorrelator(int(info.model.particles().size()), params_.points_per_decade);
   started_ = true;
 }
 

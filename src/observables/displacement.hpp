@@ -39,8 +39,8 @@
 // of the length unit. D follows the 2D Einstein convention <d^2> = 4 D t; D_seed = 4 D is the
 // seed's (<d^2> ~ D t, its Eq. x2t).
 #include "src/observables/diffusion_fit.hpp"
-#include "src/observables/displacement_params.hpp"
 #include "src/observables/observer.hpp"
+#include "src/scene/observer_params.hpp"
 
 #include <array>
 
@@ -58,9 +58,6 @@ public:
 
   // The lag grid in samples up to max_lag (see the header).
   static std::vector<std::int64_t> lag_grid(std::int64_t max_lag, int points_per_decade);
-  // The i-th point of the grid before duplicates are dropped.
-  static std::int64_t grid_point(int i, int points_per_decade);
-  static int level_of(std::int64_t lag); // 0 below 100, k for [10^(k+1), 10^(k+2))
 
   void add(const Eigen::Array2Xd& position); // the next sample
 

@@ -2,31 +2,11 @@
 
 #include "src/core/box.hpp"
 #include "src/core/errors.hpp"
-#include "src/scene/reader.hpp"
-#include "src/scene/scene.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace granudiff {
-
-namespace {
-const Key kFieldsIntervals{"fields.intervals",
-                           {540000.0, 2000000.0},
-                           "lengths in steps of the displacement fields from production start; "
-                           "those longer than the run give one field at its end ([]: no /fields)"};
-} // namespace
-
-FieldsParams read_fields(Reader& in) {
-  FieldsParams p;
-  for (double l : in.array(kFieldsIntervals)) {
-    if (!(l > 0 && l == std::floor(l) && l < 9e18))
-      throw InputError(kFieldsIntervals.name(), in.shown(kFieldsIntervals),
-                       "must be positive integers (steps)");
-    p.intervals.push_back(std::int64_t(l));
-  }
-  return p;
-}
 
 bool FieldsObserver::wants(std::int64_t step) const {
   if (step == first_ || (step == last_ && beyond_run())) return true;

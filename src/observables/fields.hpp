@@ -12,7 +12,7 @@
 //   [K], interval_time [K].
 // The checkpoint holds the positions at t0 and the fields already complete.
 #include "src/observables/observer.hpp"
-#include "src/observables/observer_params.hpp"
+#include "src/scene/observer_params.hpp"
 
 namespace granudiff {
 

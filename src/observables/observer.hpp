@@ -1,7 +1,7 @@
 #pragma once
 // The observer interface: read-only measurements scheduled on the absolute step number.
 //
-// Contract (when each hook runs, src/run/run_loop.cpp):
+// Contract (when each hook runs, src/run/run_scene.cpp):
 //  - begin(info, group): once when the production stage starts, and again after load() when a
 //    run resumes from a checkpoint; `group` is the observer's own output group /name(), opened
 //    as the checkpoint left it (streams go on appending), or null for a run without a file.
@@ -26,14 +26,13 @@
 
 namespace granudiff {
 
-struct Scene;
-
 // What every observer may know of the production stage.
 struct ObserverInfo {
-  const Scene& scene;
   const Model& model;
   std::int64_t first_step; // absolute step at which production starts
   std::int64_t last_step;  // ... and ends
+  double dt;               // time per step (lag times are lag steps times this)
+  std::uint64_t seed;      // run.seed (observers that choose disks choose by it)
 };
 
 struct Sample {

@@ -2,59 +2,11 @@
 
 #include "src/core/errors.hpp"
 #include "src/observables/displacement.hpp"
-#include "src/scene/reader.hpp"
-#include "src/scene/scene.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace granudiff {
-
-namespace {
-
-const Key kPdfEvery{"pdf.every", derived("run.check_every"),
-                    "sampling interval of the displacement PDFs in steps, >= 0 (0: no /pdf)"};
-const Key kPdfLags{"pdf.lags",
-                   derived("the half-decade points of the /displacement lag grid from 10 "
-                           "samples on, multiples of pdf.every"),
-                   "lags in steps: increasing positive multiples of pdf.every (a lag longer than "
-                   "the run is written once a run reaches it)"};
-
-// The default lags: the points 0, ppd / 2, ppd, 3 ppd / 2, ... of the /displacement lag grid
-// (DisplacementCorrelator::lag_grid) from 10 samples of displacement.every on, in steps, that
-// are multiples of pdf.every, up to 1e10 steps: independent of run.steps, so that a run extended
-// to a longer length has the lags of the longer run (README "Extending a run").
-std::vector<double> default_lags(const DisplacementParams& d, std::int64_t every) {
-  const std::int64_t unit = d.every > 0 ? d.every : every;
-  std::vector<double> out;
-  for (int m = 2;; ++m) {
-    const int i = int(std::lround(m * d.points_per_decade / 2.0));
-    const std::int64_t samples = DisplacementCorrelator::grid_point(i, d.points_per_decade);
-    const double lag = double(samples) * double(unit);
-    if (lag > 1e10) return out;
-    if (samples >= 10 && std::int64_t(lag) % every == 0 && (out.empty() || lag > out.back()))
-      out.push_back(lag);
-  }
-}
-
-} // namespace
-
-PdfParams read_pdf(Reader& in, const DisplacementParams& displacement, std::int64_t check_every) {
-  PdfParams p;
-  p.every = in.integer(kPdfEvery, check_every);
-  in.require(p.every >= 0, kPdfEvery, double(p.every), "must be >= 0 (0: no /pdf)");
-  if (p.every == 0) return p;
-  const std::vector<double> lags = in.array(kPdfLags, default_lags(displacement, p.every));
-  for (double l : lags) {
-    const std::string allowed =
-        "must be increasing multiples of pdf.every = " + std::to_string(p.every);
-    if (!(l > 0 && l == std::floor(l) && l < 9e18) || std::int64_t(l) % p.every != 0 ||
-        (!p.lags.empty() && std::int64_t(l) <= p.lags.back()))
-      throw InputError(kPdfLags.name(), in.shown(kPdfLags), allowed);
-    p.lags.push_back(std::int64_t(l));
-  }
-  return p;
-}
 
 std::vector<double> PdfObserver::unit_edges() {
   const double h = 0.075, a = 0.05 / h;
@@ -85,7 +37,7 @@ bool PdfObserver::wants(std::int64_t step) const {
 void PdfObserver::begin(const ObserverInfo& info, const io::Group*) {
   first_ = info.first_step;
   last_ = info.last_step;
-  dt_ = info.scene.integrator.dt;
+  dt_ = info.dt;
   n_ = info.model.particles().size();
 }
 

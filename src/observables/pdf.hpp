@@ -34,7 +34,7 @@
 // isotropy [L], d2x, d2y, d4x, d4y [L], lags_not_reached; attributes every, origins_per_window (K),
 // isotropy_max (over lags).
 #include "src/observables/observer.hpp"
-#include "src/observables/observer_params.hpp"
+#include "src/scene/observer_params.hpp"
 
 #include <deque>
 

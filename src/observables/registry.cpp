@@ -11,7 +11,7 @@
 namespace granudiff {
 
 // One line per observer.
-std::vector<std::unique_ptr<Observer>> make_observers(const Scene& s) {
+std::vector<std::unique_ptr<Observer>> make_observers(const ObserverParams& s) {
   std::vector<std::unique_ptr<Observer>> out;
   out.push_back(std::make_unique<ThermoObserver>(s.check_every));
   if (s.trajectory_every > 0)
@@ -19,7 +19,7 @@ std::vector<std::unique_ptr<Observer>> make_observers(const Scene& s) {
   if (s.pdf.every > 0 && !s.pdf.lags.empty()) out.push_back(std::make_unique<PdfObserver>(s.pdf));
   if (s.traces.every > 0) out.push_back(std::make_unique<TracesObserver>(s.traces));
   if (!s.fields.intervals.empty()) out.push_back(std::make_unique<FieldsObserver>(s.fields));
-  if (s.n == 2)
+  if (s.collisions)
     out.push_back(std::make_unique<CollisionObserver>()); // steppers locate events there
   if (s.displacement.every > 0)
     out.push_back(std::make_unique<DisplacementObserver>(s.displacement));

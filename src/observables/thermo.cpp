@@ -1,8 +1,5 @@
 #include "src/observables/thermo.hpp"
 
-#include "src/observables/elastic_energy.hpp"
-#include "src/scene/scene.hpp"
-
 namespace granudiff {
 
 ThermoSample measure_thermo(const State& state, const Model& model, const Forces& forces) {
@@ -20,8 +17,7 @@ bool ThermoObserver::wants(std::int64_t step) const {
 void ThermoObserver::begin(const ObserverInfo& info, const io::Group*) {
   first_ = info.first_step;
   last_ = info.last_step;
-  kn_ = info.scene.kn;
-  kt_ = info.scene.frictional() ? info.scene.kt : 0.0;
+  kn_ = info.model.normal_stiffness();
 }
 
 void ThermoObserver::observe(const Sample& s) {
@@ -36,7 +32,7 @@ void ThermoObserver::observe(const Sample& s) {
   p_contact_.push_back(t.pressure_contact);
   z_.push_back(t.contact_number);
   kinetic_.push_back(t.temperature + spin / n);
-  elastic_.push_back(elastic_energy(s.state, s.model, kn_, kt_) / n);
+  elastic_.push_back(s.model.elastic_energy(s.state) / n);
 }
 
 ThermoSummary ThermoObserver::summary() const {

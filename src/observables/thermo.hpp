@@ -7,7 +7,7 @@
 //       kinetic and contact parts (absolute units; /thermo also has pressure / Kn);
 //   z = 2 (touching pairs) / N, the mean contact number (rattlers included);
 //   kinetic energy per disk (translation and spin), elastic energy per disk
-//   (src/observables/elastic_energy.hpp).
+//   (Model::elastic_energy, models/model.hpp).
 // The contact part of P uses the step's own force evaluation (Stepper::end_forces), whose
 // damping part is taken at the velocities that evaluation saw (each stepper's header says which).
 // Summary: mean over the samples of the second half of production (steps after
@@ -48,7 +48,7 @@ public:
 private:
   std::int64_t every_;
   std::int64_t first_ = 0, last_ = 0;
-  double kn_ = 1, kt_ = 0;
+  double kn_ = 1; // the law's stiffness, the unit of P / Kn
   // One entry per sample.
   std::vector<double> step_, time_, temperature_, p_kinetic_, p_contact_, z_, kinetic_, elastic_;
   // The series with their names in archives and in /thermo, for save, load and write.

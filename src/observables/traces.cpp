@@ -1,26 +1,11 @@
 #include "src/observables/traces.hpp"
 
 #include "src/core/rng.hpp"
-#include "src/scene/reader.hpp"
-#include "src/scene/scene.hpp"
 
 #include <algorithm>
 #include <numeric>
 
 namespace granudiff {
-
-namespace {
-const Key kTracesEvery{"traces.every", derived("run.check_every"),
-                       "sampling interval of the 50 single-disk traces in steps, >= 0 (0: no "
-                       "/traces)"};
-} // namespace
-
-TracesParams read_traces(Reader& in, std::int64_t check_every) {
-  TracesParams p;
-  p.every = in.integer(kTracesEvery, check_every);
-  in.require(p.every >= 0, kTracesEvery, double(p.every), "must be >= 0 (0: no /traces)");
-  return p;
-}
 
 std::vector<int> choose_trace_disks(std::uint64_t seed, int n, int count) {
   const CounterRng rng(seed, Stream::traces);
@@ -39,7 +24,7 @@ std::vector<int> choose_trace_disks(std::uint64_t seed, int n, int count) {
 
 void TracesObserver::begin(const ObserverInfo& info, const io::Group* group) {
   first_ = info.first_step;
-  disks_ = choose_trace_disks(info.scene.seed, info.model.particles().size());
+  disks_ = choose_trace_disks(info.seed, info.model.particles().size());
   if (!group) return;
   const hsize_t k = disks_.size();
   time_.emplace(group->series("time", {}));

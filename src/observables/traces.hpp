@@ -10,7 +10,7 @@
 // in the checkpoint's copy of the output), so a resumed run appends exactly what the
 // uninterrupted one would. Without a file it keeps nothing.
 #include "src/observables/observer.hpp"
-#include "src/observables/observer_params.hpp"
+#include "src/scene/observer_params.hpp"
 
 #include <optional>
 

@@ -30,7 +30,7 @@
 // can be taken at any step and a resumed run continues inside it (save / load).
 #include "src/core/archive.hpp"
 #include "src/core/state.hpp"
-#include "src/scene/scene.hpp"
+#include "src/scene/calibration_params.hpp"
 
 #include <cstdint>
 #include <functional>

@@ -4,7 +4,6 @@
 #include "models/make_model.hpp"
 #include "src/core/box.hpp"
 #include "src/core/errors.hpp"
-#include "src/observables/elastic_energy.hpp"
 #include "src/protocols/placement.hpp"
 #include "src/protocols/reorder.hpp"
 
@@ -26,7 +25,7 @@ std::string show(double v) {
 
 Packing::Packing(const Scene& scene)
     // Relaxation is mechanical only: no background damping, no kicks.
-    : scene_(scene), model_(make_model(scene, Box{scene.lx, scene.ly, true}, false)),
+    : scene_(scene), model_(make_model(scene.model_params(), Box{scene.lx, scene.ly, true}, false)),
       lx0_(scene.lx), ly0_(scene.ly), phi0_(scene.disk_area() / (scene.lx * scene.ly)) {
   state_.position = scene.placement == "random"
                         ? place_randomly(model_->particles().radius, model_->box(), scene.seed)
@@ -80,7 +79,7 @@ PackingMeasures Packing::measure() const {
   m.residual = force_residual(f, *model_);
   m.max_overlap = f.max_overlap;
   const double energy =
-      elastic_energy(state_, *model_, scene_.kn, scene_.frictional() ? scene_.kt : 0.0);
+      model_->elastic_energy(state_);
   m.energy = energy / n;
   return m;
 }

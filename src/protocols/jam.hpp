@@ -18,7 +18,7 @@
 // first jammed step). 1e-6 sits two decades above the floor and below the first step's rise.
 // Measured (N = 256, 5 seeds): thresholds 1e-8, 1e-7, 1e-6 give phi_J = 0.8190, 0.8192, 0.8194;
 // 1e-5 gives 0.8202 (some first jammed steps stay below it).
-#include "src/io/packing_file.hpp"
+#include "src/io/jam_file.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/scene/scene.hpp"
 
@@ -29,26 +29,9 @@
 
 namespace granudiff {
 
-struct JamCurve {
-  std::uint64_t seed = 0;
-  CompressionLog log;
-  double phi_J = 0; // start of the final branch with P / Kn above the threshold
-  double z_J = 0;   // contact number there
-};
-
-struct JamResult {
-  std::vector<JamCurve> curves;
-  double phi_J_mean = 0, phi_J_std = 0, phi_J_error = 0; // std: over seeds (0 for one seed)
-  double seconds = 0;
-};
-
 // Throws InputError (jam.phi_max) when a packing does not jam below jam.phi_max.
 JamResult
 measure_jamming(const Scene& scene,
                 const std::function<void(std::uint64_t seed, const CompressionStep&)>& progress);
-
-// /jam: attributes phi_J (mean), phi_J_std, phi_J_error, seeds, pressure_threshold,
-// pressure_stop, dphi; datasets phi_J [k], z_J [k], seed [k]; one group /jam/seed_<s> per seed
-// with phi, pressure (P / Kn), contact_number, energy, residual, relaxation_steps.
 
 } // namespace granudiff

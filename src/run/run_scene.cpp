@@ -6,7 +6,6 @@
 #include "src/io/packing_file.hpp"
 #include "src/io/run_file.hpp"
 #include "src/observables/displacement.hpp"
-#include "src/observables/elastic_energy.hpp"
 #include "src/observables/registry.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/run/checkpoint.hpp"
@@ -196,7 +195,7 @@ void Runner::resume(const CheckpointContent& c) {
   // /parameters holds the run length asked for last (every other key is the checkpoint's).
   out_->group("parameters").attribute("run.steps", (long long)scene_.steps);
   if (stage_ == production) {
-    observers_ = make_observers(scene_);
+    observers_ = make_observers(scene_.observer_params());
     for (auto& extra : o_.extra_observers)
       observers_.push_back(std::move(extra));
     for (auto& ob : observers_)
@@ -233,7 +232,7 @@ void Runner::enter(Stage stage) {
     first_ = now;
     last_ = stage_last_ = now + scene_.steps;
     progress_.stage(stage_name(stage), now, scene_.steps);
-    observers_ = make_observers(scene_);
+    observers_ = make_observers(scene_.observer_params());
     for (auto& extra : o_.extra_observers)
       observers_.push_back(std::move(extra));
     begin_observers(true);
@@ -241,7 +240,7 @@ void Runner::enter(Stage stage) {
 }
 
 void Runner::begin_observers(bool fresh) {
-  const ObserverInfo info{scene_, *sim_.model, first_, last_};
+  const ObserverInfo info{*sim_.model, first_, last_, scene_.integrator.dt, scene_.seed};
   for (auto& ob : observers_) {
     if (!out_) {
       ob->begin(info, nullptr);
@@ -461,79 +460,60 @@ RunResult Runner::finish() {
     save_checkpoint();
     for (const auto& ob : observers_)
       ob->write(out_->group(ob->name()));
-    const io::Group summary = out_->group("summary");
-    summary.attribute("temperature", r.thermo.temperature.mean);
-    summary.attribute("temperature_error", r.thermo.temperature.error);
-    summary.attribute("pressure", r.thermo.pressure.mean);
-    summary.attribute("pressure_error", r.thermo.pressure.error);
-    summary.attribute("pressure_contact", r.thermo.pressure_contact.mean);
-    summary.attribute("pressure_over_kn", r.thermo.pressure.mean / scene_.kn);
-    summary.attribute("contact_number", r.thermo.contact_number.mean);
-    summary.attribute("neighbour_builds", (long long)r.neighbour_builds);
-    summary.attribute("force_evaluations", (long long)r.force_evaluations);
-    summary.attribute("final_time", sim_.state.time);
-    const io::Group run = out_->group("run");
-    run.attribute("box", std::vector<double>{sim_.model->box().lx, sim_.model->box().ly});
-    run.attribute("Gamma", r.Gamma);
-    run.attribute("Gamma_source", r.Gamma_source);
-    run.attribute("first_step", (long long)first_);
-    run.attribute("last_step", (long long)last_);
-    run.attribute("prepared_in_process", (long long)prepared_);
-    const io::Group timing = out_->group("timing");
-    timing.attribute("wall_seconds", seconds_.total());
-    timing.attribute("prepare_seconds", seconds_.prepare);
-    timing.attribute("calibration_seconds", seconds_.calibration);
-    timing.attribute("equilibration_seconds", seconds_.equilibration);
-    timing.attribute("production_seconds", seconds_.production);
-    timing.attribute("particle_steps_per_second", r.particle_steps_per_second);
-    out_->write_counters(sim_.stepper->counters());
-    if (!dt_changes_.empty()) {
-      const io::Group g = out_->group("resumes");
-      std::vector<long long> step;
-      std::vector<double> before, after;
-      for (std::size_t k = 0; k + 2 < dt_changes_.size(); k += 3) {
-        step.push_back(static_cast<long long>(dt_changes_[k]));
-        before.push_back(dt_changes_[k + 1]);
-        after.push_back(dt_changes_[k + 2]);
-      }
-      g.dataset("step", step);
-      g.dataset("dt_before", before);
-      g.dataset("dt_after", after);
-      g.attribute("meaning", std::string("resumes that changed integrator.dt: the absolute step "
-                                         "from which dt_after applies"));
+    const State& s = sim_.state;
+    const Box& box = sim_.model->box();
+    RunFileEnd e;
+    e.temperature = r.thermo.temperature;
+    e.pressure = r.thermo.pressure;
+    e.pressure_contact = r.thermo.pressure_contact.mean;
+    e.pressure_over_kn = r.thermo.pressure.mean / sim_.model->normal_stiffness();
+    e.contact_number = r.thermo.contact_number.mean;
+    e.neighbour_builds = r.neighbour_builds;
+    e.force_evaluations = r.force_evaluations;
+    e.final_time = s.time;
+    e.lx = box.lx;
+    e.ly = box.ly;
+    e.Gamma = r.Gamma;
+    e.Gamma_source = r.Gamma_source;
+    e.first_step = first_;
+    e.last_step = last_;
+    e.prepared_in_process = prepared_;
+    e.prepare_seconds = seconds_.prepare;
+    e.calibration_seconds = seconds_.calibration;
+    e.equilibration_seconds = seconds_.equilibration;
+    e.production_seconds = seconds_.production;
+    e.particle_steps_per_second = r.particle_steps_per_second;
+    e.counters = sim_.stepper->counters();
+    for (std::size_t k = 0; k + 2 < dt_changes_.size(); k += 3) {
+      e.dt_change_step.push_back(static_cast<long long>(dt_changes_[k]));
+      e.dt_before.push_back(dt_changes_[k + 1]);
+      e.dt_after.push_back(dt_changes_[k + 2]);
     }
     if (r.calibration) {
       const CalibrationResult& c = *r.calibration;
-      const io::Group g = out_->group("calibration");
-      g.attribute("temperature_target", c.temperature_target);
-      g.attribute("Gamma", c.Gamma);
-      g.attribute("Gamma_initial", c.Gamma_initial);
-      g.attribute("temperature", r.thermo.temperature.mean);
-      g.attribute("temperature_error", r.thermo.temperature.error);
-      g.attribute("temperature_within_tolerance", (long long)!r.temperature_outside_tolerance);
-      g.attribute("equilibration_temperature", c.temperature);
-      g.attribute("equilibration_temperature_error", c.temperature_error);
-      g.attribute("equilibration_steps", (long long)c.equilibration_steps);
-      g.attribute("equilibration_time", c.equilibration_time);
-      g.attribute("rounds", (long long)c.rounds);
+      e.calibration = CalibrationRecord{c.temperature_target,
+                                        c.Gamma,
+                                        c.Gamma_initial,
+                                        r.thermo.temperature,
+                                        !r.temperature_outside_tolerance,
+                                        {c.temperature, c.temperature_error},
+                                        c.equilibration_steps,
+                                        c.rounds,
+                                        c.equilibration_time};
     }
-    // The final state, so that a later run can start from this file (initial.from); its arrays
-    // are written from the State itself (copies of them were the peak memory of a large run).
-    PackingRecord f;
-    const State& s = sim_.state;
+    PackingRecord& f = e.final_attributes;
     f.time = s.time;
     f.step = s.step;
-    f.lx = sim_.model->box().lx;
-    f.ly = sim_.model->box().ly;
+    f.lx = box.lx;
+    f.ly = box.ly;
     f.phi = scene_.disk_area() / (f.lx * f.ly);
     f.pressure = r.thermo.pressure.mean;
     f.contact_number = r.thermo.contact_number.mean;
-    f.energy =
-        elastic_energy(s, *sim_.model, scene_.kn, scene_.frictional() ? scene_.kt : 0.0) / scene_.n;
+    f.energy = sim_.model->elastic_energy(s) / scene_.n;
     f.force_residual = NAN;
     f.max_overlap = NAN;
     f.seed = static_cast<long long>(scene_.seed);
-    write_final_group(out_->group("final"), f, s, sim_.model->particles().radius);
+    write_run_end(*out_, e, s, sim_.model->particles().radius);
     out_->finish();
   }
   r.sim = std::move(sim_);

@@ -100,7 +100,7 @@ Simulation build_simulation(const Scene& scene, const PackingRecord* start) {
     check.lx = box.lx, check.ly = box.ly;
     validate_box(check);
   }
-  sim.model = make_model(scene, box);
+  sim.model = make_model(scene.model_params(), box);
   sim.stepper = make_stepper(scene.integrator);
   // A record read here is moved into the State (not held twice while the model and the first
   // neighbour list are built: the set-up's peak memory at large N); a caller's is copied.
@@ -137,7 +137,7 @@ Simulation restore_simulation(const Scene& scene, const Box& box, State state) {
   Simulation sim;
   sim.scene = scene;
   sim.state = std::move(state);
-  sim.model = make_model(scene, box);
+  sim.model = make_model(scene.model_params(), box);
   sim.stepper = make_stepper(scene.integrator);
   return sim;
 }

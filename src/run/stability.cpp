@@ -3,7 +3,6 @@
 #include "integrators/stability_limits.hpp"
 #include "models/contact_geometry.hpp"
 #include "src/core/errors.hpp"
-#include "src/observables/elastic_energy.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -90,8 +89,7 @@ double total_energy(const Simulation& sim) {
   const Particles& p = sim.model->particles();
   const double kinetic = 0.5 * (s.velocity.colwise().squaredNorm().transpose() * p.mass).sum();
   const double rotational = 0.5 * (s.omega.square() / p.inv_inertia).sum();
-  const double kt = sim.scene.frictional() ? sim.scene.kt : 0.0;
-  return kinetic + rotational + elastic_energy(s, *sim.model, sim.scene.kn, kt);
+  return kinetic + rotational + sim.model->elastic_energy(s);
 }
 
 StabilityGuard::StabilityGuard(const Simulation& sim, double reference_energy)

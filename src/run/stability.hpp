@@ -4,7 +4,7 @@
 //  - an overlap met by any force evaluation since the last check exceeds 0.2 (R_i + R_j), beyond
 //    which the Hertz contact means nothing; or
 //  - the scene has no energy input (no [agitation]: no kicks, only dissipation) and its total
-//    energy, kinetic + rotational + elastic (src/observables/elastic_energy.hpp), exceeds
+//    energy, kinetic + rotational + elastic (Model::elastic_energy), exceeds
 //    kEnergyGrowth times its value at the start (integrators/stability_limits.hpp): a stable
 //    stepper only oscillates, boundedly, around a non-increasing energy.
 // The message names the disks involved and their speeds, says whether the cause is physical (an

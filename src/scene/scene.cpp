@@ -200,7 +200,7 @@ void apply_unset(toml::table& table, const std::string& key) {
 
 // The one of Gamma, temperature and Gamma_from that a scene gives.
 void read_kick_strength(Reader& in, const Scene& s, AgitationParams& a) {
-  const std::string kTemperature = "agitation.temperature"; // src/protocols/calibration_params
+  const std::string kTemperature = "agitation.temperature"; // src/scene/calibration_params
   const bool by_temperature = in.has(kTemperature), by_file = in.has(kGammaFrom),
              by_value = in.has(kKick);
   if (by_temperature + by_file + by_value > 1) {

@@ -1,13 +1,14 @@
 #pragma once
-// A scene: every parameter of one run, read from TOML, validated once, then immutable.
-// Each key is declared once, beside the module that reads it (src/scene/reader.hpp: Key), with
-// its default and meaning: src/scene/scene.cpp ([system], [contact], [agitation], [initial],
-// [neighbours], [run]), integrators/stepper_options.cpp ([integrator]),
-// src/protocols/prepare_params.cpp ([prepare], [jam]), src/protocols/calibration_params.cpp
-// (the calibration keys of [agitation]), src/observables/pdf.cpp, traces.cpp, fields.cpp
-// ([pdf], [traces], [fields]), src/observables/displacement.cpp ([displacement]). `granudiff keys`
-// lists them; README "Scene keys" explains them. Errors throw InputError naming the key, the value
-// and what is allowed.
+// A scene: every parameter of one run, read from TOML, validated once, then immutable. Every
+// section's parameters and reader live in src/scene/ (README "How the code is organised"):
+// scene.cpp ([system], [contact], [agitation], [initial], [neighbours], [run]),
+// stepper_options ([integrator]), prepare_params ([prepare], [jam]), calibration_params (the
+// calibration keys of [agitation]), observer_params ([displacement], [pdf], [traces],
+// [fields]); each key is declared once (src/scene/reader.hpp: Key) with its default and meaning.
+// `granudiff keys` lists them; README "Scene keys" explains them. Errors throw InputError naming
+// the key, the value and what is allowed. The model and the observers get their own parameters
+// (model_params(), observer_params()), never the Scene; the run layer and the commands prepare
+// and jam read it.
 #include <Eigen/Core>
 #include <cstdint>
 #include <initializer_list>
@@ -20,22 +21,12 @@
 #include <toml++/toml.h>
 
 #include "integrators/stepper_options.hpp"
-#include "src/observables/displacement_params.hpp"
-#include "src/observables/observer_params.hpp"
-#include "src/protocols/calibration_params.hpp"
-#include "src/protocols/prepare_params.hpp"
+#include "src/scene/calibration_params.hpp"
+#include "src/scene/model_params.hpp"
+#include "src/scene/observer_params.hpp"
+#include "src/scene/prepare_params.hpp"
 
 namespace granudiff {
-
-struct AgitationParams {
-  double gamma;                  // background damping rate: force -m gamma v
-  double Gamma;                  // kick strength: impulse sqrt(Gamma dt) R per step, <R . R> = 1
-                                 // (with a calibration: the free-disk guess 4 m gamma T; with
-                                 // Gamma_from: NaN until the run layer reads the file)
-  std::string noise = "uniform"; // distribution of R: "uniform" or "gaussian"
-  std::optional<CalibrationParams> calibration; // set by agitation.temperature
-  std::string Gamma_from; // agitation.Gamma_from: a run file whose calibrated Gamma to use; ""
-};
 
 // What a scene is read for: the command decides which keys are required.
 enum class ScenePurpose { run, prepare, jam };
@@ -71,7 +62,7 @@ struct Scene {
   std::int64_t checkpoint_every = 0, equilibrate = 0; // run.checkpoint_every, run.equilibrate
   // [displacement] (src/observables/displacement.cpp)
   DisplacementParams displacement;
-  // [pdf], [traces], [fields] (run only; src/observables/observer_params.hpp)
+  // [pdf], [traces], [fields] (run only; src/scene/observer_params.hpp)
   PdfParams pdf;
   TracesParams traces;
   FieldsParams fields;
@@ -83,6 +74,14 @@ struct Scene {
   toml::table resolved;
 
   bool frictional() const { return mu > 0 && kt > 0; }
+  // The model's parameters (make_model) and the observers' (make_observers).
+  ModelParams model_params() const {
+    return {n, r_small, r_large, mass, kn, kt, mu, gamma_n, agitation, skin, seed};
+  }
+  // The observers' parameters (two-disk scenes record their contact events).
+  ObserverParams observer_params() const {
+    return {check_every, trajectory_every, n == 2, displacement, pdf, traces, fields};
+  }
   // Total area of the disks (N/2 small, N - N/2 large).
   double disk_area() const;
 };

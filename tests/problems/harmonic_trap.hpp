@@ -40,6 +40,9 @@ public:
   }
   bool has_history() const override { return false; }
   long neighbour_builds() const override { return 0; }
+  // No contacts: no contact energy, and pressures in absolute units (a stiffness of 1).
+  double elastic_energy(const State&) const override { return 0; }
+  double normal_stiffness() const override { return 1; }
   void set_box(const Box& box) override { box_ = box; }
   void save(Archive&) const override {}
   void load(const Archive&) override {}

@@ -1,4 +1,4 @@
-#include "src/protocols/prepare_params.hpp"
+#include "src/scene/prepare_params.hpp"
 
 #include "src/scene/reader.hpp"
 #include "src/scene/scene.hpp"

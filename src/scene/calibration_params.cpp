@@ -1,4 +1,4 @@
-#include "src/protocols/calibration_params.hpp"
+#include "src/scene/calibration_params.hpp"
 
 #include "src/scene/reader.hpp"
 
