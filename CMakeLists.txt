@@ -24,7 +24,13 @@ if(GRANUDIFF_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial nvecmanyvector)
+# SUNDIALS 6.x only: the ARKODE adapter uses the ERKStep API (ERKStepSetErrHandlerFn is gone in 7.0).
+find_package(SUNDIALS 6.4...<7 COMPONENTS arkode nvecserial nvecmanyvector)
+if(NOT SUNDIALS_FOUND)
+  message(FATAL_ERROR "granudiff needs SUNDIALS 6.x (6.4 or later, below 7.0; Debian 12: "
+    "libsundials-dev 6.4): the ARKODE adapter (integrators/arkode/) uses the ERKStep API, which "
+    "SUNDIALS 7 replaced. Found: ${SUNDIALS_CONSIDERED_VERSIONS}")
+endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
