@@ -1,22 +1,16 @@
 #include "integrators/baoab.hpp"
-#include "integrators/cached_forces.hpp"
 #include "integrators/half_kick.hpp"
 
 #include <cmath>
 
 namespace granudiff {
 
-void Baoab::step(State& state, Model& model) {
+void Baoab::advance(State& state, Model& model) {
   const Particles& p = model.particles();
   const auto& agitation = model.agitation();
-  const double h = dt_;
-  if (primed_step_ != state.step || forces_.force.cols() != state.size()) {
-    model.refresh_pairs(state);
-    model.evaluate(state, 0.0, forces_);
-    ++evaluations_;
-  }
-
-  half_kick(state, p, forces_, h); // B
+  const double h = dt();
+  Forces& forces = carried();
+  half_kick(state, p, forces, h); // B
   if (agitation) {
     state.position += (0.5 * h) * state.velocity; // A
     drift_velocity_ = state.velocity;             // v_B
@@ -30,31 +24,17 @@ void Baoab::step(State& state, Model& model) {
     // state keeps v_O for the last B.
     state.velocity.swap(drift_velocity_);
     model.refresh_pairs(state);
-    model.evaluate(state, h, forces_);
+    evaluate(model, state, h, forces);
     state.velocity.swap(drift_velocity_);
   } else {
     state.position += h * state.velocity; // A O A with O = identity
     model.refresh_pairs(state);
-    model.evaluate(state, h, forces_);
+    evaluate(model, state, h, forces);
   }
-  ++evaluations_;
-  commit_history(state, forces_);
-  half_kick(state, p, forces_, h); // B
+  commit_history(state, forces);
+  half_kick(state, p, forces, h); // B
   state.time += h;
   ++state.step;
-  primed_step_ = state.step;
-}
-
-void Baoab::save(Archive& out) const {
-  save_cache(out, "baoab.", forces_, primed_step_, evaluations_);
-}
-
-void Baoab::load(const Archive& in) {
-  load_cache(in, "baoab.", forces_, primed_step_, evaluations_);
-}
-
-const Forces& Baoab::end_forces(const State& state, const Model& model) {
-  return cached_end_forces(primed_step_ == state.step, forces_, fresh_, state, model);
 }
 
 } // namespace granudiff

@@ -12,14 +12,14 @@
 // omega_max = sqrt(1.5 Kn delta_max^{1/2} / m_eff), and the linear Verlet limit 2 / omega_max is
 // 2 sqrt(0.8 / 1.5) / 2.94321 = 0.4963 t_c at any v0 (Kn and m_eff cancel).
 //
-// kStepperLimit: the largest stable dt / t_c measured by `studies/stability/run` on repeated
-// head-on two-disk impacts (periodic box), where "unstable" is exit status 3 of a run
-// (non-finite values, an overlap above 20% of R_i + R_j, or the total energy of a scene without
-// energy input grown past kEnergyGrowth times its start). The run layer suggests
+// Each stepper's largest stable dt / t_c is its registry row's stability_limit
+// (integrators/stepper_traits.hpp), measured by `studies/stability/run` on repeated head-on
+// two-disk impacts (periodic box), where "unstable" is exit status 3 of a run (non-finite
+// values, an overlap above 20% of R_i + R_j, or the total energy of a scene without energy input
+// grown past kEnergyGrowth times its start); heun's and euler's (they gain energy at every
+// impact) are for the study's 3 time units (~13 impacts). The run layer suggests
 // kSuggestedFraction of the limit, lowered by damping_factor (src/run/stability.cpp).
-#include <algorithm>
 #include <cmath>
-#include <string_view>
 
 namespace granudiff {
 
@@ -38,20 +38,6 @@ inline double hertz_collision_time(double kn, double m_eff, double v0) {
 // gains energy numerically (the bounded oscillation of a stable stepper stays far below it).
 constexpr double kEnergyGrowth = 4.0;
 
-// Largest stable dt / t_c per stepper: the smallest over the head-on scenes at relative speed 40
-// with gamma_n = 0 and 5, at Kn = 2e5 and 2e7 (the stable end of the bisection bracket).
-// Measured by `studies/stability/run --quick` (studies/stability/limits-quick.csv). The
-// non-symplectic steppers (heun, euler) gain energy at every impact, so theirs are for the
-// study's 3 time units (~13 impacts) and shrink for longer conservative runs.
-struct StepperLimit {
-  std::string_view stepper;
-  double fraction;
-};
-inline constexpr StepperLimit kStepperLimit[] = {
-    {"verlet", 0.384}, {"heun", 0.123}, {"euler", 0.00546},
-    {"baoab", 0.384},  {"gjf", 0.384},  {"arkode", 0.901},
-};
-
 // The suggestion after an unstable run: this fraction of the measured limit. At 0.5 x verlet's
 // limit the energy of repeated elastic impacts random-walks by tens of per cent (the error of a
 // 4-step impact depends on where in a step contact begins); at 0.25 it stays within a per cent
@@ -64,16 +50,6 @@ inline double damping_factor(double gamma_n, double kn, double m_eff, double v0)
   const double omega = std::sqrt(1.5 * kn * std::sqrt(hertz_max_overlap(kn, m_eff, v0)) / m_eff);
   const double zeta = gamma_n / (2 * m_eff * omega);
   return std::sqrt(1 + zeta * zeta) - zeta;
-}
-
-// The measured limit of `stepper` (the smallest of the table for an unknown name).
-inline double stepper_limit_fraction(std::string_view stepper) {
-  double smallest = 1e300;
-  for (const StepperLimit& l : kStepperLimit) {
-    if (l.stepper == stepper) return l.fraction;
-    smallest = std::min(smallest, l.fraction);
-  }
-  return smallest;
 }
 
 } // namespace granudiff

@@ -6,10 +6,11 @@
 // commit_history, and the agitation parameters. It owns only its scratch space. After step()
 // returns, positions, velocities, spins and histories all refer to time t + dt, so every
 // observer works with every stepper. A stepper knows nothing of scenes, files or the CLI.
-#include "integrators/stepper_options.hpp"
+#include "integrators/stepper_traits.hpp"
 #include "models/model.hpp"
 #include "src/core/archive.hpp"
 #include "src/core/state.hpp"
+#include "src/scene/stepper_params.hpp"
 
 #include <map>
 #include <memory>
@@ -67,14 +68,10 @@ private:
   Forces end_forces_;
 };
 
-// Names accepted by integrator.stepper.
-const std::vector<std::string>& stepper_names();
-
-// Throws InputError for an unknown stepper name, or an option value the stepper rejects
-// (e.g. an unknown ARKODE table), listing the valid ones.
-void validate_stepper_options(const StepperOptions& options);
-
-// A stepper from validated options.
+// The registry (integrators/stepper_registry.cpp), one row per StepperKind.
+// A stepper from options (validate_stepper_options first: InputError for a bad name).
 std::unique_ptr<Stepper> make_stepper(const StepperOptions& options);
+// What the stepper claims of itself (integrators/stepper_traits.hpp).
+const StepperTraits& stepper_traits(StepperKind kind);
 
 } // namespace granudiff

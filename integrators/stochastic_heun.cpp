@@ -1,22 +1,14 @@
 #include "integrators/stochastic_heun.hpp"
-#include "integrators/cached_forces.hpp"
 #include "src/core/threads.hpp"
-
-#include <cmath>
 
 namespace granudiff {
 
-void StochasticHeun::step(State& state, Model& model) {
+void StochasticHeun::advance(State& state, Model& model) {
   const Particles& p = model.particles();
   const auto& agitation = model.agitation();
-  const double h = dt_;
+  const double h = dt();
   const int n = state.size();
-  if (primed_step_ != state.step || start_.force.cols() != n) {
-    model.refresh_pairs(state);
-    model.evaluate(state, 0.0, start_);
-    ++evaluations_;
-    commit_history(state, start_); // the stored history, projected at the current geometry
-  }
+  Forces& start = carried(); // stage 1: forces, torques, slip rates at y^n
 
   const double gamma = agitation ? agitation->gamma : 0.0;
   if (agitation) set_kicks(*agitation, p, state.step, h, 1.0, kick_);
@@ -36,8 +28,8 @@ void StochasticHeun::step(State& state, Model& model) {
     const double* x = state.position.data();
     const double* v = state.velocity.data();
     const double* w = state.omega.data();
-    const double* force = start_.force.data();
-    const double* torque = start_.torque.data();
+    const double* force = start.force.data();
+    const double* torque = start.torque.data();
     double* drift = drift_.data();
     double* px = predictor_.position.data();
     double* pv = predictor_.velocity.data();
@@ -63,9 +55,8 @@ void StochasticHeun::step(State& state, Model& model) {
   predictor_.history.resize(np);
 #pragma omp parallel for schedule(static) if (np >= kParallelMin)
   for (std::int64_t k = 0; k < np; ++k)
-    predictor_.history[k] = state.history[k] + h * start_.slip_rate[k];
-  model.evaluate(predictor_, 0.0, predicted_); // projects s~ on the predicted cap
-  ++evaluations_;
+    predictor_.history[k] = state.history[k] + h * start.slip_rate[k];
+  evaluate(model, predictor_, 0.0, predicted_); // projects s~ on the predicted cap
 
   // Corrector: from the step's start, averaging the two drifts, with the same kick.
   const double half = 0.5 * h;
@@ -76,7 +67,7 @@ void StochasticHeun::step(State& state, Model& model) {
     const double* drift = drift_.data();
     const double* pv = predictor_.velocity.data();
     const double* force = predicted_.force.data();
-    const double* torque = start_.torque.data();
+    const double* torque = start.torque.data();
     const double* ptorque = predicted_.torque.data();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (int i = 0; i < n; ++i) {
@@ -90,29 +81,15 @@ void StochasticHeun::step(State& state, Model& model) {
   }
 #pragma omp parallel for schedule(static) if (np >= kParallelMin)
   for (std::int64_t k = 0; k < np; ++k)
-    state.history[k] += half * (start_.slip_rate[k] + predicted_.slip_rate[k]);
+    state.history[k] += half * (start.slip_rate[k] + predicted_.slip_rate[k]);
   state.time += h;
   ++state.step;
 
   // Step boundary: refresh the list, project s' (commit) and keep the forces as the next
   // step's stage 1.
   model.refresh_pairs(state);
-  model.evaluate(state, 0.0, start_);
-  ++evaluations_;
-  commit_history(state, start_);
-  primed_step_ = state.step;
-}
-
-void StochasticHeun::save(Archive& out) const {
-  save_cache(out, "heun.", start_, primed_step_, evaluations_);
-}
-
-void StochasticHeun::load(const Archive& in) {
-  load_cache(in, "heun.", start_, primed_step_, evaluations_);
-}
-
-const Forces& StochasticHeun::end_forces(const State& state, const Model& model) {
-  return cached_end_forces(primed_step_ == state.step, start_, fresh_, state, model);
+  evaluate(model, state, 0.0, start);
+  commit_history(state, start);
 }
 
 } // namespace granudiff

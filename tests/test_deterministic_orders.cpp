@@ -28,7 +28,8 @@
 //  - Sliding friction F_t = mu F_n is smooth while it slides; the frictional case asserts a lower
 //    bound, the scheme's order on smooth stretches capped at 5/2, since the error there need not
 //    be in its asymptotic regime.
-// Rows for steppers not registered in this build are predictions, asserted once they are.
+// The expected orders are each stepper's registry row (CollisionOrders, the reasons beside it in
+// integrators/stepper_registry.cpp).
 #include "integrators/arkode/arkode_erk.hpp"
 #include "tests/problems/steppers.hpp"
 #include "tests/problems/two_disk.hpp"
@@ -60,24 +61,6 @@ double delta_max(double v0) {
 double contact_time(double v0) {
   return 2 * 0.4 * gsl_sf_beta(0.4, 0.5) * delta_max(v0) / v0;
 }
-
-struct Expected {
-  double elastic, damped;        // fitted slope within 0.3
-  double frictional_min;         // fitted slope at least this minus 0.3
-  bool elastic_at_least = false; // elastic: slope at least `elastic` - 0.3 (no clean power law)
-};
-// Keyed by stepper name (see the header for the reasons).
-const std::map<std::string, Expected> kExpected = {
-    {"verlet", {2.5, 1.0, 2.0}},
-    {"arkode", {2.5, 2.5, 2.5}}, // default table dormand-prince, fixed step
-    // Stochastic Heun is second order; on the elastic restitution its leading terms partly
-    // cancel and the local slopes rise from 3.1 to 4.4 over t_c/32 .. t_c/512 (errors 3.5e-4 to
-    // 1.7e-8): no single power to fit, so only its order 2 is asserted, as a lower bound.
-    {"heun", {2.0, 1.0, 2.0, true}},
-    {"euler", {1.0, 1.0, 1.0}},
-    {"baoab", {2.5, 1.0, 1.0}}, // without agitation BAOAB is velocity Verlet
-    {"gjf", {2.5, 1.0, 1.0}},   // without agitation G-JF is Stoermer-Verlet
-};
 
 // Least-squares slope of log(err) against log(dt).
 double fitted_slope(const std::vector<double>& dt, const std::vector<double>& err) {
@@ -201,19 +184,7 @@ double collision_slope(const Impact& im, const std::string& stepper, const Outco
   return slope;
 }
 
-bool registered(const std::string& name) {
-  const auto& names = granudiff::test::steppers_under_test();
-  return std::find(names.begin(), names.end(), name) != names.end();
-}
-
 } // namespace
-
-TEST_CASE("every registered stepper has an expected-order row", "[orders]") {
-  for (const auto& name : granudiff::test::steppers_under_test()) {
-    CAPTURE(name);
-    CHECK(kExpected.count(name) == 1);
-  }
-}
 
 // Reference: GSL rk8pd on the overlap ODE (tolerance 1e-14, checked against 1e-12); fitted
 // slope over dt = t_c / {32 ... 512} within 0.3 of the row's elastic and damped orders.
@@ -223,8 +194,8 @@ TEST_CASE("head-on collisions: restitution and final velocities converge at the 
   const Outcome elastic = head_on_reference(0.0), damped = head_on_reference(5.0);
   REQUIRE(std::abs(elastic[0] - 1) < 1e-12); // the elastic impact conserves energy exactly
   REQUIRE(damped[0] < 0.95);                 // and the damping acts
-  for (const auto& [name, expected] : kExpected) {
-    if (!registered(name)) continue;
+  for (const auto& name : granudiff::test::steppers_under_test()) {
+    const granudiff::CollisionOrders& expected = granudiff::test::traits(name).collision;
     DYNAMIC_SECTION(name << ", elastic") {
       const double slope = collision_slope({0.0, 0.0, 0.0}, name, elastic);
       if (expected.elastic_at_least)
@@ -263,8 +234,8 @@ TEST_CASE("sliding oblique collision: the error falls at least at the expected o
   REQUIRE(distance(ref, adaptive) < 1e-9);
   REQUIRE(std::abs(ref[6]) > 0.1); // friction spun the large disk up
   REQUIRE(ref[0] < 1);             // and took energy out of the normal motion's partner
-  for (const auto& [name, expected] : kExpected) {
-    if (!registered(name)) continue;
+  for (const auto& name : granudiff::test::steppers_under_test()) {
+    const granudiff::CollisionOrders& expected = granudiff::test::traits(name).collision;
     DYNAMIC_SECTION(name) {
       CHECK(collision_slope(sliding, name, ref) > expected.frictional_min - 0.3);
     }

@@ -33,7 +33,7 @@
 #include <vector>
 
 using namespace granudiff;
-using granudiff::test::StepperTraits;
+using granudiff::test::TestedStepper;
 using granudiff::test::traits;
 
 namespace {
@@ -65,7 +65,7 @@ struct FreeDisks {
   }
   double gh() const { return gamma * dt; }
   // Exact stationary <v^2> of the stepper's discrete scheme (both components).
-  double exact_v2(const StepperTraits& tr) const { return tr.free_v2(Gamma, gamma, mass, dt); }
+  double exact_v2(const TestedStepper& tr) const { return tr.free_v2(Gamma, gamma, mass, dt); }
   double continuum_v2() const { return Gamma / (2 * gamma * mass * mass); }
 };
 
@@ -117,7 +117,7 @@ Averages run_free(const FreeDisks& fd, double decay, int burn_in, int samples) {
 
 // The known one-step decays and stationary <v^2> of all rows, for the "pins the scheme" checks.
 std::vector<double> other_values(const std::string& stepper, double own,
-                                 double (*value)(const StepperTraits&)) {
+                                 double (*value)(const TestedStepper&)) {
   std::vector<double> out;
   for (const auto& row : granudiff::test::stepper_traits_table())
     if (row.name != stepper && row.free_disk_known()) {
@@ -138,7 +138,7 @@ TEST_CASE("free disks: each stepper's one-step map gives its documented closed-f
           "[agitation][free][formula]") {
   const double Gamma = 0.04, gamma = 2, m = 1.5;
   for (const auto& stepper : granudiff::test::steppers_under_test()) {
-    const StepperTraits& tr = traits(stepper);
+    const TestedStepper& tr = traits(stepper);
     DYNAMIC_SECTION(stepper) {
       if (!tr.free_disk_known()) {
         WARN(stepper << ": free-disk map unknown (" << tr.free_disk_unknown
@@ -148,12 +148,22 @@ TEST_CASE("free disks: each stepper's one-step map gives its documented closed-f
       for (const double h : {1e-3, 0.05, 0.25, 0.6}) {
         const double g = gamma * h, continuum = Gamma / (2 * gamma * m * m);
         double closed = NAN;
-        // arkode (lie): verlet's AR(1) to the table's accuracy in exp(-gamma h).
-        if (stepper == "verlet" || stepper == "arkode")
+        switch (stepper_kind(stepper)) {
+        case StepperKind::verlet:
+        case StepperKind::arkode: // lie: verlet's AR(1) to the table's accuracy in exp(-gamma h)
           closed = Gamma * h / (m * m * (1 - std::exp(-2 * g)));
-        if (stepper == "euler") closed = Gamma / (gamma * m * m * (2 - g));
-        if (stepper == "heun") closed = continuum * (2 - g) / (2 - g + g * g / 2);
-        if (stepper == "baoab" || stepper == "gjf") closed = continuum;
+          break;
+        case StepperKind::euler:
+          closed = Gamma / (gamma * m * m * (2 - g));
+          break;
+        case StepperKind::heun:
+          closed = continuum * (2 - g) / (2 - g + g * g / 2);
+          break;
+        case StepperKind::baoab:
+        case StepperKind::gjf:
+          closed = continuum;
+          break;
+        }
         CAPTURE(h, closed, tr.free_v2(Gamma, gamma, m, h));
         if (std::isnan(closed)) {
           FAIL("no documented closed form for stepper " << stepper << " in this test");
@@ -178,7 +188,7 @@ TEST_CASE("free disks: stationary <v^2> is each scheme's exact discrete value at
           "[agitation][free]") {
   for (const auto& stepper : granudiff::test::steppers_under_test())
     for (const std::string noise : {"uniform", "gaussian"}) {
-      const StepperTraits& tr = traits(stepper);
+      const TestedStepper& tr = traits(stepper);
       DYNAMIC_SECTION(stepper << " with " << noise << " noise") {
         FreeDisks fd;
         fd.stepper = stepper;
@@ -198,7 +208,7 @@ TEST_CASE("free disks: stationary <v^2> is each scheme's exact discrete value at
           CAPTURE(v2.mean, v2.se, exact, continuum, (v2.mean - exact) / v2.se);
           CHECK(std::abs(v2.mean - exact) < 3 * v2.se);
           std::vector<double> others = other_values(
-              stepper, exact, [](const StepperTraits& r) { return FreeDisks{}.exact_v2(r); });
+              stepper, exact, [](const TestedStepper& r) { return FreeDisks{}.exact_v2(r); });
           others.push_back(2 * continuum); // the seed's printed 2 Gamma
           if (std::abs(exact / continuum - 1) > 1e-9) others.push_back(continuum);
           for (const double other : others) {
@@ -225,7 +235,7 @@ TEST_CASE("free disks: stationary <v^2> is each scheme's exact discrete value at
           const MeanSe lag = over_disks(a.lag_residual);
           CAPTURE(decay, lag.mean, lag.se, lag.mean / lag.se);
           CHECK(std::abs(lag.mean) < 3 * lag.se);
-          for (const double other : other_values(stepper, decay, [](const StepperTraits& r) {
+          for (const double other : other_values(stepper, decay, [](const TestedStepper& r) {
                  return r.decay(FreeDisks{}.gh());
                })) {
             const double residual = (decay - other) * v2.mean;
@@ -245,7 +255,7 @@ TEST_CASE("free disks: mass 2 gives a quarter of the m = 1 stationary <v^2> (3 S
           "velocities (1e-12)",
           "[agitation][free]") {
   for (const auto& stepper : granudiff::test::steppers_under_test()) {
-    const StepperTraits& tr = traits(stepper);
+    const TestedStepper& tr = traits(stepper);
     DYNAMIC_SECTION(stepper) {
       FreeDisks fd;
       fd.stepper = stepper;
@@ -342,7 +352,7 @@ TEST_CASE("free disks: one-step kicks from rest are bounded by kick_scale sqrt(G
       }
     }
   for (const auto& stepper : granudiff::test::steppers_under_test()) {
-    const StepperTraits& tr = traits(stepper);
+    const TestedStepper& tr = traits(stepper);
     for (const double mass : {1.0, 2.0})
       for (const std::string noise : {"uniform", "gaussian"}) {
         DYNAMIC_SECTION(stepper << " with m = " << mass << " and " << noise << " noise") {

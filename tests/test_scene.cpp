@@ -81,7 +81,7 @@ TEST_CASE("scene: defaults are filled in and recorded in Scene::resolved", "[sce
   CHECK(s.mu == 0.1);
   CHECK(s.gamma_n == 5.0);
   CHECK(!s.agitation);
-  CHECK(s.integrator.name == "verlet");
+  CHECK(s.integrator.stepper == StepperKind::verlet);
   CHECK(s.integrator.dt == 5e-4);
   CHECK(s.skin == 0.3);
   CHECK(s.steps == 10);
@@ -138,7 +138,7 @@ TEST_CASE("scene: --set overrides - bare words as strings - TOML integers as num
     CHECK(s.velocity(0, 0) == 1.0);
     CHECK(s.velocity(0, 1) == -1.0);
     CHECK(s.velocity(1, 0) == 0.0);
-    CHECK(s.integrator.name == "verlet");
+    CHECK(s.integrator.stepper == StepperKind::verlet);
     CHECK(s.steps == 7);
     CHECK(s.skin == 0.25);
     CHECK(resolved_number(s, "contact.mu") == 0.3);

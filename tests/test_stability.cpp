@@ -101,8 +101,8 @@ TEST_CASE("verlet's limit on a jammed packing at rest is the linear 2 / omega_ma
 TEST_CASE("repeated elastic impacts at the suggested dt do not trip the energy check") {
   // The study's scene "two-disk v=40 elastic": head-on at relative speed 40, periodic 10 x 10.
   const double v = 40, m_eff = 0.5, kn = 2e5;
-  const double dt =
-      kSuggestedFraction * stepper_limit_fraction("verlet") * hertz_collision_time(kn, m_eff, v);
+  const double dt = kSuggestedFraction * stepper_traits(StepperKind::verlet).stability_limit *
+                    hertz_collision_time(kn, m_eff, v);
   const std::string text =
       "[system]\nn = 2\nbox = [10.0, 10.0]\n[contact]\nkn = 2e5\nmu = 0.1\ngamma_n = 0.0\n"
       "[initial]\nposition = [[4.0, 5.0], [5.3, 5.0]]\nvelocity = [[20.0, 0.0], [-20.0, 0.0]]\n"

@@ -52,15 +52,15 @@ std::vector<Row> rows() {
   std::vector<Row> out;
   for (const auto& name : steppers_under_test()) {
     StepperOptions o;
-    o.name = name;
+    o.stepper = stepper_kind(name);
     out.push_back({name, o});
   }
   StepperOptions strang;
-  strang.name = "arkode";
+  strang.stepper = StepperKind::arkode;
   strang.splitting = "strang";
   out.push_back({"arkode strang", strang});
   StepperOptions adaptive;
-  adaptive.name = "arkode";
+  adaptive.stepper = StepperKind::arkode;
   adaptive.adaptive = true;
   out.push_back({"arkode adaptive", adaptive, true});
   return out;

@@ -57,7 +57,7 @@ TEST_CASE("Switching integrator.stepper changes no other input: same resolved sc
   for (const auto& name : steppers_under_test()) {
     INFO("stepper " << name);
     const Scene scene = parse_scene(kAgitatedScene, {"integrator.stepper=" + name});
-    CHECK(scene.integrator.name == name);
+    CHECK(stepper_name(scene.integrator.stepper) == name);
     CHECK(scene.resolved["integrator"]["stepper"].value<std::string>() == name);
     CHECK(without_stepper(scene) == without_stepper(base));
     CHECK(scene.integrator.dt == base.integrator.dt);
@@ -109,11 +109,10 @@ TEST_CASE("An unknown stepper name is an InputError naming integrator.stepper an
     for (const auto& name : stepper_names())
       CHECK(what.find(name) != std::string::npos);
   }
+  CHECK_THROWS_AS(stepper_kind("Heun"), InputError); // names are case-sensitive
   StepperOptions o;
-  o.name = "Heun"; // names are case-sensitive
-  CHECK_THROWS_AS(make_stepper(o), InputError);
-  for (const char* name : {"verlet", "heun", "euler", "baoab", "gjf"}) {
-    o.name = name;
+  for (const auto& name : stepper_names()) {
+    o.stepper = stepper_kind(name);
     CHECK(make_stepper(o)->name() == name);
   }
 }

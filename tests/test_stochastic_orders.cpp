@@ -179,7 +179,7 @@ std::array<double, 2> normals(const CounterRng& rng, std::uint64_t counter, std:
 
 std::unique_ptr<Stepper> stepper_for(const std::string& name, double h) {
   StepperOptions o;
-  o.name = name;
+  o.stepper = stepper_kind(name);
   o.dt = h;
   return make_stepper(o);
 }

@@ -179,7 +179,7 @@ namespace {
 // with tau_c = (4/5) B(2/5, 1/2) = 2.943 and N = t_c/dt steps per contact, whatever v0 (Hertz
 // impacts are self-similar). Measured 2.7886e-3 at N = 2000 (C/N = 2.7838e-3). The bound then
 // holds from N = 55700 on; first-order steppers are checked at 64 x 2000 = 128000.
-int restitution_steps(const granudiff::test::StepperTraits& tr) {
+int restitution_steps(const granudiff::test::TestedStepper& tr) {
   return tr.symplectic || tr.collision_order() >= 2 ? 2000 : 128000;
 }
 

@@ -2,8 +2,9 @@
 
 #include "integrators/arkode/contact_roots.hpp"
 #include "integrators/arkode/erk_core.hpp"
+#include "integrators/arkode/erk_tables.hpp"
+#include "integrators/arkode/resume.hpp"
 #include "integrators/arkode/state_vector.hpp"
-#include "src/core/errors.hpp"
 
 #include <algorithm>
 #include <array>
@@ -14,88 +15,10 @@ namespace granudiff {
 
 using namespace arkode;
 
-namespace {
-
-struct Table {
-  const char* name;
-  ARKODE_ERKTableID id;
-  int order;
-};
-
-// Every table here ends at c = 1 or is immune; all run with the postprocess hook, which is
-// what makes SUNDIALS 6.4 recompute f(t_{n+1}, y_{n+1}) instead of reusing a wrong stage.
-constexpr Table kTables[] = {
-    {"heun-euler", ARKODE_HEUN_EULER_2_1_2, 2},
-    {"bogacki-shampine", ARKODE_BOGACKI_SHAMPINE_4_2_3, 3},
-    {"dormand-prince", ARKODE_DORMAND_PRINCE_7_4_5, 5},
-    {"verner", ARKODE_VERNER_8_5_6, 6},      // Verner 6(5), 8 stages
-    {"fehlberg", ARKODE_FEHLBERG_13_7_8, 8}, // Fehlberg 8(7), 13 stages
-};
-
-const Table* find_table(const std::string& name) {
-  for (const Table& t : kTables)
-    if (name == t.name) return &t;
-  return nullptr;
-}
-
-std::string join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& k : names)
-    out += (out.empty() ? "\"" : ", \"") + k + "\"";
-  return out;
-}
-
-// ERKStep's own counters (they cannot be set: a resumed run keeps offsets).
-struct ErkCounts {
-  long steps = 0, attempts = 0, rhs_evaluations = 0, error_test_failures = 0;
-};
-
-ErkCounts erk_counts(void* mem) {
-  ErkCounts c;
-  if (!mem) return c;
-  long expsteps = 0, accsteps = 0;
-  ERKStepGetTimestepperStats(mem, &expsteps, &accsteps, &c.attempts, &c.rhs_evaluations,
-                             &c.error_test_failures);
-  ERKStepGetNumSteps(mem, &c.steps);
-  return c;
-}
-
-// What a checkpoint tells the first step of a resumed run (ArkodeErk::load).
-struct Resume {
-  ErkCounts offset;          // ERKStep's counters at the checkpoint
-  bool would_resize = false; // the uninterrupted run resizes ARKODE at its next step
-  bool would_reset = false;  // ... or resets it (a kick or a list rebuild since)
-  double time = 0;           // else ARKODE's own time t_n there (it may lag State::time by ulps)
-  double step_size = 0;      // ARKODE's current step size (adaptive)
-  bool has_directions = false;
-  std::array<int, 2> directions{0, 0}; // root directions in force (two-disk scenes)
-};
-
-} // namespace
-
-const std::vector<std::string>& arkode_table_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> out;
-    for (const Table& t : kTables)
-      out.push_back(t.name);
-    return out;
-  }();
-  return names;
-}
-
-int arkode_table_order(const std::string& table) {
-  const Table* t = find_table(table);
-  return t ? t->order : 0;
-}
-
-void validate_arkode_options(const StepperOptions& o) {
-  if (!find_table(o.table))
-    throw InputError("integrator.table", "\"" + o.table + "\"",
-                     "must be one of " + join(arkode_table_names()));
-}
+namespace {} // namespace
 
 struct ArkodeErk::Impl : ErkCore {
-  const Table* table;
+  const ErkTable& table;
   double gamma = 0; // background damping rate (0 without agitation)
   Forces forces, projected;
 
@@ -112,6 +35,7 @@ struct ArkodeErk::Impl : ErkCore {
 
   // Counters (ERKStep's own are read from it, plus `offset` after a resume).
   long rhs_calls = 0, projections = 0;
+  long resets = 0; // ERKStepReset and ERKStepResize calls here (ContactRoots counts its own)
   ErkCounts offset;
   std::optional<Resume> resume; // set by load(), used by the next step
 
@@ -121,9 +45,7 @@ struct ArkodeErk::Impl : ErkCore {
   Forces end;
   std::int64_t end_step = -1;
 
-  explicit Impl(const StepperOptions& o) : ErkCore(o), table(find_table(o.table)) {
-    validate_arkode_options(o);
-  }
+  explicit Impl(const StepperOptions& o) : ErkCore(o), table(erk_table(o.table)) {}
 
   // ---- the model as ARKODE sees it ----------------------------------------------------------
 
@@ -170,21 +92,21 @@ struct ArkodeErk::Impl : ErkCore {
     ErkCore* core = this;
     check(ERKStepSetErrHandlerFn(m, error_fn, core), "ERKStepSetErrHandlerFn");
     check(ERKStepSetUserData(m, core), "ERKStepSetUserData");
-    check(ERKStepSetTableNum(m, table->id), "ERKStepSetTableNum");
+    check(ERKStepSetTableNum(m, table.id), "ERKStepSetTableNum");
     check(ERKStepSetPostprocessStepFn(m, project_fn), "ERKStepSetPostprocessStepFn");
     // Cubic Hermite needs only f at both ends of a step, which ERK has anyway.
     check(ERKStepSetInterpolantDegree(m, 3), "ERKStepSetInterpolantDegree");
     check(ERKStepSetMaxNumSteps(m, 1000000), "ERKStepSetMaxNumSteps");
-    if (options.adaptive) {
-      check(ERKStepSStolerances(m, options.rtol, options.atol), "ERKStepSStolerances");
-      check(ERKStepSetMaxStep(m, options.dt), "ERKStepSetMaxStep");
-      check(ERKStepSetInitStep(m, options.dt), "ERKStepSetInitStep");
+    if (options_.adaptive) {
+      check(ERKStepSStolerances(m, options_.rtol, options_.atol), "ERKStepSStolerances");
+      check(ERKStepSetMaxStep(m, options_.dt), "ERKStepSetMaxStep");
+      check(ERKStepSetInitStep(m, options_.dt), "ERKStepSetInitStep");
     } else {
-      check(ERKStepSetFixedStep(m, options.dt), "ERKStepSetFixedStep");
+      check(ERKStepSetFixedStep(m, options_.dt), "ERKStepSetFixedStep");
     }
     if (roots) {
       contact_roots.enable();
-      contact_roots.set_directions();
+      contact_roots.set_directions(*state);
     }
   }
 
@@ -196,21 +118,21 @@ struct ArkodeErk::Impl : ErkCore {
   }
 
   void reset(double t) {
-    if (options.adaptive) { // start from the last step size, not ARKODE's estimate
+    if (options_.adaptive) { // start from the last step size, not ARKODE's estimate
       double h = 0;
       check(ERKStepGetCurrentStep(mem.get(), &h), "ERKStepGetCurrentStep");
       if (h > 0)
-        check(ERKStepSetInitStep(mem.get(), std::min(h, options.dt)), "ERKStepSetInitStep");
+        check(ERKStepSetInitStep(mem.get(), std::min(h, options_.dt)), "ERKStepSetInitStep");
     }
     check(ERKStepReset(mem.get(), t, y.get()), "ERKStepReset");
     ++resets;
-    if (roots) contact_roots.set_directions();
+    if (roots) contact_roots.set_directions(*state);
   }
 
   // ---- one macro step -------------------------------------------------------------------------
 
   void integrate(double t0, double t1) {
-    if (roots) return contact_roots.integrate(t0, t1);
+    if (roots) return contact_roots.integrate(*state, *model, t0, t1);
     void* m = mem.get();
     double tret = t0;
     check(ERKStepSetStopTime(m, t1), "ERKStepSetStopTime");
@@ -220,7 +142,7 @@ struct ArkodeErk::Impl : ErkCore {
   // A kick changes v, so also F_n (normal damping) and the cap: the histories are projected
   // again, onto the cap after the kick.
   void kick(const Agitation& a, double fraction) {
-    add_kicks(a, model->particles(), state->step, options.dt, fraction, state->velocity);
+    add_kicks(a, model->particles(), state->step, options_.dt, fraction, state->velocity);
     if (!state->history.empty()) {
       model->evaluate(*state, 0.0, projected);
       ++projections;
@@ -234,21 +156,19 @@ struct ArkodeErk::Impl : ErkCore {
   // on with its own memory, and the counters are made those of the uninterrupted run.
   void create_resumed(const State& s, bool resets_anyway) {
     const Resume& r = *resume;
-    const bool at_state_time = r.would_reset || r.would_resize;
+    const bool at_state_time = r.at_state_time();
     create(at_state_time ? s.time : r.time);
-    if (options.adaptive && r.step_size > 0)
-      check(ERKStepSetInitStep(mem.get(), std::min(r.step_size, options.dt)), "ERKStepSetInitStep");
+    if (options_.adaptive && r.step_size > 0)
+      check(ERKStepSetInitStep(mem.get(), std::min(r.step_size, options_.dt)),
+            "ERKStepSetInitStep");
     if (roots && !at_state_time && r.has_directions) contact_roots.set_directions(r.directions);
     offset = r.offset;
-    // What the uninterrupted run does here (step() below): a resize, then a reset only for a
-    // Strang half kick; else one reset if anything changed y behind ARKODE's back (a kick, a
-    // rebuild, a Strang half kick), else nothing. Any of them costs it one evaluation f(y_n) in
-    // the next ARKODE step. This run creates ARKODE (one evaluation f(y_n)) and resets only for
-    // a Strang half kick. Without a reset or resize the uninterrupted run reuses the f(y_n) it
-    // made at the end of its last step (before the checkpoint, and counted there): the same
-    // evaluation, so it is counted once here too.
-    const long uninterrupted =
-        r.would_resize ? 1 + (resets_anyway ? 1 : 0) : (r.would_reset || resets_anyway ? 1 : 0);
+    // What the uninterrupted run does here (Resume::uninterrupted_resets): any reset or resize
+    // costs it one evaluation f(y_n) in the next ARKODE step. This run creates ARKODE (one
+    // evaluation f(y_n)) and resets only for a Strang half kick. Without a reset or resize the
+    // uninterrupted run reuses the f(y_n) it made at the end of its last step (before the
+    // checkpoint, and counted there): the same evaluation, so it is counted once here too.
+    const long uninterrupted = r.uninterrupted_resets(resets_anyway);
     resets += uninterrupted - (resets_anyway ? 1 : 0);
     if (uninterrupted == 0) {
       --offset.rhs_evaluations;
@@ -275,11 +195,10 @@ struct ArkodeErk::Impl : ErkCore {
       scratch.pair_index = s.pair_index;
       builds_seen = builds;
     }
-    const bool strang_kick = agitation && options.splitting == "strang";
+    const bool strang_kick = agitation && options_.splitting == "strang";
     if (!mem) {
       // Root finding needs the model's event functions (the gap and, with damping, the clamp).
-      md.event_functions(s, events);
-      roots = s.size() == 2 && events.size() == 2;
+      roots = s.size() == 2 && event_values(s).size() == 2;
       y.wrap(s, ctx.get());
       if (resume)
         create_resumed(s, strang_kick);
@@ -304,11 +223,11 @@ struct ArkodeErk::Impl : ErkCore {
     if (dirty) reset(s.time);
     needs_reset = false;
 
-    const double t0 = s.time, t1 = s.time + options.dt;
+    const double t0 = s.time, t1 = s.time + options_.dt;
     integrate(t0, t1);
 
     projected_at_end = false; // only the final kick's projection is at the returned state
-    if (agitation) kick(*agitation, options.splitting == "strang" ? 0.5 : 1.0);
+    if (agitation) kick(*agitation, options_.splitting == "strang" ? 0.5 : 1.0);
     s.time = t1;
     ++s.step;
     primed_step = s.step;
@@ -336,7 +255,7 @@ struct ArkodeErk::Impl : ErkCore {
     out["integrator/rhs_evaluations"] = double(c.rhs_evaluations);
     out["integrator/error_test_failures"] = double(c.error_test_failures);
     out["integrator/projections"] = double(projections);
-    out["integrator/resets"] = double(resets);
+    out["integrator/resets"] = double(resets + contact_roots.resets());
     out["integrator/root_returns"] = double(contact_roots.root_returns());
     return out;
   }
@@ -347,7 +266,8 @@ struct ArkodeErk::Impl : ErkCore {
     const ErkCounts c = totals();
     out.put_ints("arkode.erk_counts",
                  {c.steps, c.attempts, c.rhs_evaluations, c.error_test_failures});
-    out.put_ints("arkode.counts", {rhs_calls, projections, resets, contact_roots.root_returns()});
+    out.put_ints("arkode.counts", {rhs_calls, projections, resets + contact_roots.resets(),
+                                   contact_roots.root_returns()});
     out.put_int("arkode.started", mem ? 1 : 0);
     out.put_int("arkode.would_reset", needs_reset || rebuilt_at_end);
     out.put_int("arkode.would_resize", resize_next);
@@ -381,19 +301,10 @@ struct ArkodeErk::Impl : ErkCore {
     rhs_calls = k[0];
     projections = k[1];
     resets = k[2];
-    contact_roots.set_root_returns(k[3]);
+    contact_roots.set_counts(k[3]);
     offset = ErkCounts{e[0], e[1], e[2], e[3]};
     if (in.get_int("arkode.started")) {
-      Resume r;
-      r.offset = offset;
-      r.would_reset = in.get_int("arkode.would_reset") != 0;
-      r.would_resize = in.get_int("arkode.would_resize") != 0;
-      r.time = in.get_real("arkode.time");
-      r.step_size = in.get_real("arkode.step_size");
-      r.has_directions = in.get_int("arkode.roots") != 0;
-      const auto& d = in.get_ints("arkode.root_directions");
-      r.directions = {static_cast<int>(d.at(0)), static_cast<int>(d.at(1))};
-      resume = r;
+      resume = read_resume(in, offset);
     }
     const auto& kind = in.get_ints("arkode.event_kind");
     const auto& time = in.get_reals("arkode.event_time");

@@ -21,33 +21,39 @@ namespace granudiff::arkode {
 
 class ContactRoots {
 public:
+  // `core`: the stepper's SUNDIALS handles (memory, vector, checks); never its fields.
   explicit ContactRoots(ErkCore& core) : core_(core) {}
 
   // Root finding on (after ERKStepCreate or a restep without it).
   void enable();
-  // Root directions from the signs of the event functions at the State, or, after a root, the
+  // Root directions from the signs of the event functions at `state`, or, after a root, the
   // reverse of the crossing found.
-  void set_directions(const std::array<int, 2>* found = nullptr);
+  void set_directions(const State& state, const std::array<int, 2>* found = nullptr);
   // Given directions (restored from a checkpoint).
   void set_directions(const std::array<int, 2>& direction);
   const std::array<int, 2>& directions() const { return direction_; }
 
-  // One macro step from t0 to t1 in ARKODE's one-step mode, restarting at every root.
-  void integrate(double t0, double t1);
+  // One macro step of `state` (the State ARKODE's vector wraps) from t0 to t1 in ARKODE's
+  // one-step mode, restarting at every root.
+  void integrate(State& state, const Model& model, double t0, double t1);
 
   long root_returns() const { return root_returns_; }
-  void set_root_returns(long n) { root_returns_ = n; }
+  long resets() const { return resets_; } // ERKStepReset calls made here
+  // Counters restored from a checkpoint (the resets are then counted by the stepper).
+  void set_counts(long root_returns) {
+    root_returns_ = root_returns;
+    resets_ = 0;
+  }
   // Events located since the last take(); pending() for checkpoints.
   std::vector<ContactEvent> take();
   const std::vector<ContactEvent>& pending() const { return events_; }
   void set_pending(std::vector<ContactEvent> e) { events_ = std::move(e); }
 
 private:
-  double handle_root(double t_root, double t_end);
-  void restep_to(double t);
-  void save_prev(double t);
-  double gap_rate() const;
-  ContactEvent event(ContactEvent::Kind kind, double time) const;
+  double handle_root(State& state, const Model& model, double t_root, double t_end);
+  void restep_to(State& state, double t);
+  void save_prev(const State& state, double t);
+  void reset_at(double t);
   static int root_fn(sunrealtype, N_Vector v, sunrealtype* g, void* data);
 
   ErkCore& core_;
@@ -55,6 +61,7 @@ private:
   std::vector<double> y_prev_;
   std::array<int, 2> direction_{0, 0};
   long root_returns_ = 0;
+  long resets_ = 0;
   std::vector<ContactEvent> events_;
 };
 

@@ -17,15 +17,15 @@ std::string flag_name(int code) {
 } // namespace
 
 void ErkCore::check(int code, const char* function) {
-  if (callback_error) {
-    std::exception_ptr e = callback_error;
-    callback_error = nullptr;
+  if (callback_error_) {
+    std::exception_ptr e = callback_error_;
+    callback_error_ = nullptr;
     std::rethrow_exception(e);
   }
   if (code < 0)
     throw std::runtime_error(std::string("ARKODE: ") + function + " failed with " +
                              flag_name(code) + " (" + std::to_string(code) + ")" +
-                             (last_message.empty() ? "" : ": " + last_message));
+                             (last_message_.empty() ? "" : ": " + last_message_));
 }
 
 const State& ErkCore::view(N_Vector v) {
@@ -41,12 +41,17 @@ const State& ErkCore::view(N_Vector v) {
   return scratch;
 }
 
+const std::vector<double>& ErkCore::event_values(const State& s) {
+  model->event_functions(s, events_);
+  return events_;
+}
+
 double ErkCore::tiny_time(double t, double dt) {
   return 64 * std::numeric_limits<double>::epsilon() * (std::abs(t) + dt);
 }
 
 void ErkCore::error_fn(int, const char*, const char* function, char* message, void* data) {
-  static_cast<ErkCore*>(data)->last_message = std::string(function) + ": " + message;
+  static_cast<ErkCore*>(data)->last_message_ = std::string(function) + ": " + message;
 }
 
 } // namespace granudiff::arkode

@@ -43,7 +43,7 @@ namespace {
 void print_summary(const Scene& s, const RunResult& r) {
   const ThermoSummary& t = r.thermo;
   std::printf("granudiff: %d disks, %lld steps of dt = %g with %s (steps %lld to %lld)\n", s.n,
-              (long long)s.steps, s.integrator.dt, s.integrator.name.c_str(),
+              (long long)s.steps, s.integrator.dt, stepper_name(s.integrator.stepper).c_str(),
               (long long)r.first_step, (long long)r.last_step);
   if (std::isfinite(t.temperature.error))
     std::printf("  temperature T = m<v^2>/2     %.5g +- %.2g (second half, block error)\n",

@@ -113,9 +113,9 @@ void StabilityGuard::check(const Simulation& sim, std::int64_t step) {
   const Scene& sc = sim.scene;
   const State& s = sim.state;
   const double dt = sc.integrator.dt;
-  const std::string& stepper = sc.integrator.name;
+  const std::string stepper = stepper_name(sc.integrator.stepper);
   const double m_eff = 0.5 * sim.model->particles().mass.minCoeff();
-  const double fraction = stepper_limit_fraction(stepper);
+  const double fraction = stepper_traits(sc.integrator.stepper).stability_limit;
   const std::string at = " by step " + std::to_string(step) + " (stepper " + stepper +
                          ", integrator.dt = " + show(dt, 10) + ")";
 

@@ -2,7 +2,7 @@
 // A scene: every parameter of one run, read from TOML, validated once, then immutable.
 // Each key is declared once, beside the module that reads it (src/scene/reader.hpp: Key), with
 // its default and meaning: src/scene/scene.cpp ([system], [contact], [agitation], [initial],
-// [neighbours], [run]), integrators/stepper_options.cpp ([integrator]),
+// [neighbours], [run]), src/scene/stepper_params.cpp ([integrator]),
 // src/protocols/prepare_params.cpp ([prepare], [jam]), src/protocols/calibration_params.cpp
 // (the calibration keys of [agitation]), src/observables/pdf.cpp, traces.cpp, fields.cpp
 // ([pdf], [traces], [fields]), src/observables/displacement.cpp ([displacement]). `granudiff keys`
@@ -19,11 +19,11 @@
 
 #include <toml++/toml.h>
 
-#include "integrators/stepper_options.hpp"
 #include "src/observables/displacement_params.hpp"
 #include "src/observables/observer_params.hpp"
 #include "src/protocols/calibration_params.hpp"
 #include "src/protocols/prepare_params.hpp"
+#include "src/scene/stepper_params.hpp"
 
 namespace granudiff {
 

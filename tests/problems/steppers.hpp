@@ -1,20 +1,12 @@
 #pragma once
 // The steppers every verification test runs with, and what each test may expect of them.
 //
-// steppers_under_test(): all registered steppers, so that a new stepper is covered by the whole
-// suite the moment it is registered. traits(name): the stepper's row below; a registered stepper
-// without a row FAILs every test that asks for it (it cannot skip the suite silently).
-//
-// A row states, from the stepper's header (integrators/*.hpp) and derived here:
-//  - order: global order of the deterministic scheme for smooth forces (for arkode the default
-//    table's order). Through a Hertz contact F ~ delta^{3/2} ~ tau^{3/2}: every step integrates
-//    this with an O(dt^{5/2}) quadrature error, so two-disk collision errors converge at
-//    min(order, 5/2) at best (collision_order()).
-//  - symplectic: without agitation, a symplectic and time-symmetric scheme (velocity Verlet;
-//    baoab and gjf are Verlet bit for bit there). Then the angular momentum, a quadratic
-//    invariant of the pair forces, is conserved to rounding (with lever arms R - delta/2, see
-//    models/contact_geometry.hpp), and elastic energy errors do not drift. Runge-Kutta and Euler
-//    schemes conserve linear invariants (momentum) exactly, quadratic ones to truncation error.
+// steppers_under_test(): all registered steppers (stepper_names()), so that a new stepper is
+// covered by the whole suite the moment it is registered. traits(name): what the stepper claims
+// (its registry row, integrators/stepper_traits.hpp: order, symplecticity, weak, tangential and
+// collision orders) together with this file's references for it, written out from the stepper's
+// header independently of its code (references(kind), a switch: a new StepperKind without a case
+// is a compiler warning, and FAILs every test that asks for it):
 //  - decay, kick_scale: the scheme's one-step map for a free disk (F = 0) in each velocity
 //    component, v' = decay(gamma h) v + kick_scale(gamma h) sqrt(Gamma h) R_c / m, R the step's
 //    unit kick (models/agitation.hpp); nullptr when not known. From it: the stationary
@@ -36,14 +28,6 @@
 //    dt + kick, per component (x, v) -> (x', v') with the step's velocity kick xi, written out
 //    from the stepper's header independently of its code (test_stochastic_orders takes the
 //    exact discrete stationary moments from it).
-//  - weak: the expected weak orders of test_stochastic_orders (free disk <v^2>, <v(0) v(t)>, D;
-//    harmonic trap <x^2>, <v^2>; 0 = exact at every h).
-//  - tangential: the deterministic order on oblique frictional impacts without damping
-//    (test_stepper_deterministic): asserted as order +- 0.3, or as a lower bound (at_least), or
-//    not at all (order 0, with the reason); `asymptotic`: the order is reached only at small
-//    steps, and asserted in the sticking impact over the test's asymptotic steps (the sliding
-//    impact then only has to converge, with the reason).
-#include "integrators/arkode/arkode_erk.hpp"
 #include "integrators/stepper.hpp"
 #include "src/scene/scene.hpp"
 
@@ -61,34 +45,27 @@ struct LinearProblem {
   double h, k, m, gamma; // step, trap constant (0: free), mass, damping rate
 };
 
-// An observable whose continuum error is below the statistics of test_stochastic_orders: only
-// its exact discrete value is checked there (the row says why in `unresolved`).
-constexpr int kWeakUnresolved = -1;
+using Step = std::array<double, 2>;
 
-struct WeakOrders {
-  int v2, corr, diffusion;     // free disk
-  int x2_trap, v2_trap;        // harmonic trap
-  const char* unresolved = ""; // why an order is kWeakUnresolved
+// This file's references for one stepper.
+struct References {
+  double (*decay)(double gamma_h) = nullptr;
+  double (*kick_scale)(double gamma_h) = nullptr;
+  const char* free_disk_unknown = ""; // why decay / kick_scale are unknown (WARNed)
+  Step (*linear_step)(double x, double v, double xi, const LinearProblem&) = nullptr;
 };
 
-struct TangentialOrder {
-  double order = 0;        // 0: not asserted (reason)
-  bool at_least = false;   // a lower bound: slope >= order
-  const char* reason = ""; // why not asserted (for `asymptotic`: in the sliding impact)
-  bool asymptotic = false; // asserted over the asymptotic steps, sticking impact only
-};
-
-struct StepperTraits {
+struct TestedStepper {
   std::string name;
   double order;    // deterministic, smooth forces
   bool symplectic; // angular momentum exact to rounding, no energy drift
   double (*decay)(double gamma_h) = nullptr;
   double (*kick_scale)(double gamma_h) = nullptr;
-  const char* free_disk_unknown = ""; // why decay / kick_scale are unknown (WARNed)
-  std::array<double, 2> (*linear_step)(double x, double v, double xi,
-                                       const LinearProblem&) = nullptr;
+  const char* free_disk_unknown = "";
+  Step (*linear_step)(double x, double v, double xi, const LinearProblem&) = nullptr;
   WeakOrders weak{};
   TangentialOrder tangential{};
+  CollisionOrders collision{};
 
   // Order of the errors of a two-disk collision (the Hertz tau^{3/2} caps it at 5/2).
   double collision_order() const { return std::min(order, 2.5); }
@@ -99,8 +76,6 @@ struct StepperTraits {
     return s * s * Gamma * h / (m * m * (1 - rho * rho));
   }
 };
-
-using Step = std::array<double, 2>;
 
 // The linear one-step maps (F = -k x), from each header's scheme.
 inline Step verlet_step(double x, double v, double xi, const LinearProblem& q) {
@@ -164,105 +139,58 @@ inline Step arkode_lie_step(double x, double v, double xi, const LinearProblem& 
   return {e[0][0] * x + e[0][1] * v, e[1][0] * x + e[1][1] * v + xi};
 }
 
-// One row per stepper (also rows for steppers not registered in this build).
-inline const std::vector<StepperTraits>& stepper_traits_table() {
-  // verlet, baoab and gjf (Verlet bit for bit without agitation): the slip rate from half-step
-  // velocities makes them first order asymptotically. Measured (test_stepper_deterministic):
-  // sticking local slopes 1.9 over dt = 2.56e-4 .. 3.2e-5, falling to 0.96 .. 1.00 over
-  // dt = 2e-6 .. 2.5e-7 (asserted there); sliding slopes erratic (6.8 .. 0.9) down to the
-  // reference's floor (~1e-9) at dt ~ 4e-6.
-  static const TangentialOrder kHalfStep{
-      1, false,
-      "sliding: errors erratic (pre-asymptotic slopes 6.8 .. 0.9) down to the reference's floor: "
-      "only convergence is asserted",
-      true};
-  static const std::vector<StepperTraits> rows = {
-      // verlet: the kick after an exact decay biases <v^2> by ~gamma h (agitation.hpp free_v2)
-      // and D by (gamma h / (1 - exp(-gamma h)))^2.
-      {"verlet",
-       2,
-       true,
-       [](double g) { return std::exp(-g); },
-       [](double) { return 1.0; },
-       "",
-       verlet_step,
-       {1, 1, 1, 1, 1},
-       kHalfStep},
-      {"euler",
-       1,
-       false,
-       [](double g) { return 1 - g; },
-       [](double) { return 1.0; },
-       "",
-       euler_step,
-       {1, 1, 0, 1, 1},
-       {1, false}},
-      {"heun",
-       2,
-       false,
-       [](double g) { return 1 - g + g * g / 2; },
-       [](double g) { return 1 - g / 2; },
-       "",
-       heun_step,
-       {2, 2, 0, 2, 2},
-       {1.7, true}},
-      // BAOAB: O is the exact OU step; D (gamma h / 2) coth(gamma h / 2); trap <x^2> exact,
-      // <v^2> (1 - (omega h)^2 / 4).
-      {"baoab",
-       2,
-       true,
-       [](double g) { return std::exp(-g); },
-       [](double g) { return std::sqrt(-std::expm1(-2 * g) / (2 * g)); },
-       "",
-       baoab_step,
-       {0, 0, 2, 0, 2},
-       kHalfStep},
-      // G-JF: v decays by a = (1 - gamma h/2)/(1 + gamma h/2) per step; D and trap <x^2> exact.
-      {"gjf",
-       2,
-       true,
-       [](double g) { return (1 - g / 2) / (1 + g / 2); },
-       [](double g) { return 1 / (1 + g / 2); },
-       "",
-       gjf_step,
-       {0, 2, 0, 0, 2},
-       kHalfStep},
-      // SUNDIALS ERK, fixed step: the order of the default integrator.table (dormand-prince, 5),
-      // which the tests use. Not symplectic. In two-disk scenes it restarts at contact onset,
-      // release and clamp (root finding), so its collisions converge as dt^{5/2}. Free disk with
-      // the default lie splitting: one ERK step of v' = -gamma v, then the full kick, so the decay
-      // is the table's stability polynomial R(-gamma h) = exp(-gamma h) + O((gamma h)^6) (a
-      // relative 5e-6 in <v^2> at gamma h = 0.5, far below the tests' standard errors).
-      // Weak order 1 with the default lie splitting (the kick after the ERK step, like verlet's
-      // after its decay) for <v^2> and the correlation, free and trapped. D is exact: the ERK
-      // flow moves x by (1 - e^{-g}) / gamma per unit v, so a kick's total displacement is
-      // xi / gamma. Trap <x^2>: error -(1.04e-7 .. 2.7e-5) at h = 0.05 .. 0.2 (order 4, exact
-      // discrete map), below the test's 1e-4 .. 3e-4 standard errors. Tangential order: root
-      // restarts, the Hertz tau^{3/2} caps it at 5/2 (measured 2.1 sticking, 3.0 sliding).
-      {"arkode",
-       static_cast<double>(arkode_table_order(StepperOptions{}.table)),
-       false,
-       [](double g) { return std::exp(-g); },
-       [](double) { return 1.0; },
-       "",
-       arkode_lie_step,
-       {1, 1, 0, kWeakUnresolved, 1,
-        "trap <x^2> error O(h^4), at most 2.7e-5, below the standard errors (1e-4)"},
-       {1.7, true}},
-  };
+// The references of each stepper.
+inline References references(StepperKind kind) {
+  switch (kind) {
+  case StepperKind::verlet: // the kick after an exact decay
+    return {[](double g) { return std::exp(-g); }, [](double) { return 1.0; }, "", verlet_step};
+  case StepperKind::euler:
+    return {[](double g) { return 1 - g; }, [](double) { return 1.0; }, "", euler_step};
+  case StepperKind::heun:
+    return {[](double g) { return 1 - g + g * g / 2; }, [](double g) { return 1 - g / 2; }, "",
+            heun_step};
+  case StepperKind::baoab: // O is the exact OU step
+    return {[](double g) { return std::exp(-g); },
+            [](double g) { return std::sqrt(-std::expm1(-2 * g) / (2 * g)); }, "", baoab_step};
+  case StepperKind::gjf: // v decays by a = (1 - gamma h/2)/(1 + gamma h/2) per step
+    return {[](double g) { return (1 - g / 2) / (1 + g / 2); },
+            [](double g) { return 1 / (1 + g / 2); }, "", gjf_step};
+  case StepperKind::arkode:
+    // Free disk with the default lie splitting: one ERK step of v' = -gamma v, then the full
+    // kick, so the decay is the table's stability polynomial R(-gamma h) = exp(-gamma h) +
+    // O((gamma h)^6) (a relative 5e-6 in <v^2> at gamma h = 0.5, far below the tests' standard
+    // errors).
+    return {[](double g) { return std::exp(-g); }, [](double) { return 1.0; }, "", arkode_lie_step};
+  }
+  FAIL("stepper kind " << static_cast<int>(kind)
+                       << " has no case in tests/problems/steppers.hpp references()");
+  return {};
+}
+
+// One row per registered stepper.
+inline const std::vector<TestedStepper>& stepper_traits_table() {
+  static const std::vector<TestedStepper> rows = [] {
+    std::vector<TestedStepper> out;
+    for (const StepperName& row : kStepperNames) {
+      const StepperTraits& t = stepper_traits(row.kind);
+      const References r = references(row.kind);
+      out.push_back({std::string(row.name), t.order, t.symplectic, r.decay, r.kick_scale,
+                     r.free_disk_unknown, r.linear_step, t.weak, t.tangential, t.collision});
+    }
+    return out;
+  }();
   return rows;
 }
 
-inline const StepperTraits& traits(const std::string& name) {
-  for (const auto& row : stepper_traits_table())
+inline const TestedStepper& traits(const std::string& name) {
+  const auto& rows = stepper_traits_table();
+  for (const auto& row : rows)
     if (row.name == name) return row;
-  FAIL("stepper \"" << name << "\" is registered but has no row in tests/problems/steppers.hpp: "
-                    << "state its order, symplecticity and free-disk map there");
-  static const StepperTraits none{};
-  return none; // not reached: FAIL throws
+  FAIL("stepper \"" << name << "\" is not registered");
+  return rows.front(); // not reached: FAIL throws
 }
 
-// All registered steppers; FAILs the calling test if one of them has no row.
+// All registered steppers; FAILs the calling test if one of them has no references.
 inline const std::vector<std::string>& steppers_under_test() {
   for (const auto& name : stepper_names())
     traits(name);
