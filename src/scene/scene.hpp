@@ -2,7 +2,7 @@
 // A scene: every parameter of one run, read from TOML, validated once, then immutable. Every
 // section's parameters and reader live in src/scene/ (README "How the code is organised"):
 // scene.cpp ([system], [contact], [agitation], [initial], [neighbours], [run]),
-// stepper_options ([integrator]), prepare_params ([prepare], [jam]), calibration_params (the
+// stepper_params ([integrator]), prepare_params ([prepare], [jam]), calibration_params (the
 // calibration keys of [agitation]), observer_params ([displacement], [pdf], [traces],
 // [fields]); each key is declared once (src/scene/reader.hpp: Key) with its default and meaning.
 // `granudiff keys` lists them; README "Scene keys" explains them. Errors throw InputError naming
@@ -20,11 +20,11 @@
 
 #include <toml++/toml.h>
 
-#include "integrators/stepper_options.hpp"
 #include "src/scene/calibration_params.hpp"
 #include "src/scene/model_params.hpp"
 #include "src/scene/observer_params.hpp"
 #include "src/scene/prepare_params.hpp"
+#include "src/scene/stepper_params.hpp"
 
 namespace granudiff {
 
