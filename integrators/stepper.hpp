@@ -9,6 +9,7 @@
 #include "integrators/stepper_traits.hpp"
 #include "models/model.hpp"
 #include "src/core/archive.hpp"
+#include "src/core/contact_event.hpp"
 #include "src/core/state.hpp"
 #include "src/scene/stepper_params.hpp"
 
@@ -18,13 +19,6 @@
 #include <vector>
 
 namespace granudiff {
-
-// A non-smooth point of the contact law that a stepper located in time.
-struct ContactEvent {
-  enum Kind { onset, release } kind;
-  double time;
-  int i, j; // the pair
-};
 
 class Stepper {
 public:

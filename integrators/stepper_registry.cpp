@@ -1,4 +1,4 @@
-#include "integrators/arkode/arkode_erk.hpp"
+#include "integrators/arkode_stepper.hpp"
 #include "integrators/baoab.hpp"
 #include "integrators/euler_maruyama.hpp"
 #include "integrators/gjf.hpp"
@@ -108,9 +108,7 @@ const Row& row(StepperKind kind) {
          .tangential = {1.7, true},
          .weak = {1, 1, 0, kWeakUnresolved, 1,
                   "trap <x^2> error O(h^4), at most 2.7e-5, below the standard errors (1e-4)"}},
-        [](const StepperOptions& o) -> std::unique_ptr<Stepper> {
-          return std::make_unique<ArkodeErk>(o);
-        }};
+        make_arkode_stepper};
     return r;
   }
   }

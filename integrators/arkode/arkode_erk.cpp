@@ -355,4 +355,8 @@ std::vector<ContactEvent> ArkodeErk::take_events() {
   return impl_->contact_roots.take();
 }
 
+std::unique_ptr<Stepper> make_arkode_stepper(const StepperOptions& options) {
+  return std::make_unique<ArkodeErk>(options);
+}
+
 } // namespace granudiff

@@ -11,16 +11,13 @@
 // is an evaluation at the returned state (velocities after the kick). save/load resume bit for
 // bit except deterministic adaptive runs (README "Steppers", "Restarts"). Orders, cost per step,
 // the state vector and the files of this folder: README "Steppers", "ARKODE in detail".
-#include "integrators/stepper.hpp"
+#include "integrators/arkode_stepper.hpp"
 
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace granudiff {
-
-// The order of an integrator.table (one of kArkodeTableNames).
-int arkode_table_order(const std::string& table);
 
 class ArkodeErk final : public Stepper {
 public:

@@ -14,9 +14,9 @@
 //  - write(group): once at the end of production (accumulated results; a stream has already
 //    written its data).
 // Adding an observable: one file pair here and one line in src/observables/registry.cpp.
-#include "integrators/stepper.hpp"
 #include "models/model.hpp"
 #include "src/core/archive.hpp"
+#include "src/core/contact_event.hpp"
 #include "src/core/state.hpp"
 #include "src/io/group.hpp"
 
