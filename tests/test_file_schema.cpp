@@ -5,7 +5,8 @@
 // non-empty `units` and `description` attributes, and they are the table's entry for its path.
 // Reference: the table itself, which README "Output" names as the reference; no tolerance. Also
 // every table entry is met by some object of these files (none stale), but for the scene-key
-// arrays that only long scenes write as datasets.
+// arrays that only long scenes write as datasets; and every dataset whose units are "steps",
+// "count" or "index" is stored as an integer (README "Output": counts are integers).
 #include "src/core/errors.hpp"
 #include "src/io/file_schema.hpp"
 #include "src/io/hdf5_file.hpp"
@@ -138,14 +139,26 @@ std::string jam_file() {
   return path;
 }
 
+// Datasets of these units hold counts: they must be integers in the file.
+bool is_count_unit(const std::string& units) {
+  return units == "steps" || units == "count" || units == "index";
+}
+
+bool is_integer_dataset(hid_t dataset) {
+  const h5::Handle type(H5Dget_type(dataset), H5Tclose, "H5Dget_type");
+  return H5Tget_class(type.get()) == H5T_INTEGER;
+}
+
 std::string text_attribute(hid_t object, const char* name) {
   if (H5Aexists(object, name) <= 0) return "";
   return h5::read_string_attribute(object, name);
 }
 
 // Walks a file; returns one line per object whose units or description is missing, empty, or not
-// its table entry's. `met` collects the table entries the file's objects matched.
-std::string problems_of(const std::string& path, std::set<const ObjectSchema*>& met) {
+// its table entry's, or a count dataset not stored as an integer. `met` collects the table entries
+// the file's objects matched, `counts` the paths of the count datasets checked.
+std::string problems_of(const std::string& path, std::set<const ObjectSchema*>& met,
+                        std::set<std::string>& counts) {
   std::string problems;
   const auto check = [&](hid_t object, const std::string& p) {
     const std::string units = text_attribute(object, "units");
@@ -158,6 +171,10 @@ std::string problems_of(const std::string& path, std::set<const ObjectSchema*>& 
       problems += p + ": no entry in src/io/file_schema.cpp\n";
     else if (units != s->units || description != s->description)
       problems += p + ": attributes are not its table entry's\n";
+    if (H5Iget_type(object) == H5I_DATASET && is_count_unit(units)) {
+      counts.insert(p);
+      if (!is_integer_dataset(object)) problems += p + ": units " + units + " but not an integer\n";
+    }
   };
   const h5::Handle file = h5::open_file_readonly(path);
   const auto walk = [&](const auto& self, hid_t group, const std::string& at) -> void {
@@ -197,9 +214,15 @@ TEST_CASE("file schema: every object of every output file is described by its ta
   for (const std::string& path : {resumed_file(), packing, tiled_file(packing), jam_file()})
     files.push_back(path);
   std::set<const ObjectSchema*> met;
+  std::set<std::string> counts;
   for (const std::string& path : files) {
     INFO(path);
-    CHECK(problems_of(path, met) == "");
+    CHECK(problems_of(path, met, counts) == "");
+  }
+  // The integer check saw the step datasets of every series (so it is not empty).
+  for (const char* step : {"/thermo/step", "/trajectory/step", "/traces/step", "/resumes/step"}) {
+    INFO(step);
+    CHECK(counts.count(step) == 1);
   }
   // Scene-key arrays become datasets only beyond 64 numbers (initial.position and
   // initial.velocity are nested arrays: always datasets, in two-disk.toml).

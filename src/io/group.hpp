@@ -13,9 +13,10 @@ namespace granudiff::io {
 // A dataset that grows along its first axis, one record at a time (a trajectory).
 class Series {
 public:
-  Series(hid_t parent, const std::string& name, std::vector<hsize_t> record)
-      : data_(std::make_unique<h5::GrowingDataset>(parent, name, std::move(record))) {}
+  Series(hid_t parent, const std::string& name, std::vector<hsize_t> record, bool integer = false)
+      : data_(std::make_unique<h5::GrowingDataset>(parent, name, std::move(record), integer)) {}
   void append(const double* record) { data_->append(record); }
+  void append(const std::int64_t* record) { data_->append(record); }
   std::size_t size() const { return data_->size(); }
 
 private:
@@ -31,6 +32,10 @@ public:
   }
   Series series(const std::string& name, std::vector<hsize_t> record) const {
     return Series(handle_.get(), name, std::move(record));
+  }
+  // A growing int64 dataset (counts, steps).
+  Series count_series(const std::string& name, std::vector<hsize_t> record) const {
+    return Series(handle_.get(), name, std::move(record), true);
   }
   void attribute(const std::string& name, double v) const {
     h5::write_attribute(handle_.get(), name, v);

@@ -236,7 +236,8 @@ std::string read_string_attribute(hid_t object, const std::string& name) {
   return v;
 }
 
-GrowingDataset::GrowingDataset(hid_t parent, const std::string& name, std::vector<hsize_t> record)
+GrowingDataset::GrowingDataset(hid_t parent, const std::string& name, std::vector<hsize_t> record,
+                               bool integer)
     : record_(std::move(record)) {
   if (exists(parent, name)) {
     dataset_ = Handle(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "H5Dopen2");
@@ -259,12 +260,20 @@ GrowingDataset::GrowingDataset(hid_t parent, const std::string& name, std::vecto
                H5Sclose, "H5Screate_simple");
   Handle props(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate");
   check(H5Pset_chunk(props.get(), static_cast<int>(chunk.size()), chunk.data()), "H5Pset_chunk");
-  dataset_ = Handle(H5Dcreate2(parent, name.c_str(), H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT,
-                               props.get(), H5P_DEFAULT),
+  dataset_ = Handle(H5Dcreate2(parent, name.c_str(), integer ? H5T_STD_I64LE : H5T_NATIVE_DOUBLE,
+                               space.get(), H5P_DEFAULT, props.get(), H5P_DEFAULT),
                     H5Dclose, "H5Dcreate2");
 }
 
 void GrowingDataset::append(const double* data) {
+  append(data, H5T_NATIVE_DOUBLE);
+}
+
+void GrowingDataset::append(const std::int64_t* data) {
+  append(data, H5T_NATIVE_INT64);
+}
+
+void GrowingDataset::append(const void* data, hid_t memory_type) {
   std::vector<hsize_t> dims{count_ + 1}, start{count_}, count{1};
   for (hsize_t d : record_)
     dims.push_back(d), start.push_back(0), count.push_back(d);
@@ -275,8 +284,8 @@ void GrowingDataset::append(const double* data) {
         "H5Sselect_hyperslab");
   Handle memory_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
                       H5Sclose, "H5Screate_simple");
-  check(H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(),
-                 H5P_DEFAULT, data),
+  check(H5Dwrite(dataset_.get(), memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT,
+                 data),
         "H5Dwrite");
   ++count_;
 }

@@ -76,19 +76,23 @@ std::vector<double> read_doubles_attribute(hid_t object, const std::string& name
 long long read_int_attribute(hid_t object, const std::string& name);
 std::string read_string_attribute(hid_t object, const std::string& name);
 
-// A double dataset that grows along its first axis, one record of shape `record` at a time.
+// A dataset that grows along its first axis, one record of shape `record` at a time: float64,
+// or int64 for counts (`integer`; README "Output": counts are integers).
 class GrowingDataset {
 public:
   // Opens the dataset `name` when it exists (a resumed run goes on appending to it), else creates
   // it empty.
-  GrowingDataset(hid_t parent, const std::string& name, std::vector<hsize_t> record);
+  GrowingDataset(hid_t parent, const std::string& name, std::vector<hsize_t> record,
+                 bool integer = false);
   void append(const double* data);
+  void append(const std::int64_t* data);
   hsize_t size() const { return count_; }
 
 private:
   Handle dataset_;
   std::vector<hsize_t> record_;
   hsize_t count_ = 0;
+  void append(const void* data, hid_t memory_type);
 };
 
 } // namespace granudiff::h5

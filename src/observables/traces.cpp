@@ -43,7 +43,7 @@ void TracesObserver::begin(const ObserverInfo& info, const io::Group* group) {
   if (!group) return;
   const hsize_t k = disks_.size();
   time_.emplace(group->series("time", {}));
-  step_.emplace(group->series("step", {}));
+  step_.emplace(group->count_series("step", {}));
   d2_.emplace(group->series("d2", {k}));
   d2_raw_.emplace(group->series("d2_raw", {k}));
 }
@@ -65,7 +65,7 @@ void TracesObserver::observe(const Sample& s) {
     raw[k] = d.square().sum();
     d2[k] = (d - (com - com_origin_)).square().sum();
   }
-  const double step = double(s.state.step);
+  const std::int64_t step = s.state.step;
   time_->append(&s.state.time);
   step_->append(&step);
   d2_->append(d2.data());

@@ -8,7 +8,7 @@ void TrajectoryObserver::begin(const ObserverInfo& info, const io::Group* group)
   const io::Group& g = *group;
   const hsize_t n = static_cast<hsize_t>(info.model.particles().size());
   time_.emplace(g.series("time", {}));
-  step_.emplace(g.series("step", {}));
+  step_.emplace(g.count_series("step", {}));
   position_.emplace(g.series("position", {n, 2}));
   velocity_.emplace(g.series("velocity", {n, 2}));
   omega_.emplace(g.series("omega", {n}));
@@ -17,7 +17,7 @@ void TrajectoryObserver::begin(const ObserverInfo& info, const io::Group* group)
 void TrajectoryObserver::observe(const Sample& s) {
   if (!time_) return;
   // Eigen's column-major 2 x N layout is exactly the row-major [N, 2] record.
-  const double step = double(s.state.step);
+  const std::int64_t step = s.state.step;
   time_->append(&s.state.time);
   step_->append(&step);
   position_->append(s.state.position.data());
