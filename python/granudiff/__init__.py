@@ -6,6 +6,7 @@
     e = granudiff.ensemble(["s1.h5", "s2.h5"])  # seeds of one state point: means, errors
     b = granudiff.arrhenius(T, D, D_error)      # Delta of ln(D / sqrt(T)) = a - Delta / T
     granudiff.plot("a.h5", "figures")           # the figures of studies/plots/run.py
+    granudiff.prepare(scene, out="p.h5"); granudiff.tile(...); granudiff.export(...)
 
 README "Python package" shows a first measurement; the file layout is README "Output".
 """
@@ -13,8 +14,9 @@ from .barrier import arrhenius
 from .groups import Group
 from .run_file import Displacement, Pdf, Run, open
 from .plots import plot
-from .runner import RunError, find_binary, run
+from .runner import Process, RunError, execute, export, find_binary, prepare, run, tile
 from .seeds import Ensemble, ensemble
 
 __all__ = ["open", "Run", "Displacement", "Pdf", "Group", "ensemble", "Ensemble", "arrhenius",
-           "run", "RunError", "find_binary", "plot"]
+           "run", "RunError", "find_binary", "plot", "prepare", "tile", "export", "execute",
+           "Process"]

@@ -29,7 +29,8 @@ class Pdf(Group):
 
 class Run:
     """One run file. Run.path; parameters, summary, run_info, calibration, timing: dicts;
-    displacement, pdf, thermo, traces, fields, final: Groups of numpy arrays (None when absent).
+    displacement, pdf, thermo, traces, fields, final, trajectory: Groups of numpy arrays (None
+    when absent); any other group by group(name).
     """
 
     def __init__(self, path):
@@ -115,6 +116,12 @@ class Run:
     @cached_property
     def final(self):
         return self.group("final")
+
+    @cached_property
+    def trajectory(self):
+        """/trajectory: time, step [F]; position, velocity [F, N, 2]; omega [F, N] (read whole:
+        a long trajectory is better read with h5py and slices)."""
+        return self.group("trajectory")
 
 
 def open(path):  # noqa: A001 (granudiff.open, as h5py.File or gzip.open)

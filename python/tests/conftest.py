@@ -13,10 +13,11 @@ import granudiff  # noqa: E402
 
 SCENE = os.path.join(REPO, "studies", "scenes", "liquid.toml")
 # Small and short, with every observer that writes a group: /displacement and /pdf on by
-# default, /traces and /fields asked for.
+# default, /traces, /fields and /trajectory asked for.
 SMALL = {"system.n": 200, "system.box": [16.12, 28.85], "run.steps": 4000,
          "run.check_every": 100, "displacement.every": 10, "traces.every": 100,
-         "fields.intervals": [1000, 4000], "integrator.stepper": "verlet"}
+         "fields.intervals": [1000, 4000], "integrator.stepper": "verlet",
+         "run.trajectory_every": 1000}
 SEEDS = (11, 12, 13, 14)
 
 

@@ -86,11 +86,22 @@ def test_calibration_absent_is_none(one_run):
     assert one_run.calibration is None
 
 
-@pytest.mark.parametrize("prop", ["displacement", "pdf", "thermo", "traces", "fields", "final"])
+@pytest.mark.parametrize("prop", ["displacement", "pdf", "thermo", "traces", "fields", "final",
+                                  "trajectory"])
 def test_groups_equal_the_file(one_run, prop):
     with h5py.File(one_run.path) as f:
         assert prop in f, "the test run must write /%s" % prop
         check_group(getattr(one_run, prop), f[prop])
+
+
+@pytest.mark.parametrize("group", ["thermo", "trajectory", "traces"])
+def test_steps_are_integers(one_run, group):
+    # README "Output": counts are stored as integers (int64), and read back as such.
+    step = getattr(one_run, group)["step"]
+    assert step.dtype == np.int64, (group, step.dtype)
+    every = {"thermo": SMALL["run.check_every"], "trajectory": SMALL["run.trajectory_every"],
+             "traces": SMALL["traces.every"]}[group]
+    assert len(step) > 1 and np.all(step % every == 0)
 
 
 def test_displacement_fields_fit_and_units(one_run):

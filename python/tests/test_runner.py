@@ -1,7 +1,16 @@
 """granudiff.run: the command it builds, its TOML values (checked by Python's own tomllib), the
-binary's discovery order, and failures surfaced with the binary's exit status and message."""
+binary's discovery order, failures surfaced with the binary's exit status and message, the
+other commands (prepare, tile, export) against the files they write, the process record (peak
+memory from /usr/bin/time, the environment passed on) and signals passed on to the command."""
 import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
 import tomllib
+
+import h5py
 
 import numpy as np
 import pytest
@@ -9,7 +18,7 @@ import pytest
 import granudiff
 from granudiff import runner
 
-from conftest import SCENE
+from conftest import PYTHON_DIR, REPO, SCENE, SMALL
 
 
 @pytest.mark.parametrize("value", [True, False, 3, -2.5e-4, 1e300, "verlet", 'a "q" \\ b',
@@ -70,3 +79,57 @@ def test_not_quiet_shows_stderr_and_still_raises(binary, tmp_path, capsys):
 def test_run_returns_the_run_it_wrote(one_run):
     assert isinstance(one_run, granudiff.Run) and os.path.isfile(one_run.path)
     assert one_run.parameters["run.seed"] == 11
+
+
+def test_prepare_tile_export_write_what_they_say_and_refuse_an_existing_out(binary, tmp_path):
+    agitated = os.path.join(REPO, "studies", "scenes", "agitated.toml")
+    packing = granudiff.prepare(agitated, set={"system.n": 60}, out=tmp_path / "p.h5",
+                                binary=binary)
+    with h5py.File(packing) as f:
+        assert f.attrs["kind"] == "packing" and f["packing"].attrs["n"] == 60
+    before = os.stat(packing).st_mtime_ns
+    # --reuse keeps a packing of the same preparation parameters (README "Preparing a packing")
+    granudiff.prepare(agitated, set={"system.n": 60}, out=packing, reuse=True, binary=binary)
+    assert os.stat(packing).st_mtime_ns == before
+    tiled = granudiff.tile(packing, (2, 1), tmp_path / "t.h5", binary=binary)
+    with h5py.File(tiled) as f:
+        assert f["packing"].attrs["n"] == 120 and list(f["tiling"].attrs["copies"]) == [2, 1]
+    data = granudiff.export(tiled, "lammps", tmp_path / "t.data", binary=binary)
+    with open(data) as fh:
+        assert "120 atoms" in fh.read()
+    with pytest.raises(granudiff.RunError) as info:  # no silent overwrite (README "Output")
+        granudiff.tile(packing, (1, 2), tiled, binary=binary)
+    assert info.value.returncode == 2 and "--force" in info.value.message
+    granudiff.tile(packing, (1, 2), tiled, force=True, binary=binary)
+    with h5py.File(tiled) as f:
+        assert list(f["tiling"].attrs["copies"]) == [1, 2]
+
+
+def test_run_records_its_process_peak_memory_and_environment(binary, tmp_path):
+    r = granudiff.run(SCENE, set=dict(SMALL, **{"run.steps": 200}), out=tmp_path / "t.h5",
+                      binary=binary, timed=True, env={"OMP_NUM_THREADS": 1})
+    p = r.process
+    assert p.returncode == 0 and p.wall_seconds > 0 and p.command[0] == binary
+    # At least the 200 disks' state; at most what the machine has.
+    assert 200 * 8 * 7 < p.peak_rss_bytes < os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    assert r.attrs["threads"] == 1  # OMP_NUM_THREADS reached the binary
+    untimed = granudiff.run(SCENE, set=dict(SMALL, **{"run.steps": 200}), out=tmp_path / "u.h5",
+                            binary=binary)
+    assert untimed.process.peak_rss_bytes is None
+
+
+def test_execute_passes_sigterm_on_to_the_command(tmp_path):
+    # A command that exits 7 on SIGTERM; the Python process running it receives the SIGTERM.
+    script = textwrap.dedent("""
+        import sys
+        sys.path.insert(0, %r)
+        from granudiff import execute
+        p = execute(["sh", "-c", "trap 'exit 7' TERM; echo up >&2; while :; do sleep 0.05; done"],
+                    forward_signals=True)
+        print(p.returncode)
+    """ % PYTHON_DIR)
+    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    child.send_signal(signal.SIGTERM)
+    out, _ = child.communicate(timeout=20)
+    assert child.returncode == 0 and out.strip() == "7"
