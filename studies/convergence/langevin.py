@@ -10,11 +10,15 @@ numbers), uniform and Gaussian noise.
 import csv
 import os
 import sys
+import tempfile
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-import granudiff_run as gd  # noqa: E402
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+import granudiff  # noqa: E402
+
+SCENE = os.path.join(ROOT, "studies", "scenes", "free-langevin.toml")
 
 GAMMA_BIG, GAMMA, MASS = 6.0, 1.0, 1.0
 T_EXACT = GAMMA_BIG / (4 * MASS * GAMMA)
@@ -47,20 +51,20 @@ def measure(cfg, noise, t_run, scratch):
             "neighbours.skin": 20.0, "pdf.every": 0, "traces.every": 0, "fields.intervals": []}
     if "splitting" in cfg:
         sets["integrator.splitting"] = cfg["splitting"]
-    out = os.path.join(scratch, "free.h5")
-    gd.run("studies/scenes/free-langevin.toml", sets, out)
-    with gd.open_run(out) as f:
-        s = f["/summary"].attrs
-        row = dict(T=float(s["temperature"]), T_error=float(s["temperature_error"]), **gd.cost(f))
-        lag = f["/displacement/lag_time"][:]
-        d2 = f["/displacement/d2_raw"][:]
-        d2e = f["/displacement/d2_error"][:]  # block error of the centre-of-mass d2 (1e-3 apart)
+    with tempfile.TemporaryDirectory(dir=scratch) as here:
+        run = granudiff.run(SCENE, sets, out=os.path.join(here, "free.h5"))
+        s = run.summary
+        row = dict(T=float(s["temperature"]), T_error=float(s["temperature_error"]), 
+                   force_evaluations=float(s["force_evaluations"]),
+                   production_seconds=float(run.timing["production_seconds"]))
+        lag = run.displacement["lag_time"]
+        d2 = run.displacement["d2_raw"]
+        d2e = run.displacement["d2_error"]  # block error of the centre-of-mass d2 (1e-3 apart)
         for k, t in enumerate(LAGS):
             i = int(np.argmin(np.abs(lag - t)))
             row[f"lag{k}"] = float(lag[i])
             row[f"d2_{k}"] = float(d2[i])
             row[f"d2_{k}_error"] = float(d2e[i])
-    os.remove(out)
     return row
 
 

@@ -13,13 +13,17 @@ combined over seeds. A discretisation error is claimed only where it exceeds 2 o
 import csv
 import os
 import sys
+import tempfile
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-import granudiff_run as gd  # noqa: E402
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import granudiff  # noqa: E402
+from two_disk import cost  # noqa: E402
 
-SCENE = "studies/scenes/agitated.toml"
+SCENE = os.path.join(ROOT, "studies", "scenes", "agitated.toml")
 QUANTITIES = ["temperature", "pressure", "contact_number"]
 LAGS = [0.05, 0.2, 0.5]
 
@@ -41,47 +45,44 @@ def common(p, phi):
 def calibrate(p, phi, scratch):
     out = os.path.join(scratch, f"cal-{phi}.h5")
     if not os.path.exists(out):
-        gd.run(SCENE, dict(common(p, phi), **{"run.steps": 2000, "run.seed": 1000,
-                                               "agitation.calibration_warmup": p["cal_warmup"]}), out)
-    with gd.open_run(out) as f:
-        return float(f["/run"].attrs["Gamma"])
+        granudiff.run(SCENE, dict(common(p, phi), **{"run.steps": 2000, "run.seed": 1000,
+                                                      "agitation.calibration_warmup": p["cal_warmup"]}),
+                      out=out)
+    return float(granudiff.open(out).run_info["Gamma"])
 
 
 def aged(p, phi, seed, gamma_big, scratch):
     out = os.path.join(scratch, f"aged-{phi}-{seed}.h5")
     if not os.path.exists(out):
-        gd.run(SCENE, dict(common(p, phi), **{"agitation.Gamma": gamma_big, "run.seed": seed,
-                                               "run.steps": int(p["age"] / 5e-4)}), out,
-               unset=["agitation.temperature"])
+        granudiff.run(SCENE, dict(common(p, phi), **{"agitation.Gamma": gamma_big, "run.seed": seed,
+                                                      "run.steps": int(p["age"] / 5e-4)}),
+                      unset=["agitation.temperature"], out=out)
     return out
 
 
 def measure(p, phi, start, seed, gamma_big, stepper, dt, scratch):
-    out = os.path.join(scratch, "pk.h5")
     sets = {"initial.from": start, "system.n": p["n"], "agitation.Gamma": gamma_big,
             "run.seed": seed, "integrator.stepper": stepper, "integrator.dt": dt,
             "run.equilibrate": int(round(p["equil"] / dt)), "run.steps": int(round(p["prod"] / dt)),
             "run.check_every": max(1, int(round(0.01 / dt))), "pdf.every": 0, "traces.every": 0,
             "fields.intervals": []}
-    gd.run(SCENE, sets, out, unset=["agitation.temperature", "system.phi"])
-    with gd.open_run(out) as f:
-        s = f["/summary"].attrs
+    with tempfile.TemporaryDirectory(dir=scratch) as here:
+        run = granudiff.run(SCENE, sets, unset=["agitation.temperature", "system.phi"],
+                            out=os.path.join(here, "pk.h5"))
+        s = run.summary
         row = {q: float(s[q]) for q in QUANTITIES}
         row["temperature_error"] = float(s["temperature_error"])
         row["pressure_error"] = float(s["pressure_error"])
-        z = f["/thermo/contact_number"][:]
+        z = run.thermo["contact_number"]
         z = z[len(z) // 2:]
         blocks = np.array_split(z, 8)
         row["contact_number_error"] = float(np.std([b.mean() for b in blocks], ddof=1) / np.sqrt(8))
-        lag = f["/displacement/lag_time"][:]
-        d2, d2e = f["/displacement/d2"][:], f["/displacement/d2_error"][:]
+        lag = run.displacement["lag_time"]
+        d2, d2e = run.displacement["d2"], run.displacement["d2_error"]
         for k, t in enumerate(LAGS):
             i = int(np.argmin(np.abs(lag - t)))
             row[f"d2_{k}"], row[f"d2_{k}_error"], row[f"lag{k}"] = float(d2[i]), float(d2e[i]), float(lag[i])
-        row.update(gd.cost(f))
-        if "/integrator" in f and "rhs_evaluations" in f["/integrator"].attrs:
-            row["force_evaluations"] = float(f["/integrator"].attrs["rhs_evaluations"])
-    os.remove(out)
+        row.update(cost(run))
     return row
 
 

@@ -18,13 +18,17 @@ arkode in two-disk scenes: its located events, /collision).
 import csv
 import os
 import sys
+import tempfile
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import granudiff_run as gd  # noqa: E402
+import granudiff  # noqa: E402
 import two_disk_reference as ref  # noqa: E402
+
+SCENE = os.path.join(ROOT, "studies", "scenes", "two-disk.toml")
 
 V0 = 2.0
 GAP = 1e-3
@@ -72,12 +76,13 @@ def configurations(quick):
                    rtol=rtol, atol=rtol * 1e-2, dt=TC / 8)
 
 
-def contact_duration(f):
-    if "/collision" in f and "t_end" in f["/collision"].attrs:
-        a = f["/collision"].attrs
+def contact_duration(run):
+    collision = run.group("collision")
+    if collision is not None and "t_end" in collision.attrs:
+        a = collision.attrs
         return float(a["t_end"] - a["t_start"])
-    x = f["/trajectory/position"][:]
-    t = f["/trajectory/time"][:]
+    x = run.trajectory["position"]
+    t = run.trajectory["time"]
     g = np.hypot(x[:, 0, 0] - x[:, 1, 0], x[:, 0, 1] - x[:, 1, 1]) - 1.2
     inside = np.nonzero(g < 0)[0]
     if len(inside) == 0:
@@ -100,20 +105,29 @@ def measure(case, cfg, scratch):
     for key in ["table", "adaptive", "rtol", "atol"]:
         if key in cfg:
             sets[f"integrator.{key}"] = cfg[key]
-    out = os.path.join(scratch, "two.h5")
-    try:
-        gd.run("studies/scenes/two-disk.toml", sets, out)
-    except gd.Unstable:
-        return None
-    with gd.open_run(out) as f:
-        v = f["/final/velocity"][:]
-        w = f["/final/omega"][:]
+    with tempfile.TemporaryDirectory(dir=scratch) as here:  # a run's files, gone after it
+        try:
+            run = granudiff.run(SCENE, sets, out=os.path.join(here, "two.h5"))
+        except granudiff.RunError as e:
+            if e.returncode != 3:  # 3: the run went unstable (README "Running a scene")
+                raise
+            return None
+        v = run.final["velocity"]
+        w = run.final["omega"]
         row = dict(e=-(v[0, 0] - v[1, 0]) / (y0[4] - y0[6]), w0=w[0], w1=w[1],
-                   tc=contact_duration(f), **gd.cost(f))
-        if "/integrator" in f and "rhs_evaluations" in f["/integrator"].attrs:
-            row["force_evaluations"] = float(f["/integrator"].attrs["rhs_evaluations"])
-    os.remove(out)
+                   tc=contact_duration(run), **cost(run))
     return row
+
+
+def cost(run):
+    """Force evaluations and production wall seconds of a run (README "Output"); ARKODE counts
+    its right-hand-side evaluations in /integrator."""
+    integrator = run.group("integrator")
+    evaluations = (integrator.attrs["rhs_evaluations"]
+                   if integrator is not None and "rhs_evaluations" in integrator.attrs
+                   else run.summary["force_evaluations"])
+    return dict(force_evaluations=float(evaluations),
+                production_seconds=float(run.timing["production_seconds"]))
 
 
 def study(outdir, scratch, quick=False):

@@ -23,10 +23,11 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))
-import granudiff_run as gd  # noqa: E402
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+import granudiff  # noqa: E402
 
-SCENE = "studies/scenes/agitated.toml"
+SCENE = os.path.join(ROOT, "studies", "scenes", "agitated.toml")
 # Relative cost per step (force evaluations per step on an agitated frictional packing).
 COST = {"verlet": 1.0, "baoab": 1.0, "heun": 2.0, "arkode": 10.0}
 
@@ -43,7 +44,7 @@ PLANS = {
     # and D = T / (m gamma) exactly in the continuum, so the Arrhenius fit of ln(D / sqrt(T))
     # must return the free-gas Delta (README "Sensitivity study"). Long runs (fit decade [5, 50])
     # keep the exp(-gamma t) curvature of <d^2> out of the D fit.
-    "quick": dict(scene="studies/scenes/free-langevin.toml", free=True, n=200, phis={0.0: 800.0},
+    "quick": dict(scene=os.path.join(ROOT, "studies", "scenes", "free-langevin.toml"), free=True, n=200, phis={0.0: 800.0},
                   temperatures=[1.16, 1.5, 2.08], steppers=["verlet", "heun"], dts=[0.2, 0.05],
                   seeds=[1, 2], equilibrate=10.0, cal_warmup=0),
 }
@@ -111,16 +112,13 @@ def calibration(plan, phi, temp, results, scratch):
     for r in read_csv(path):
         if float(r["phi"]) == phi and float(r["T_target"]) == temp and int(r["n"]) == plan["n"]:
             return float(r["Gamma"])
-    out = os.path.join(scratch, "cal.h5")
     c0 = child_cpu()
-    gd.run(plan["scene"], dict(base_sets(plan, phi), **{"agitation.temperature": temp, "run.seed": 1000,
-                                                "run.steps": 2000,
-                                                "agitation.calibration_warmup": plan["cal_warmup"]}),
-           out)
-    with gd.open_run(out) as f:
-        gamma_big = float(f["/run"].attrs["Gamma"])
-        t_cal = float(f["/calibration"].attrs["temperature"])
-    os.remove(out)
+    with tempfile.TemporaryDirectory(dir=scratch) as here:  # the run file and its checkpoint
+        run = granudiff.run(plan["scene"], dict(base_sets(plan, phi), **{
+            "agitation.temperature": temp, "run.seed": 1000, "run.steps": 2000,
+            "agitation.calibration_warmup": plan["cal_warmup"]}), out=os.path.join(here, "cal.h5"))
+        gamma_big = float(run.run_info["Gamma"])
+        t_cal = float(run.calibration["temperature"])
     append_csv(path, ["phi", "T_target", "n", "Gamma", "T_calibration", "cpu_seconds"],
                dict(phi=phi, T_target=temp, n=plan["n"], Gamma=gamma_big, T_calibration=t_cal,
                     cpu_seconds=round(child_cpu() - c0, 2)))
@@ -136,19 +134,22 @@ def run_job(plan, j, gamma_big, scratch):
         "run.steps": int(round(j["t_run"] / dt)), "run.check_every": max(1, int(round(0.05 / dt)))})
     c0 = child_cpu()
     try:
-        gd.run(plan["scene"], sets, out, unset=[] if plan["free"] else ["agitation.temperature"])
-    except gd.Unstable as e:
+        run = granudiff.run(plan["scene"], sets, unset=[] if plan["free"] else ["agitation.temperature"],
+                            out=out)
+    except granudiff.RunError as e:
+        if e.returncode != 3:  # 3: the run went unstable (README "Running a scene")
+            raise
         return dict(j, Gamma=gamma_big, T="unstable", cpu_seconds=round(child_cpu() - c0, 2),
-                    D=str(e)[:80])
-    with gd.open_run(out) as f:
-        s, d = f["/summary"].attrs, f["/displacement"].attrs
-        row = dict(j, Gamma=gamma_big, T=float(s["temperature"]), T_error=float(s["temperature_error"]),
-                   D=float(d["D_window"]), D_error=float(d["D_window_error"]),
-                   not_diffusive=int(d["not_diffusive"]),
-                   slope=float(d["slope"]), slope_error=float(d["slope_error"]),
-                   D_fit_t0=float(d["D_fit_range"][0]), D_fit_t1=float(d["D_fit_range"][1]),
-                   pressure=float(s["pressure"]), contact_number=float(s["contact_number"]),
-                   **gd.cost(f))
+                    D=e.message[:80])
+    s, d = run.summary, run.displacement.fit
+    row = dict(j, Gamma=gamma_big, T=float(s["temperature"]), T_error=float(s["temperature_error"]),
+               D=float(d["D_window"]), D_error=float(d["D_window_error"]),
+               not_diffusive=int(d["not_diffusive"]),
+               slope=float(d["slope"]), slope_error=float(d["slope_error"]),
+               D_fit_t0=float(d["D_fit_range"][0]), D_fit_t1=float(d["D_fit_range"][1]),
+               pressure=float(s["pressure"]), contact_number=float(s["contact_number"]),
+               force_evaluations=float(s["force_evaluations"]),
+               production_seconds=float(run.timing["production_seconds"]))
     os.remove(out)
     row["cpu_seconds"] = round(child_cpu() - c0, 2)
     return row

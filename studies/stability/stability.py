@@ -18,19 +18,19 @@ Usage: studies/stability/run [--quick]   (writes studies/stability/limits.csv, s
 import csv
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
 import numpy as np
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-BIN = os.environ.get("GRANUDIFF", os.path.join(ROOT, "build", "granudiff"))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+import granudiff  # noqa: E402
+
 HERTZ_TIME_FACTOR = 2.943275  # t_c / (delta_max / v0) = 2 sqrt(pi) Gamma(7/5) / Gamma(9/10)
 STEPPERS = ["verlet", "heun", "euler", "baoab", "gjf", "arkode"]
 FAILURES = []  # runs that ended with an exit status other than 0 and 3, counted as unstable
-QUIET = ["--set", "pdf.every=0", "--set", "displacement.every=0", "--set", "traces.every=0",
-         "--set", "fields.intervals=[]", "--quiet"]
+QUIET = {"pdf.every": 0, "displacement.every": 0, "traces.every": 0, "fields.intervals": []}
 
 
 def delta_max(kn, m_eff, v0):
@@ -52,50 +52,62 @@ def two_disk(name, v, kn=2e5, gamma_n=5.0, mu=0.1, t_run=3.0):
     h = v / 2
     return dict(name=name, kind="two-disk", kn=kn, gamma_n=gamma_n, v=v, t_run=t_run,
                 lo=1e-5 * (2e5 / kn) ** 0.4, hi=2e-2,
-                args=[os.path.join(ROOT, "studies/scenes/two-disk.toml"),
-                      "--set", "system.periodic=true", "--set", f"contact.kn={kn}",
-                      "--set", f"contact.gamma_n={gamma_n}", "--set", f"contact.mu={mu}",
-                      "--set", f"initial.velocity=[[{h},0],[{-h},0]]"])
+                scene=os.path.join(ROOT, "studies/scenes/two-disk.toml"), unset=[],
+                sets={"system.periodic": True, "contact.kn": kn, "contact.gamma_n": gamma_n,
+                      "contact.mu": mu, "initial.velocity": [[h, 0], [-h, 0]]})
 
 
-def packing(name, packing_file, Gamma, t_run=1.0, extra=()):
+def packing(name, packing_file, Gamma, t_run=1.0, extra=None):
     return dict(name=name, kind="packing", kn=2e5, gamma_n=5.0, v=None, t_run=t_run,
                 lo=1e-4, hi=3e-2,
-                args=[os.path.join(ROOT, "studies/scenes/agitated.toml"),
-                      "--set", f"initial.from={packing_file}", "--unset", "agitation.temperature",
-                      "--set", f"agitation.Gamma={Gamma}", *extra])
+                scene=os.path.join(ROOT, "studies/scenes/agitated.toml"),
+                unset=["agitation.temperature"],
+                sets={"initial.from": packing_file, "agitation.Gamma": Gamma, **(extra or {})})
 
 
-def run(scene, stepper, dt, out, trajectory=False):
+def run(scene, stepper, dt, scratch, trajectory=False):
+    """One run at dt (given to 6 digits); the Run when it succeeded, else None. Each run in its
+    own folder, removed after it (an unstable run leaves its checkpoint)."""
     steps = max(200, int(math.ceil(scene["t_run"] / dt)))
-    cmd = [BIN, "run", *scene["args"], "--set", f"integrator.stepper={stepper}",
-           "--set", f"integrator.dt={dt:.6g}", "--set", f"run.steps={steps}", *QUIET, "--out", out]
+    sets = dict(scene["sets"], **{"integrator.stepper": stepper,
+                                  "integrator.dt": float(f"{dt:.6g}"), "run.steps": steps},
+                **QUIET)
     if trajectory:
-        cmd += ["--set", f"run.trajectory_every={max(1, steps // 10)}"]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode not in (0, 3):
-        # Another failure at this dt (a stepper error): the dt is not usable; recorded.
-        last = (p.stderr.strip().splitlines() or ["(no message)"])[-1]
-        FAILURES.append("%s %s dt=%.6g: exit %d: %s" % (scene["name"], stepper, dt, p.returncode,
-                                                       last))
-        print("  failure:", FAILURES[-1], flush=True)
-    return p.returncode == 0, p.stderr.strip()
+        sets["run.trajectory_every"] = max(1, steps // 10)
+    with tempfile.TemporaryDirectory(dir=scratch) as here:
+        try:
+            r = granudiff.run(scene["scene"], sets, unset=scene["unset"],
+                              out=os.path.join(here, "r.h5"))
+            return trajectory_and_final(r) if trajectory else True
+        except granudiff.RunError as e:
+            if e.returncode != 3:
+                # Another failure at this dt (a stepper error): the dt is not usable; recorded.
+                FAILURES.append("%s %s dt=%.6g: exit %d: %s" % (scene["name"], stepper, dt,
+                                                               e.returncode, e.message))
+                print("  failure:", FAILURES[-1], flush=True)
+            return None
+
+
+def trajectory_and_final(r):
+    """What impact_speed needs of a run, read before its file is removed."""
+    box = r.final.attrs.get("box", None)
+    return dict(velocity=r.trajectory["velocity"], position=r.final["position"],
+                radius=r.final["radius"], box=box if box is not None else r.run_info["box"])
 
 
 def largest_stable(scene, stepper, iterations, scratch):
-    out = os.path.join(scratch, "r.h5")
     lo, hi = scene["lo"], scene["hi"]
-    while not run(scene, stepper, lo, out)[0]:
+    while not run(scene, stepper, lo, scratch):
         hi, lo = lo, lo / 4
         if lo < 1e-8:
             return math.nan, math.nan
-    while run(scene, stepper, hi, out)[0]:
+    while run(scene, stepper, hi, scratch):
         lo, hi = hi, hi * 4
         if hi > 1:
             return math.inf, math.inf
     for _ in range(iterations):
         mid = math.sqrt(lo * hi)
-        if run(scene, stepper, mid, out)[0]:
+        if run(scene, stepper, mid, scratch):
             lo = mid
         else:
             hi = mid
@@ -106,15 +118,11 @@ def impact_speed(scene, stepper, dt, scratch):
     """Two-disk: the head-on speed. Packing: as the run layer measures it, from a stable run."""
     if scene["v"] is not None:
         return scene["v"]
-    import h5py
-    out = os.path.join(scratch, "v.h5")
-    assert run(scene, stepper, dt, out, trajectory=True)[0]
-    with h5py.File(out, "r") as f:
-        v = f["/trajectory/velocity"][...]      # frames x 2 x N or frames x N x 2
-        x = f["/final/position"][...]
-        r = f["/final/radius"][...]
-        box = f["/final"].attrs.get("box", None)
-        lx, ly = (box if box is not None else f["/run"].attrs["box"])
+    state = run(scene, stepper, dt, scratch, trajectory=True)
+    assert state
+    v = state["velocity"]  # frames x 2 x N or frames x N x 2
+    x, r = state["position"], state["radius"]
+    lx, ly = state["box"]
     speed = np.linalg.norm(v, axis=1 if v.shape[1] == 2 else 2).max()
     from scipy.spatial import cKDTree
     pts = np.mod(x.T if x.shape[0] == 2 else x, [lx, ly])
@@ -164,18 +172,16 @@ def main():
         p83 = os.path.join(scratch_root, "packing-083.h5")
         p88 = os.path.join(scratch_root, "packing-088.h5")
         for phi, path in ((0.83, p83), (0.88, p88)):
-            subprocess.run([BIN, "prepare", os.path.join(ROOT, "studies/scenes/agitated.toml"),
-                            "--set", f"system.phi={phi}", "--reuse", "--out", path],
-                           check=True, capture_output=True)
+            granudiff.prepare(os.path.join(ROOT, "studies/scenes/agitated.toml"),
+                              set={"system.phi": phi}, reuse=True, out=path)
         # Gamma: the seed's packing needs 43.4 for T = 1.5 (README "The demo"), 7.2 times the
         # free-disk 4 m gamma T; the other temperatures take the same ratio.
         scenes += [packing("seed packing T=1.5", p83, 43.4),
-                   packing("packing mu=0", p83, 43.4, extra=["--set", "contact.mu=0.0"]),
-                   packing("packing mu=10", p83, 43.4, extra=["--set", "contact.mu=10.0"]),
+                   packing("packing mu=0", p83, 43.4, extra={"contact.mu": 0.0}),
+                   packing("packing mu=10", p83, 43.4, extra={"contact.mu": 10.0}),
                    packing("packing T=0.01", p83, 0.289),
                    packing("packing T=50", p83, 1447.0),
-                   packing("packing phi=0.88", p88, 43.4,
-                           extra=["--set", "system.phi=" + phi88(p88)])]
+                   packing("packing phi=0.88", p88, 43.4, extra={"system.phi": phi88(p88)})]
     iterations = 8
     rows = []
     with tempfile.TemporaryDirectory(dir=scratch_root) as scratch:
@@ -208,9 +214,10 @@ def main():
 
 
 def phi88(path):
+    """The packing's own phi (a packing file: granudiff.open reads run files only)."""
     import h5py
     with h5py.File(path, "r") as f:
-        return repr(float(f["/packing"].attrs["phi"])) if "packing" in f else "0.88"
+        return float(f["/packing"].attrs["phi"]) if "packing" in f else 0.88
 
 
 def plot(rows, path):

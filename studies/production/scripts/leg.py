@@ -3,6 +3,9 @@
 
   leg.py LEGS.tsv OUT.h5 -- granudiff run ... --out OUT.h5 --resume
 
+The command is run as given, through the granudiff package (granudiff.execute: the binary's
+stdout and stderr passed on, signals forwarded), so the Snakefile's command line is the
+binary's.
 A job killed and restarted (--rerun-incomplete) runs several legs of the same run, each going
 on from the checkpoint. The ledger LEGS.tsv has one line per leg: host, the SLURM job id
 (SLURM_JOB_ID, "-" outside SLURM), the exit status and the leg's CPU seconds (the command's
@@ -13,10 +16,12 @@ CPU seconds of such legs are missing from the sum.
 """
 import os
 import resource
-import signal
 import socket
-import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
+                                "python"))
+import granudiff  # noqa: E402
 
 FIELDS = ["host", "slurm_job_id", "status", "cpu_seconds"]
 
@@ -29,10 +34,7 @@ def main():
     checkpoint = out[:-3] + ".checkpoint.h5" if out.endswith(".h5") else out + ".checkpoint.h5"
     if not os.path.exists(out) and not os.path.exists(checkpoint) and os.path.exists(legs):
         os.remove(legs)
-    child = subprocess.Popen(command)
-    for sig in (signal.SIGTERM, signal.SIGINT):
-        signal.signal(sig, lambda s, _f: child.send_signal(s))
-    status = child.wait()
+    status = granudiff.execute(command, quiet=False, forward_signals=True).returncode
     usage = resource.getrusage(resource.RUSAGE_CHILDREN)
     new = not os.path.exists(legs)
     with open(legs, "a") as fh:
