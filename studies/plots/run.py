@@ -2,7 +2,8 @@
 """Figures of one granudiff run file: studies/plots/run.py RUN.h5 [--out DIR]
 
 Run with /usr/bin/python3 (Debian's python3-matplotlib, python3-h5py, python3-numpy; scripts/setup
-installs them). Writes PNGs into DIR (default: RUN's directory, figures/):
+installs them). Reads the file through the granudiff package (python/granudiff, granudiff.open).
+Writes PNGs into DIR (default: RUN's directory, figures/):
   msd.png        <d^2>(t), <d^4>(t) on log axes with the fitted power laws and D (/displacement)
   alpha2.png     the non-Gaussian parameter alpha_2(t) (/displacement)
   pdf.png        P(d_x, t) on a log scale with the Gaussian of the same variance, per lag (/pdf)
@@ -11,21 +12,33 @@ installs them). Writes PNGs into DIR (default: RUN's directory, figures/):
   fields.png     the displacement fields, arrows, small and large disks marked (/fields)
   packing.png    the final packing, disks to scale coloured by species (/final)
 A figure whose group or attributes are missing is skipped with a message (exit status 0); a
-file that is not a run file is an error.
+file that is not a run file is an error. Each plot_* function takes a granudiff.Run and returns
+its Figure (None when skipped), for the tests of what a figure shows (python/tests/test_plots.py).
 """
 import argparse
 import os
 import sys
 
+HERE = os.path.dirname(os.path.abspath(__file__))
+# The package of this source tree, or of the prefix this script is installed in
+# (PREFIX/share/granudiff/plots/run.py beside PREFIX/lib/python3/dist-packages/granudiff).
+for _place in (os.path.join(HERE, "..", "..", "python"),
+               os.path.join(HERE, "..", "..", "..", "lib", "python%d.%d" % sys.version_info[:2],
+                            "dist-packages")):
+    if os.path.isdir(os.path.join(_place, "granudiff")):
+        sys.path.insert(0, os.path.normpath(_place))
+        break
+
 try:
     import numpy as np
-    import h5py
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.collections import PatchCollection
     from matplotlib.patches import Circle
+
+    import granudiff
 except ImportError as e:  # pragma: no cover
     sys.exit(
         "run.py: error: %s; run with /usr/bin/python3 (Debian python3-matplotlib, python3-h5py, "
@@ -44,6 +57,7 @@ def save(fig, out, name):
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     print("run.py: wrote %s" % path)
+    return fig
 
 
 def attrs(group, names):
@@ -53,18 +67,18 @@ def attrs(group, names):
     return {n: group.attrs[n] for n in names}, []
 
 
-def plot_msd(f, out):
-    if "displacement" not in f:
+def plot_msd(run, out):
+    g = run.displacement
+    if g is None:
         return skip("msd.png", "no /displacement in the file")
-    g = f["displacement"]
     for d in ("lag_time", "d2", "d4"):
         if d not in g:
             return skip("msd.png", "no /displacement/%s" % d)
-    t, d2, d4 = g["lag_time"][()], g["d2"][()], g["d4"][()]
+    t, d2, d4 = g["lag_time"], g["d2"], g["d4"]
     keep = (t > 0) & (d2 > 0)
     fig, ax = plt.subplots(figsize=(6, 4.5))
     if "d2_error" in g:
-        ax.errorbar(t[keep], d2[keep], yerr=g["d2_error"][()][keep], fmt="o", ms=3,
+        ax.errorbar(t[keep], d2[keep], yerr=g["d2_error"][keep], fmt="o", ms=3,
                     label=r"$\langle d^2 \rangle$")
     else:
         ax.plot(t[keep], d2[keep], "o", ms=3, label=r"$\langle d^2 \rangle$")
@@ -111,14 +125,14 @@ def plot_msd(f, out):
     ax.set_xlabel("lag t")
     ax.set_ylabel("moments of the displacement")
     ax.legend(fontsize=8)
-    save(fig, out, "msd.png")
+    return save(fig, out, "msd.png")
 
 
-def plot_alpha2(f, out):
-    if "displacement" not in f or "alpha2" not in f["displacement"]:
+def plot_alpha2(run, out):
+    g = run.displacement
+    if g is None or "alpha2" not in g:
         return skip("alpha2.png", "no /displacement/alpha2 in the file")
-    g = f["displacement"]
-    t, a2 = g["lag_time"][()], g["alpha2"][()]
+    t, a2 = g["lag_time"], g["alpha2"]
     keep = t > 0
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(t[keep], a2[keep], "o-", ms=3)
@@ -126,24 +140,24 @@ def plot_alpha2(f, out):
     ax.set_xscale("log")
     ax.set_xlabel("lag t")
     ax.set_ylabel(r"$\alpha_2(t)$")
-    save(fig, out, "alpha2.png")
+    return save(fig, out, "alpha2.png")
 
 
-def pdf_lags(f):
-    if "pdf" not in f:
+def pdf_lags(run):
+    g = run.pdf
+    if g is None:
         return None
-    g = f["pdf"]
     for d in ("lag_time", "bin_edges", "x", "y"):
         if d not in g:
             return None
     return g
 
 
-def plot_pdf(f, out):
-    g = pdf_lags(f)
+def plot_pdf(run, out):
+    g = pdf_lags(run)
     if g is None:
         return skip("pdf.png", "no /pdf (or an incomplete one) in the file")
-    t, edges, px = g["lag_time"][()], g["bin_edges"][()], g["x"][()]
+    t, edges, px = g["lag_time"], g["bin_edges"], g["x"]
     fig, ax = plt.subplots(figsize=(6, 4.5))
     colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(t), 1)))
     umax = 1.0
@@ -166,15 +180,15 @@ def plot_pdf(f, out):
     ax.set_xlabel(r"$d_x / \sigma$ (relative to the centre of mass)")
     ax.set_ylabel(r"$\sigma\, P(d_x, t)$; lines: Gaussian of the same variance")
     ax.legend(fontsize=7, ncol=2)
-    save(fig, out, "pdf.png")
+    return save(fig, out, "pdf.png")
 
 
-def plot_pdf_xy(f, out):
-    g = pdf_lags(f)
+def plot_pdf_xy(run, out):
+    g = pdf_lags(run)
     if g is None:
         return skip("pdf_xy.png", "no /pdf (or an incomplete one) in the file")
-    t, edges, px, py = g["lag_time"][()], g["bin_edges"][()], g["x"][()], g["y"][()]
-    iso = g["isotropy"][()] if "isotropy" in g else np.full(len(t), np.nan)
+    t, edges, px, py = g["lag_time"], g["bin_edges"], g["x"], g["y"]
+    iso = g["isotropy"] if "isotropy" in g else np.full(len(t), np.nan)
     fig, ax = plt.subplots(figsize=(6, 4.5))
     colours = plt.cm.plasma(np.linspace(0, 0.9, max(len(t), 1)))
     for k in range(len(t)):
@@ -188,14 +202,14 @@ def plot_pdf_xy(f, out):
     ax.set_xlabel(r"$d$ (solid: $d_x$, dashed: $d_y$)")
     ax.set_ylabel("P(d, t)")
     ax.legend(fontsize=6)
-    save(fig, out, "pdf_xy.png")
+    return save(fig, out, "pdf_xy.png")
 
 
-def plot_traces(f, out):
-    if "traces" not in f or "d2" not in f["traces"] or "time" not in f["traces"]:
+def plot_traces(run, out):
+    g = run.traces
+    if g is None or "d2" not in g or "time" not in g:
         return skip("traces.png", "no /traces in the file")
-    g = f["traces"]
-    t, d2 = g["time"][()], g["d2"][()]
+    t, d2 = g["time"], g["d2"]
     if len(t) < 2:
         return skip("traces.png", "fewer than two samples")
     t = t - t[0]
@@ -208,27 +222,27 @@ def plot_traces(f, out):
     ax.set_xlabel(r"$t - t_0$")
     ax.set_ylabel(r"$|r_i(t) - r_i(t_0)|^2$ (relative to the centre of mass)")
     ax.legend(fontsize=8)
-    save(fig, out, "traces.png")
+    return save(fig, out, "traces.png")
 
 
-def box_of(f):
-    if "run" in f and "box" in f["run"].attrs:
-        return np.asarray(f["run"].attrs["box"], float)
+def box_of(run):
+    if run.run_info is not None and "box" in run.run_info:
+        return np.asarray(run.run_info["box"], float)
     return None
 
 
-def plot_fields(f, out):
-    if "fields" not in f:
+def plot_fields(run, out):
+    g = run.fields
+    if g is None:
         return skip("fields.png", "no /fields in the file")
-    g = f["fields"]
-    names = sorted(k for k in g.keys() if k.startswith("interval_") and isinstance(g[k], h5py.Group))
+    names = sorted(k for k in g.keys() if k.startswith("interval_") and isinstance(g[k], dict))
     if not names:
         return skip("fields.png", "no field in /fields")
-    box = box_of(f)
+    box = box_of(run)
     fig, axes = plt.subplots(1, len(names), figsize=(5 * len(names), 6), squeeze=False)
     for ax, name in zip(axes[0], names):
         s = g[name]
-        p, d, sp = s["position"][()], s["displacement"][()], s["species"][()]
+        p, d, sp = s["position"], s["displacement"], s["species"]
         for species, label in ((0, "small"), (1, "large")):
             m = sp == species
             ax.quiver(p[m, 0], p[m, 1], d[m, 0], d[m, 1], angles="xy", scale_units="xy",
@@ -240,17 +254,17 @@ def plot_fields(f, out):
         ax.set_title("%s: %d steps, t = %.4g" % (name, s.attrs.get("interval_steps", -1),
                                                  s.attrs.get("interval_time", np.nan)), fontsize=9)
         ax.legend(fontsize=7, loc="upper right")
-    save(fig, out, "fields.png")
+    return save(fig, out, "fields.png")
 
 
-def plot_packing(f, out):
-    if "final" not in f:
+def plot_packing(run, out):
+    g = run.final
+    if g is None:
         return skip("packing.png", "no /final in the file")
-    g = f["final"]
-    box = box_of(f)
+    box = box_of(run)
     if box is None:
         return skip("packing.png", "no /run box attribute")
-    p, r = g["position"][()], g["radius"][()]
+    p, r = g["position"], g["radius"]
     n = len(r)
     p = np.mod(p, box)
     fig, ax = plt.subplots(figsize=(5, 5 * box[1] / box[0]))
@@ -269,7 +283,7 @@ def plot_packing(f, out):
     ax.set_ylim(0, box[1])
     ax.set_aspect("equal")
     ax.set_title("final packing: %d disks (blue small, orange large)" % n, fontsize=9)
-    save(fig, out, "packing.png")
+    return save(fig, out, "packing.png")
 
 
 def draw(run, out=None):
@@ -279,16 +293,15 @@ def draw(run, out=None):
     out = out or os.path.join(os.path.dirname(os.path.abspath(run)), "figures")
     os.makedirs(out, exist_ok=True)
     try:
-        f = h5py.File(run, "r")
-    except OSError as e:
-        sys.exit("run.py: error: cannot open %s: %s" % (run, e))
-    with f:
-        if f.attrs.get("kind", b"") not in ("run", b"run"):
-            sys.exit("run.py: error: %s is not a granudiff run file (attribute kind)" % run)
-        for plot in (plot_msd, plot_alpha2, plot_pdf, plot_pdf_xy, plot_traces, plot_fields,
-                     plot_packing):
-            plot(f, out)
+        r = granudiff.open(run)
+    except (OSError, ValueError) as e:  # absent, not HDF5, or not a run file (attribute kind)
+        sys.exit("run.py: error: %s" % e)
+    for plot in PLOTS:
+        plot(r, out)
     return out
+
+
+PLOTS = (plot_msd, plot_alpha2, plot_pdf, plot_pdf_xy, plot_traces, plot_fields, plot_packing)
 
 
 def main():
