@@ -92,7 +92,7 @@ def load_extracts(root):
 def expected_runs():
     """Runs per series of the production grid (config.yaml with series/*.yaml, campaign.load)."""
     out = {}
-    for series in campaign.ORDER:
+    for series in campaign.SERIES:
         config, _ = campaign.load(series)
         out[series] = len(config["phi"]) * len(config["temperature"]) * len(config["seeds"])
     return out
