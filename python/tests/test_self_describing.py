@@ -2,7 +2,8 @@
 studies/scenes (shortened, every observer on), a packing, a tiled packing and a jam file made by
 the binary. Every object carries `units` and `description`; every string attribute comes back as
 str; every attribute that its group's `units` calls a count ("count", "steps", "0 or 1", as
-"name, name: unit; ..."), and every integer scene key of /parameters, comes back as an integer.
+"name, name: unit; ..."), and every integer scene key of /parameters, comes back as an integer,
+and so does every dataset of units "steps", "count" or "index".
 Reference: h5py's own decoding of the files; exact."""
 import glob
 import os
@@ -131,3 +132,20 @@ def test_every_count_attribute_is_an_integer(files):
                  "/@schema_version", "/parameters@run.steps"):
         assert name in checked, name
     assert len(checked) > 50
+
+
+def test_every_count_dataset_is_an_integer(files):
+    # A dataset's `units` are those of its values: "steps", "count" and "index" are counts.
+    wrong, checked = [], set()
+    for path in files:
+        with h5py.File(path) as f:
+            for obj in objects(f):
+                if isinstance(obj, h5py.Dataset) and obj.attrs["units"] in ("steps", "count",
+                                                                             "index"):
+                    checked.add(obj.name)
+                    if not is_integer(obj[()]):
+                        wrong.append("%s %s: %s" % (os.path.basename(path), obj.name, obj.dtype))
+    assert wrong == []
+    for name in ("/thermo/step", "/trajectory/step", "/traces/step", "/pdf/counts_x",
+                 "/final/pairs"):
+        assert name in checked, name
