@@ -109,6 +109,16 @@ public:
     return energy;
   }
   double normal_stiffness() const override { return law_.normal.kn; }
+  ImpactScale impact(double m_eff, double v0) const override {
+    return {law_.normal.impact_overlap(m_eff, v0), law_.normal.collision_time(m_eff, v0),
+            law_.damping.stability_factor(m_eff, law_.normal.impact_frequency(m_eff, v0))};
+  }
+  double impact_speed(double m_eff, double vn, double delta) const override {
+    return law_.normal.impact_speed(m_eff, vn, delta);
+  }
+  double stiffness_for_overlap(double overlap, double target) const override {
+    return law_.normal.stiffness_for_overlap(overlap, target);
+  }
 
   void event_functions(const State& state, std::vector<double>& out) const override {
     out.assign(2 * state.pairs.size(), 1.0);

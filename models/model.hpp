@@ -31,6 +31,13 @@ struct PairTerms {
   double fx = 0, fy = 0, torque_i = 0, torque_j = 0;
 };
 
+// A head-on impact of the contact law at relative normal speed v0 (README "Stability"): its
+// deepest overlap, its duration, and the factor (<= 1) by which the law's damping lowers a
+// stepper's undamped stability limit.
+struct ImpactScale {
+  double max_overlap, collision_time, damping_factor;
+};
+
 // Partial sums over one fixed block of pairs (the virial's sum order is the blocks').
 struct BlockSums {
   double virial = 0;
@@ -72,6 +79,12 @@ public:
   virtual double elastic_energy(const State& state) const = 0;
   // The normal law's stiffness Kn: the unit of the reduced pressure P / Kn.
   virtual double normal_stiffness() const = 0;
+  // The law's time scale, for the stability check: the impact at relative normal speed v0 > 0
+  // of reduced mass m_eff; the speed of the impact with the energy of normal speed vn at
+  // overlap delta; and the stiffness at which an impact reaching `overlap` would reach `target`.
+  virtual ImpactScale impact(double m_eff, double v0) const = 0;
+  virtual double impact_speed(double m_eff, double vn, double delta) const = 0;
+  virtual double stiffness_for_overlap(double overlap, double target) const = 0;
 
   // Stability diagnostic, never read by the dynamics: the largest delta / (R_i + R_j) met by any
   // evaluation since the last call, and its pair, so a blow-up between two checks is not missed.

@@ -46,3 +46,8 @@ add_test(NAME python_package COMMAND /usr/bin/python3 -m pytest -q -p no:cachepr
                                      ${CMAKE_SOURCE_DIR}/python/tests)
 set_tests_properties(python_package PROPERTIES TIMEOUT 600 ENVIRONMENT
                      "GRANUDIFF=$<TARGET_FILE:granudiff>;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OMP_WAIT_POLICY=passive;PYTHONDONTWRITEBYTECODE=1")
+
+# The layering of README "How the code is organised": no include from a folder to one above it
+# (so no two folders include each other), counted from the sources themselves.
+add_test(NAME include_layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/include_layers
+                                     ${CMAKE_SOURCE_DIR})

@@ -12,6 +12,7 @@
 // energy within the linear shadow-energy bound 1 / (1 - (omega_max dt / 2)^2) (1.03 there), far
 // below the trip factor 4; the perturbed packing at 0.98 of its limit runs 40000 steps untripped.
 #include "integrators/stability_limits.hpp"
+#include "models/normal_hertz.hpp"
 #include "src/core/errors.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/run/simulation.hpp"
@@ -102,7 +103,7 @@ TEST_CASE("repeated elastic impacts at the suggested dt do not trip the energy c
   // The study's scene "two-disk v=40 elastic": head-on at relative speed 40, periodic 10 x 10.
   const double v = 40, m_eff = 0.5, kn = 2e5;
   const double dt = kSuggestedFraction * stepper_traits(StepperKind::verlet).stability_limit *
-                    hertz_collision_time(kn, m_eff, v);
+                    HertzNormal{kn}.collision_time(m_eff, v);
   const std::string text =
       "[system]\nn = 2\nbox = [10.0, 10.0]\n[contact]\nkn = 2e5\nmu = 0.1\ngamma_n = 0.0\n"
       "[initial]\nposition = [[4.0, 5.0], [5.3, 5.0]]\nvelocity = [[20.0, 0.0], [-20.0, 0.0]]\n"
@@ -122,8 +123,7 @@ TEST_CASE("repeated elastic impacts at the suggested dt do not trip the energy c
   }
   // The shadow energy of linear Verlet: the measured energy of an oscillation at omega h stays
   // within 1 / (1 - (omega h / 2)^2) of the conserved one; omega = omega_max of the impact.
-  const double omega = std::sqrt(1.5 * kn * std::sqrt(hertz_max_overlap(kn, m_eff, v)) / m_eff),
-               x = omega * dt / 2;
+  const double omega = HertzNormal{kn}.impact_frequency(m_eff, v), x = omega * dt / 2;
   INFO("dt " << dt << ", largest energy / start " << largest / e0 << ", linear bound "
              << 1 / (1 - x * x));
   CHECK(largest < e0 / (1 - x * x));

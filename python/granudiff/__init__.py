@@ -10,6 +10,7 @@
 
 README "Python package" shows a first measurement; the file layout is README "Output".
 """
+from . import contact
 from .barrier import arrhenius
 from .groups import Group
 from .run_file import Displacement, Pdf, Run, open
@@ -17,6 +18,6 @@ from .plots import plot
 from .runner import Process, RunError, execute, export, find_binary, prepare, run, tile
 from .seeds import Ensemble, ensemble
 
-__all__ = ["open", "Run", "Displacement", "Pdf", "Group", "ensemble", "Ensemble", "arrhenius",
+__all__ = ["contact", "open", "Run", "Displacement", "Pdf", "Group", "ensemble", "Ensemble", "arrhenius",
            "run", "RunError", "find_binary", "plot", "prepare", "tile", "export", "execute",
            "Process"]

@@ -41,7 +41,6 @@ struct PairView {
 PairView worst_pair(const Simulation& sim) {
   const State& s = sim.state;
   const Particles& p = sim.model->particles();
-  const double kn = sim.scene.kn;
   PairView worst;
   for (const Pair& q : s.pairs) {
     const Separation d = separation(sim.model->box(), s.position, q.i, q.j);
@@ -51,8 +50,8 @@ PairView worst_pair(const Simulation& sim) {
                       (s.velocity(1, q.i) - s.velocity(1, q.j)) * ny;
     const double delta = std::max(0.0, sum - r);
     const double m_eff = p.mass[q.i] * p.mass[q.j] / (p.mass[q.i] + p.mass[q.j]);
-    const double v0 = std::sqrt(vn * vn + 0.8 * kn * std::pow(delta, 2.5) / m_eff);
-    const double reach = v0 > 0 ? hertz_max_overlap(kn, m_eff, v0) / sum : 0;
+    const double v0 = sim.model->impact_speed(m_eff, vn, delta);
+    const double reach = v0 > 0 ? sim.model->impact(m_eff, v0).max_overlap / sum : 0;
     if (reach > worst.max_overlap) worst = {q.i, q.j, delta / sum, std::abs(vn), v0, reach, m_eff};
   }
   return worst;
@@ -123,8 +122,9 @@ void StabilityGuard::check(const Simulation& sim, std::int64_t step) {
     std::string text = cause;
     double suggest = 0.5 * dt;
     if (v > 0) {
-      const double tc = hertz_collision_time(sc.kn, m_eff, v);
-      const double limit = fraction * damping_factor(sc.gamma_n, sc.kn, m_eff, v) * tc;
+      const ImpactScale impact = sim.model->impact(m_eff, v);
+      const double tc = impact.collision_time;
+      const double limit = fraction * impact.damping_factor * tc;
       suggest = std::min(suggest, round_down(kSuggestedFraction * limit));
       text += "; at the largest relative speed seen, " + show(v) +
               ", the Hertz collision time is t_c = " + show(tc) + " and " + stepper +
@@ -147,12 +147,12 @@ void StabilityGuard::check(const Simulation& sim, std::int64_t step) {
     const std::string what = "unstable run: overlap " + show(peak.value, 3) + " (R_i + R_j)" +
                              pair + ", met" + at + ", exceeds 0.2";
     if (w.i >= 0 && w.impact > 0 &&
-        dt <= fraction * damping_factor(sc.gamma_n, sc.kn, w.m_eff, w.impact) *
-                  hertz_collision_time(sc.kn, w.m_eff, w.impact)) {
+        dt <= fraction * sim.model->impact(w.m_eff, w.impact).damping_factor *
+                  sim.model->impact(w.m_eff, w.impact).collision_time) {
       // The step resolves this impact (the stepper's measured limit at its speed): the overlap is
       // the model's own, whatever the dt.
       const double deepest = std::max(peak.value, w.max_overlap);
-      const double kn_needed = sc.kn * std::pow(deepest / kUnstableOverlap, 2.5);
+      const double kn_needed = sim.model->stiffness_for_overlap(deepest, kUnstableOverlap);
       throw UnstableRun(what + "; the hardest impact now: " + describe(w) + " meet at a speed of " +
                         show(w.impact) +
                         ", whose undamped Hertz overlap delta_max = " + show(w.max_overlap, 3) +

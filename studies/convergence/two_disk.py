@@ -55,8 +55,7 @@ def reference(case):
     o = ref.observables(r["y"], y0)
     o["tc"] = r["t_off"] - r["t_on"]
     if case == "elastic":  # the closed forms, which the reference must reproduce
-        dm = (5 * 0.5 * V0**2 / (4 * 2e5)) ** 0.4
-        o["tc_closed"] = 2.943275184 * dm / V0
+        o["tc_closed"] = granudiff.contact.hertz_collision_time(2e5, 0.5, V0)
     return o
 
 

@@ -193,5 +193,5 @@ if __name__ == "__main__":
     y0 = [4.0, 5.0, 5.2 + 1e-3, 5.0, v0 / 2, 0, -v0 / 2, 0, 0, 0, 0]
     r = collide(p, y0, 0.2)
     dm = (5 * 0.5 * v0**2 / (4 * 2e5)) ** 0.4
-    print("elastic t_c", r["t_off"] - r["t_on"], "closed form", 2.94321 * dm / v0,
+    print("elastic t_c", r["t_off"] - r["t_on"], "closed form", 2.943275 * dm / v0,
           "e", observables(r["y"], y0)["e"])

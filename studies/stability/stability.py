@@ -27,24 +27,19 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "python"))
 import granudiff  # noqa: E402
 
-HERTZ_TIME_FACTOR = 2.943275  # t_c / (delta_max / v0) = 2 sqrt(pi) Gamma(7/5) / Gamma(9/10)
 STEPPERS = ["verlet", "heun", "euler", "baoab", "gjf", "arkode"]
 FAILURES = []  # runs that ended with an exit status other than 0 and 3, counted as unstable
 QUIET = {"pdf.every": 0, "displacement.every": 0, "traces.every": 0, "fields.intervals": []}
 
 
-def delta_max(kn, m_eff, v0):
-    return (5 * m_eff * v0 * v0 / (4 * kn)) ** 0.4
-
-
-def collision_time(kn, m_eff, v0):
-    return HERTZ_TIME_FACTOR * delta_max(kn, m_eff, v0) / v0
+delta_max = granudiff.contact.hertz_max_overlap
+collision_time = granudiff.contact.hertz_collision_time
 
 
 def verlet_linear_limit(kn, m_eff, v0, gamma_n):
-    omega = math.sqrt(1.5 * kn * math.sqrt(delta_max(kn, m_eff, v0)) / m_eff)
-    zeta = gamma_n / (2 * m_eff * omega)
-    return 2 * (math.sqrt(1 + zeta * zeta) - zeta) / omega, zeta
+    omega = granudiff.contact.hertz_impact_frequency(kn, m_eff, v0)
+    return (2 * granudiff.contact.damping_factor(gamma_n, kn, m_eff, v0) / omega,
+            granudiff.contact.damping_ratio(gamma_n, kn, m_eff, v0))
 
 
 def two_disk(name, v, kn=2e5, gamma_n=5.0, mu=0.1, t_run=3.0):

@@ -43,6 +43,10 @@ public:
   // No contacts: no contact energy, and pressures in absolute units (a stiffness of 1).
   double elastic_energy(const State&) const override { return 0; }
   double normal_stiffness() const override { return 1; }
+  // No contacts, so no impacts: the stability check finds no pair to ask about.
+  ImpactScale impact(double, double) const override { return {NAN, NAN, NAN}; }
+  double impact_speed(double, double, double) const override { return NAN; }
+  double stiffness_for_overlap(double, double) const override { return NAN; }
   void set_box(const Box& box) override { box_ = box; }
   void save(Archive&) const override {}
   void load(const Archive&) override {}
