@@ -13,11 +13,11 @@ README "Python package" shows a first measurement; the file layout is README "Ou
 from . import contact
 from .barrier import arrhenius
 from .groups import Group
-from .run_file import Displacement, Pdf, Run, open
+from .run_file import Displacement, Packing, Pdf, Run, open, open_packing
 from .plots import plot
 from .runner import Process, RunError, execute, export, find_binary, prepare, run, tile
 from .seeds import Ensemble, ensemble
 
-__all__ = ["contact", "open", "Run", "Displacement", "Pdf", "Group", "ensemble", "Ensemble", "arrhenius",
+__all__ = ["contact", "open", "open_packing", "Packing", "Run", "Displacement", "Pdf", "Group", "ensemble", "Ensemble", "arrhenius",
            "run", "RunError", "find_binary", "plot", "prepare", "tile", "export", "execute",
            "Process"]

@@ -124,6 +124,48 @@ class Run:
         return self.group("trajectory")
 
 
+class Packing:
+    """A packing file (granudiff prepare, tile; README "Packing file"): Packing.path;
+    packing: a Group of its arrays (position, radius, pairs, history, ...) with .attrs phi, lx,
+    ly, pressure, contact_number, ...; compression: the compression log (None when absent);
+    parameters: the scene it was prepared from."""
+
+    def __init__(self, path):
+        self.path = os.fspath(path)
+        if not os.path.isfile(self.path):
+            raise FileNotFoundError("granudiff.open_packing: no file %s" % self.path)
+        with h5py.File(self.path, "r") as f:
+            kind = decode(f.attrs.get("kind", "none"))
+        if kind != "packing":
+            raise ValueError("granudiff.open_packing: %s is not a packing file (kind = %r; a "
+                             "packing file has kind = 'packing')" % (self.path, kind))
+
+    def __repr__(self):
+        return "<granudiff.Packing %s>" % self.path
+
+    def _group(self, name):
+        with h5py.File(self.path, "r") as f:
+            return read_group(f[name], Group) if name in f else None
+
+    @cached_property
+    def packing(self):
+        return self._group("packing")
+
+    @cached_property
+    def compression(self):
+        return self._group("compression")
+
+    @cached_property
+    def parameters(self):
+        with h5py.File(self.path, "r") as f:
+            return attributes(f["parameters"]) if "parameters" in f else {}
+
+
+def open_packing(path):
+    """Opens a packing file: granudiff.open_packing('p.h5') -> Packing."""
+    return Packing(path)
+
+
 def open(path):  # noqa: A001 (granudiff.open, as h5py.File or gzip.open)
     """Opens a run file: granudiff.open('run.h5') -> Run."""
     return Run(path)

@@ -87,6 +87,13 @@ def test_prepare_tile_export_write_what_they_say_and_refuse_an_existing_out(bina
                                 binary=binary)
     with h5py.File(packing) as f:
         assert f.attrs["kind"] == "packing" and f["packing"].attrs["n"] == 60
+        phi, radius = f["packing"].attrs["phi"], f["packing/radius"][()]
+    # the package's packing reader returns the file's own values (h5py the reference)
+    p = granudiff.open_packing(packing)
+    assert p.packing.attrs["phi"] == phi and (p.packing.radius == radius).all()
+    assert p.parameters["system.n"] == 60 and p.compression is not None
+    with pytest.raises(ValueError):
+        granudiff.open(packing)  # not a run file
     before = os.stat(packing).st_mtime_ns
     # --reuse keeps a packing of the same preparation parameters (README "Preparing a packing")
     granudiff.prepare(agitated, set={"system.n": 60}, out=packing, reuse=True, binary=binary)

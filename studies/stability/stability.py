@@ -209,10 +209,8 @@ def main():
 
 
 def phi88(path):
-    """The packing's own phi (a packing file: granudiff.open reads run files only)."""
-    import h5py
-    with h5py.File(path, "r") as f:
-        return float(f["/packing"].attrs["phi"]) if "packing" in f else 0.88
+    """The packing's own phi."""
+    return float(granudiff.open_packing(path).packing.attrs["phi"])
 
 
 def plot(rows, path):
