@@ -11,6 +11,20 @@ import h5py
 from .groups import Group, attributes, dataset_value, decode, read_group
 
 
+def checked_path(path, kind, caller):
+    """PATH as a string, once it is a granudiff file of `kind` (its root attribute "kind");
+    FileNotFoundError or ValueError naming the caller otherwise."""
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise FileNotFoundError("%s: no file %s" % (caller, path))
+    with h5py.File(path, "r") as f:
+        found = decode(f.attrs.get("kind", "none"))
+    if found != kind:
+        raise ValueError("%s: %s is not a %s file (kind = %r; a %s file has kind = %r)"
+                         % (caller, path, kind, found, kind, kind))
+    return path
+
+
 class Displacement(Group):
     """/displacement (README "Output", /displacement in detail): lag_time, lag_steps, origins,
     d2, d2_error, d2x, d2y, d4, d4_error, d6, alpha2 (all disks) and whatever else the file has;
@@ -34,14 +48,7 @@ class Run:
     """
 
     def __init__(self, path):
-        self.path = os.fspath(path)
-        if not os.path.isfile(self.path):
-            raise FileNotFoundError("granudiff.open: no file %s" % self.path)
-        with h5py.File(self.path, "r") as f:
-            kind = decode(f.attrs.get("kind", "none"))
-        if kind != "run":
-            raise ValueError("granudiff.open: %s is not a run file (kind = %r; a run file has "
-                             "kind = 'run')" % (self.path, kind))
+        self.path = checked_path(path, "run", "granudiff.open")
 
     def __repr__(self):
         return "<granudiff.Run %s>" % self.path
@@ -131,14 +138,7 @@ class Packing:
     parameters: the scene it was prepared from."""
 
     def __init__(self, path):
-        self.path = os.fspath(path)
-        if not os.path.isfile(self.path):
-            raise FileNotFoundError("granudiff.open_packing: no file %s" % self.path)
-        with h5py.File(self.path, "r") as f:
-            kind = decode(f.attrs.get("kind", "none"))
-        if kind != "packing":
-            raise ValueError("granudiff.open_packing: %s is not a packing file (kind = %r; a "
-                             "packing file has kind = 'packing')" % (self.path, kind))
+        self.path = checked_path(path, "packing", "granudiff.open_packing")
 
     def __repr__(self):
         return "<granudiff.Packing %s>" % self.path
