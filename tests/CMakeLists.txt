@@ -35,10 +35,14 @@ set_tests_properties(cli_workflow_local cli_workflow_slurm PROPERTIES SKIP_RETUR
 
 # The LAMMPS peer side by side (studies/peers/lammps/compare --quick --check): two-disk impacts and
 # a short agitated N = 2000 run; SKIPPED (exit 77) when lmp (Debian package lammps) is missing.
-add_test(NAME peer_lammps COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/studies/peers/lammps/compare
-                                  --quick --check)
-set_tests_properties(peer_lammps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT
-                     "GRANUDIFF=$<TARGET_FILE:granudiff>;GRANUDIFF_BENCH_CACHE=${CMAKE_BINARY_DIR}/bench")
+# Not in the sanitizer build: there the binary runs some 20 times slower than the Release build
+# whose agreement with LAMMPS the test checks (it skips, 77, where lmp is not installed).
+if(NOT GRANUDIFF_SANITIZE)
+  add_test(NAME peer_lammps COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/studies/peers/lammps/compare
+                                    --quick --check)
+  set_tests_properties(peer_lammps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT
+                       "GRANUDIFF=$<TARGET_FILE:granudiff>;GRANUDIFF_BENCH_CACHE=${CMAKE_BINARY_DIR}/bench")
+endif()
 
 # The Python package (python/tests, pytest from Debian's python3-pytest): its readers against the
 # HDF5 values of small runs made by this binary, the ensemble, the Arrhenius fit, the runner.

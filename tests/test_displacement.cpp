@@ -11,9 +11,9 @@
 //      (1 - 1/N) T / (m gamma), x within 4 standard errors of 2, no subdiffusive stretch;
 //  (d) the fits on a synthetic curve with a subdiffusive stretch: eta2, D, t_cross.
 #include "src/core/block_stats.hpp"
+#include "src/core/lag_grid.hpp"
 #include "src/io/group.hpp"
 #include "src/io/hdf5_file.hpp"
-#include "src/core/lag_grid.hpp"
 #include "src/observables/displacement.hpp"
 #include "src/run/simulation.hpp"
 #include "src/scene/scene.hpp"

@@ -114,7 +114,8 @@ Run resumed(const Scene& scene, long steps, long first, bool take_before_save = 
     sim.model->save(model_archive);
     sim.stepper->save(stepper_archive);
   } // model and stepper destroyed
-  std::unique_ptr<Model> model = make_model(scene.model_params(), Box{scene.lx, scene.ly, scene.periodic});
+  std::unique_ptr<Model> model =
+      make_model(scene.model_params(), Box{scene.lx, scene.ly, scene.periodic});
   std::unique_ptr<Stepper> stepper = make_stepper(scene.integrator);
   State state = saved;
   model->load(model_archive);

@@ -78,8 +78,7 @@ PackingMeasures Packing::measure() const {
   m.contact_number = 2.0 * f.contacts / n;
   m.residual = force_residual(f, *model_);
   m.max_overlap = f.max_overlap;
-  const double energy =
-      model_->elastic_energy(state_);
+  const double energy = model_->elastic_energy(state_);
   m.energy = energy / n;
   return m;
 }
