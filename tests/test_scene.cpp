@@ -5,6 +5,7 @@
 // and what is allowed ("key = value: allowed"). Exact string checks (Contains).
 #include "src/core/errors.hpp"
 #include "src/run/simulation.hpp"
+#include "src/scene/key_catalogue.hpp"
 #include "src/scene/reader.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"

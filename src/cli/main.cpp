@@ -24,6 +24,7 @@
 #include "src/protocols/tile.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/run/signals.hpp"
+#include "src/scene/key_catalogue.hpp"
 #include "src/scene/scene.hpp"
 
 #include <CLI/CLI.hpp>

@@ -5,10 +5,10 @@
 // stepper_params ([integrator]), prepare_params ([prepare], [jam]), calibration_params (the
 // calibration keys of [agitation]), observer_params ([displacement], [pdf], [traces],
 // [fields]); each key is declared once (src/scene/reader.hpp: Key) with its default and meaning.
-// `granudiff keys` lists them; README "Scene keys" explains them. Errors throw InputError naming
-// the key, the value and what is allowed. The model and the observers get their own parameters
-// (model_params(), observer_params()), never the Scene; the run layer and the commands prepare
-// and jam read it.
+// key_catalogue lists them (`granudiff keys`) and refuses unknown ones; README "Scene keys"
+// explains them. Errors throw InputError naming the key, the value and what is allowed. The
+// model and the observers get their own parameters (model_params(), observer_params()), never
+// the Scene; the run layer and the commands prepare and jam read it.
 #include <Eigen/Core>
 #include <cstdint>
 #include <initializer_list>
@@ -85,13 +85,6 @@ struct Scene {
   // Total area of the disks (N/2 small, N - N/2 large).
   double disk_area() const;
 };
-
-// All keys a scene may contain, as "section.key" (the declared keys, in listing order).
-std::vector<std::string> scene_keys();
-// The sections of a scene, in order, with one line on each.
-const std::vector<std::pair<std::string, std::string>>& scene_sections();
-// Every key by section with its default and meaning (`granudiff keys`), from the declarations.
-std::string describe_scene_keys();
 
 // The --set and --unset options of the command line, in their order: each applies to the scene
 // as read from the file and after the edits before it. set: "section.key=VALUE" (VALUE any TOML
