@@ -75,60 +75,6 @@ const Key kCheckpointEvery{"run.checkpoint_every", 0,
 const Key kEquilibrate{"run.equilibrate", 0,
                        "steps run at fixed Gamma and not measured before production, >= 0"};
 
-std::string section_of(const std::string& key) {
-  return key.substr(0, key.find('.'));
-}
-std::string name_of(const std::string& key) {
-  return key.substr(key.find('.') + 1);
-}
-
-void apply_set(toml::table& table, const std::string& assignment) {
-  const auto eq = assignment.find('=');
-  const std::string key = assignment.substr(0, eq);
-  const auto dot = key.find('.');
-  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 == key.size() ||
-      key.find('.', dot + 1) != std::string::npos)
-    throw InputError("--set", assignment, "must be section.key=VALUE");
-  const std::string text = assignment.substr(eq + 1);
-  toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + text);
-  } catch (const toml::parse_error&) {
-    parsed = toml::table{{"v", text}}; // a bare word: take it as a string
-  }
-  auto [it, inserted] = table.insert(section_of(key), toml::table{});
-  toml::table* section = it->second.as_table();
-  if (!section) throw InputError(section_of(key), "(not a section)", "must be a [section]");
-  section->insert_or_assign(name_of(key), std::move(*parsed.get("v")));
-}
-
-void apply_unset(toml::table& table, const std::string& key) {
-  const auto dot = key.find('.');
-  if (key.empty() || dot == 0 || (dot != std::string::npos && dot + 1 == key.size()) ||
-      (dot != std::string::npos && key.find('.', dot + 1) != std::string::npos) ||
-      key.find('=') != std::string::npos)
-    throw InputError("--unset", key, "must be section.key (or a whole section)");
-  if (dot == std::string::npos) {
-    if (!is_scene_section(key))
-      throw InputError("--unset", key, "unknown section; allowed: " + section_names());
-    table.erase(key);
-    return;
-  }
-  const std::string s = section_of(key);
-  if (!is_scene_section(s))
-    throw InputError("--unset", key, "unknown section; allowed: " + section_names());
-  if (!find_declared_key(key))
-    throw InputError("--unset", key, "unknown key; allowed in [" + s + "]: " + allowed_in(s));
-  toml::table* section = table[s].as_table();
-  if (!section) return;
-  section->erase(name_of(key));
-  // The keys that apply only with this one go with it (the calibration keys with
-  // agitation.temperature): left alone they would be refused.
-  for (const KeyInfo& k : declared_keys())
-    if (k.with_key == key)
-      if (toml::table* t = table[k.section()].as_table()) t->erase(k.key());
-}
-
 // The one of Gamma, temperature and Gamma_from that a scene gives.
 void read_kick_strength(Reader& in, const Scene& s, AgitationParams& a) {
   const std::string kTemperature = "agitation.temperature"; // src/scene/calibration_params
@@ -347,26 +293,6 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
 
 } // namespace
 
-SceneEdits::SceneEdits(const std::vector<std::string>& sets) {
-  for (const auto& s : sets)
-    set(s);
-}
-
-SceneEdits::SceneEdits(std::initializer_list<std::string> sets) {
-  for (const auto& s : sets)
-    set(s);
-}
-
-SceneEdits& SceneEdits::set(std::string assignment) {
-  list_.push_back({SceneEdit::set, std::move(assignment)});
-  return *this;
-}
-
-SceneEdits& SceneEdits::unset(std::string key) {
-  list_.push_back({SceneEdit::unset, std::move(key)});
-  return *this;
-}
-
 double Scene::disk_area() const {
   return M_PI * (n / 2 * r_small * r_small + (n - n / 2) * r_large * r_large);
 }
@@ -407,12 +333,7 @@ Scene parse_scene(std::string_view toml_text, const SceneEdits& edits, const std
     throw InputError(origin + ": TOML syntax error at " + where.str() + ": " +
                      std::string(e.description()));
   }
-  for (const SceneEdit& e : edits.list()) {
-    if (e.kind == SceneEdit::set)
-      apply_set(table, e.text);
-    else
-      apply_unset(table, e.text);
-  }
+  apply_edits(table, edits);
   return read_scene(std::move(table), purpose);
 }
 

@@ -5,13 +5,13 @@
 // stepper_params ([integrator]), prepare_params ([prepare], [jam]), calibration_params (the
 // calibration keys of [agitation]), observer_params ([displacement], [pdf], [traces],
 // [fields]); each key is declared once (src/scene/reader.hpp: Key) with its default and meaning.
-// key_catalogue lists them (`granudiff keys`) and refuses unknown ones; README "Scene keys"
-// explains them. Errors throw InputError naming the key, the value and what is allowed. The
-// model and the observers get their own parameters (model_params(), observer_params()), never
-// the Scene; the run layer and the commands prepare and jam read it.
+// key_catalogue lists them (`granudiff keys`) and refuses unknown ones; scene_edits applies
+// --set and --unset; README "Scene keys" explains the keys. Errors throw InputError naming the
+// key, the value and what is allowed. The model and the observers get their own parameters
+// (model_params(), observer_params()), never the Scene; the run layer and the commands prepare
+// and jam read it.
 #include <Eigen/Core>
 #include <cstdint>
-#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,6 +24,7 @@
 #include "src/scene/model_params.hpp"
 #include "src/scene/observer_params.hpp"
 #include "src/scene/prepare_params.hpp"
+#include "src/scene/scene_edits.hpp"
 #include "src/scene/stepper_params.hpp"
 
 namespace granudiff {
@@ -84,27 +85,6 @@ struct Scene {
   }
   // Total area of the disks (N/2 small, N - N/2 large).
   double disk_area() const;
-};
-
-// The --set and --unset options of the command line, in their order: each applies to the scene
-// as read from the file and after the edits before it. set: "section.key=VALUE" (VALUE any TOML
-// value; a bare word is taken as a string); unset: "section.key" removes that key, "section" the
-// whole section (absent keys: nothing to do; unknown keys and sections are errors).
-struct SceneEdit {
-  enum Kind { set, unset } kind;
-  std::string text;
-};
-class SceneEdits {
-public:
-  SceneEdits() = default;
-  SceneEdits(const std::vector<std::string>& sets); // only --set, in order
-  SceneEdits(std::initializer_list<std::string> sets);
-  SceneEdits& set(std::string assignment);
-  SceneEdits& unset(std::string key);
-  const std::vector<SceneEdit>& list() const { return list_; }
-
-private:
-  std::vector<SceneEdit> list_;
 };
 
 // Parses TOML text (origin names it in messages), applies the edits, and validates for
