@@ -16,13 +16,6 @@ std::vector<KeyInfo>& registry() {
   return keys;
 }
 
-std::string section_of(const std::string& name) {
-  return name.substr(0, name.find('.'));
-}
-std::string key_of(const std::string& name) {
-  return name.substr(name.find('.') + 1);
-}
-
 // A declaring file relative to the source tree: this file is <root>/src/scene/reader.cpp.
 std::string relative_path(std::string file) {
   static const std::string root = [] {
@@ -121,13 +114,13 @@ std::string show_number(double value) {
 // ---- Reader ----------------------------------------------------------------------------------
 
 const toml::node* Reader::node(const std::string& name) const {
-  const toml::table* s = table_[section_of(name)].as_table();
-  return s ? s->get(key_of(name)) : nullptr;
+  const toml::table* s = table_[key_section(name)].as_table();
+  return s ? s->get(key_name(name)) : nullptr;
 }
 
 template <class T> void Reader::set(const std::string& name, T&& value) {
-  auto [it, inserted] = table_.insert(section_of(name), toml::table{});
-  it->second.as_table()->insert_or_assign(key_of(name), std::forward<T>(value));
+  auto [it, inserted] = table_.insert(key_section(name), toml::table{});
+  it->second.as_table()->insert_or_assign(key_name(name), std::forward<T>(value));
 }
 
 std::string Reader::shown(const std::string& name) const {

@@ -80,6 +80,14 @@ inline KeyCondition only_with(const std::string& key, const std::string& why) {
   return c;
 }
 
+// The parts of a key "section.key": the section, and the key within it.
+inline std::string key_section(const std::string& name) {
+  return name.substr(0, name.find('.'));
+}
+inline std::string key_name(const std::string& name) {
+  return name.substr(name.find('.') + 1);
+}
+
 // What the registry holds of a declared key.
 struct KeyInfo {
   std::string name;         // "section.key"
@@ -88,8 +96,8 @@ struct KeyInfo {
   std::string when;         // condition under which the key applies ("" always)
   std::string with_key;     // the key it applies only with (only_with), or ""
   std::string file;         // where it is declared (relative to the source tree)
-  std::string section() const { return name.substr(0, name.find('.')); }
-  std::string key() const { return name.substr(name.find('.') + 1); }
+  std::string section() const { return key_section(name); }
+  std::string key() const { return key_name(name); }
 };
 
 // A scene key, declared once at namespace scope; constructing it registers it.

@@ -10,13 +10,6 @@ namespace granudiff {
 
 namespace {
 
-std::string section_of(const std::string& key) {
-  return key.substr(0, key.find('.'));
-}
-std::string name_of(const std::string& key) {
-  return key.substr(key.find('.') + 1);
-}
-
 void apply_set(toml::table& table, const std::string& assignment) {
   const auto eq = assignment.find('=');
   const std::string key = assignment.substr(0, eq);
@@ -31,10 +24,10 @@ void apply_set(toml::table& table, const std::string& assignment) {
   } catch (const toml::parse_error&) {
     parsed = toml::table{{"v", text}}; // a bare word: take it as a string
   }
-  auto [it, inserted] = table.insert(section_of(key), toml::table{});
+  auto [it, inserted] = table.insert(key_section(key), toml::table{});
   toml::table* section = it->second.as_table();
-  if (!section) throw InputError(section_of(key), "(not a section)", "must be a [section]");
-  section->insert_or_assign(name_of(key), std::move(*parsed.get("v")));
+  if (!section) throw InputError(key_section(key), "(not a section)", "must be a [section]");
+  section->insert_or_assign(key_name(key), std::move(*parsed.get("v")));
 }
 
 void apply_unset(toml::table& table, const std::string& key) {
@@ -49,14 +42,14 @@ void apply_unset(toml::table& table, const std::string& key) {
     table.erase(key);
     return;
   }
-  const std::string s = section_of(key);
+  const std::string s = key_section(key);
   if (!is_scene_section(s))
     throw InputError("--unset", key, "unknown section; allowed: " + section_names());
   if (!find_declared_key(key))
     throw InputError("--unset", key, "unknown key; allowed in [" + s + "]: " + allowed_in(s));
   toml::table* section = table[s].as_table();
   if (!section) return;
-  section->erase(name_of(key));
+  section->erase(key_name(key));
   // The keys that apply only with this one go with it (the calibration keys with
   // agitation.temperature): left alone they would be refused.
   for (const KeyInfo& k : declared_keys())
