@@ -146,9 +146,12 @@ void StabilityGuard::check(const Simulation& sim, std::int64_t step) {
                     : std::string();
     const std::string what = "unstable run: overlap " + show(peak.value, 3) + " (R_i + R_j)" +
                              pair + ", met" + at + ", exceeds 0.2";
-    if (w.i >= 0 && w.impact > 0 &&
-        dt <= fraction * sim.model->impact(w.m_eff, w.impact).damping_factor *
-                  sim.model->impact(w.m_eff, w.impact).collision_time) {
+    // Whether the step resolves the hardest impact now (the stepper's limit at its speed).
+    auto resolved = [&] {
+      const ImpactScale impact = sim.model->impact(w.m_eff, w.impact);
+      return dt <= fraction * impact.damping_factor * impact.collision_time;
+    };
+    if (w.i >= 0 && w.impact > 0 && resolved()) {
       // The step resolves this impact (the stepper's measured limit at its speed): the overlap is
       // the model's own, whatever the dt.
       const double deepest = std::max(peak.value, w.max_overlap);
