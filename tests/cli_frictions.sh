@@ -47,19 +47,25 @@ TOML
 grep -q "^  calibration  *[0-9]* steps" "$tmp/cal.out" || fail "the summary has no calibration line: $(cat "$tmp/cal.out")"
 grep -q "^  equilibration " "$tmp/cal.out" && fail "the summary calls the calibration equilibration"
 
-# The progress line after a resume names its stage: a production stopped by SIGTERM, resumed.
-"$bin" run "$tmp/cal.toml" --out "$tmp/long.h5" >/dev/null 2>"$tmp/long.err" &
-pid=$!
-for _ in $(seq 100); do
-  grep -q "^production: step" "$tmp/long.err" && break
-  sleep 0.2
-done
-kill -TERM "$pid"
-wait "$pid"
+# The progress line after a resume names its stage: a long production stopped by SIGTERM at its
+# first progress line (2 s into the stage), resumed, and the resume stopped at its first line.
+long=(--set run.steps=4000000 --out "$tmp/long.h5")
+first_line() { # FILE PATTERN PID: wait (at most 300 s) for a line matching PATTERN in FILE, then stop PID
+  for _ in $(seq 1500); do
+    grep -q "$2" "$1" && break
+    kill -0 "$3" 2>/dev/null || break
+    sleep 0.2
+  done
+  kill -TERM "$3" 2>/dev/null
+  wait "$3"
+}
+"$bin" run "$tmp/cal.toml" "${long[@]}" >/dev/null 2>"$tmp/long.err" &
+first_line "$tmp/long.err" "^production: step" $!
 [[ -e "$tmp/long.checkpoint.h5" ]] || fail "no checkpoint after SIGTERM: $(tail -n 2 "$tmp/long.err")"
-"$bin" run "$tmp/cal.toml" --out "$tmp/long.h5" --resume >/dev/null 2>"$tmp/resume.err" ||
-  fail "the resume failed: $(tail -n 2 "$tmp/resume.err")"
+"$bin" run "$tmp/cal.toml" "${long[@]}" --resume >"$tmp/resume.out" 2>"$tmp/resume.err" &
+first_line "$tmp/resume.err" "step [0-9]" $!
 first=$(grep -m 1 "step [0-9]" "$tmp/resume.err")
+grep -q "resumed from .* (production)" "$tmp/resume.out" "$tmp/resume.err" || fail "the resume did not start in production: $(head -n 3 "$tmp/resume.out")"
 [[ $first == production:* ]] || fail "the first progress line after a resume has no stage name: '$first'"
 echo "ran: first progress line after the resume: $first"
 

@@ -15,6 +15,7 @@ void Progress::stage(const std::string& name, std::int64_t first, std::int64_t t
   first_ = first;
   total_ = total;
   last_decile_ = 0;
+  stage_line_ = false;
   start_ = last_print_ = std::chrono::steady_clock::now();
 }
 
@@ -29,7 +30,7 @@ void Progress::update(std::int64_t step, double time, double temperature, double
   } else {
     const int decile = total_ > 0 ? static_cast<int>(std::floor(10 * fraction + 1e-12)) : 0;
     const bool periodic = total_ == 0 && now - last_print_ > std::chrono::seconds(30);
-    if (decile <= last_decile_ && !periodic) return;
+    if (decile <= last_decile_ && !periodic && stage_line_) return;
     last_decile_ = decile;
   }
   last_print_ = now;
@@ -46,7 +47,7 @@ void Progress::update(std::int64_t step, double time, double temperature, double
                tty_ ? "\r\033[K" : "", name_.c_str(), (long long)step, share, time, temperature, p,
                rate, eta, tty_ ? "" : "\n");
   std::fflush(stderr);
-  printed_ = true;
+  printed_ = stage_line_ = true;
 }
 
 void Progress::end_stage() {
