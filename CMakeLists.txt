@@ -9,13 +9,27 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 option(GRANUDIFF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANUDIFF_WERROR "Treat compiler warnings as errors (ON in CI: .ci/run)" OFF)
+# The instruction set: "native" (the default) targets the machine that builds (a user's cluster
+# build: AVX2/FMA or AVX-512 where the CPU has them); "portable" the x86-64 baseline, for a
+# binary that runs on any x86-64 machine (README "Build"). Results agree to rounding, not bits.
+set(GRANUDIFF_TARGET "native" CACHE STRING "Instruction set: native or portable")
+set_property(CACHE GRANUDIFF_TARGET PROPERTY STRINGS native portable)
+if(NOT GRANUDIFF_TARGET MATCHES "^(native|portable)$")
+  message(FATAL_ERROR "GRANUDIFF_TARGET = '${GRANUDIFF_TARGET}': allowed are native and portable")
+endif()
 
 add_compile_options(-Wall -Wextra)
+# No errno from the math functions (nothing reads it): sqrt is then one instruction with no
+# check and call behind it. Rounding unchanged.
+add_compile_options(-fno-math-errno)
 if(GRANUDIFF_WERROR)
   add_compile_options(-Werror)
 endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
+endif()
+if(GRANUDIFF_TARGET STREQUAL "native")
+  add_compile_options(-march=native)
 endif()
 if(GRANUDIFF_SANITIZE)
   # Debug (-g, assertions on) at -O1: Eigen at -O0 is ~400x slower than Release, too slow for
@@ -63,7 +77,7 @@ endif()
 target_include_directories(granudiff_core PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
 # Only version.cpp sees the provenance, so a new revision recompiles one file.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
-  "GRANUDIFF_VERSION=\"${PROJECT_VERSION}\";GRANUDIFF_GIT_REVISION=\"${GRANUDIFF_GIT_REVISION}\";SUNDIALS_VERSION_STRING=\"${SUNDIALS_VERSION}\"")
+  "GRANUDIFF_VERSION=\"${PROJECT_VERSION}\";GRANUDIFF_GIT_REVISION=\"${GRANUDIFF_GIT_REVISION}\";SUNDIALS_VERSION_STRING=\"${SUNDIALS_VERSION}\";GRANUDIFF_BUILD_TARGET=\"${GRANUDIFF_TARGET}\"")
 target_link_libraries(granudiff_core PUBLIC
   Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5 GSL::gsl OpenMP::OpenMP_CXX)
 # Only integrators/arkode/ includes SUNDIALS headers.

@@ -26,7 +26,9 @@ struct MindlinCoulomb {
   TangentialResult evaluate(const ContactGeometry& g, double s_trial, double fn) const {
     const double stiffness = kt * g.sqrt_delta;
     const double cap = mu * fn;
-    if (stiffness * std::abs(s_trial) > cap) s_trial = std::copysign(cap / stiffness, s_trial);
+    // Both branches computed and one selected, so the pair loop vectorises (no branch).
+    const double capped = std::copysign(cap / stiffness, s_trial);
+    s_trial = stiffness * std::abs(s_trial) > cap ? capped : s_trial;
     return {-stiffness * s_trial, s_trial};
   }
   // The spring's energy at fixed overlap, (1/2) Kt delta^{1/2} s^2, for history s.

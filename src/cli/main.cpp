@@ -110,9 +110,30 @@ void print_summary(const Scene& s, const RunResult& r) {
               "equilibration %.3g, production %.3g)%s\n",
               w.total(), w.prepare, w.calibration, w.equilibration, w.production,
               r.resumed_at >= 0 ? ", over the interrupted and the resumed run" : "");
-  std::printf("  particle-steps per second    %.3g (production, %d threads)\n",
-              r.particle_steps_per_second, thread_count());
+  std::printf("  particle-steps per second    %.3g (production, %d thread%s; %s)\n",
+              r.particle_steps_per_second, thread_count(), thread_count() > 1 ? "s" : "",
+              thread_reason().c_str());
   std::printf("  neighbour-list builds        %ld\n", r.neighbour_builds);
+}
+
+// --threads: a whole number >= 1, or auto (0).
+int parse_threads(const std::string& text) {
+  if (text.empty() || text == "auto") return 0;
+  const std::string allowed = "a whole number of threads from 1 to 1024, or auto";
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    throw InputError("--threads", text, allowed);
+  }
+  if (used != text.size() || n < 1 || n > 1024) throw InputError("--threads", text, allowed);
+  return n;
+}
+
+// The thread count of a command over `disks` disks, chosen and recorded (README "Threads").
+void set_threads(const std::string& text, long disks) {
+  use_threads(choose_threads(parse_threads(text), disks));
 }
 
 // An existing output is replaced only with --force (and then by the final rename).
@@ -124,8 +145,9 @@ void refuse_existing(const std::string& out_path, bool force) {
 }
 
 int run(const std::string& scene_path, const SceneEdits& sets, const std::string& out_path,
-        bool resume, bool force, bool quiet) {
+        bool resume, bool force, bool quiet, const std::string& threads) {
   const Scene scene = load_scene(scene_path, sets);
+  set_threads(threads, scene.n);
   RunOptions options;
   options.out = out_path;
   options.resume = resume;
@@ -151,8 +173,9 @@ void print_step(const CompressionStep& s) {
 }
 
 int prepare(const std::string& scene_path, const SceneEdits& sets, const std::string& out_path,
-            bool reuse, bool force) {
+            bool reuse, bool force, const std::string& threads) {
   const Scene scene = load_scene(scene_path, sets, ScenePurpose::prepare);
+  set_threads(threads, scene.n);
   if (out_path.empty()) throw InputError("--out", "(missing)", "prepare needs --out PACKING.h5");
   const std::string key = preparation_key(scene.resolved);
   if (reuse && std::filesystem::exists(out_path)) {
@@ -207,8 +230,9 @@ int prepare(const std::string& scene_path, const SceneEdits& sets, const std::st
 }
 
 int jam(const std::string& scene_path, const SceneEdits& sets, const std::string& out_path,
-        bool force) {
+        bool force, const std::string& threads) {
   const Scene scene = load_scene(scene_path, sets, ScenePurpose::jam);
+  set_threads(threads, scene.n);
   refuse_existing(out_path, force);
   const JamParams& j = scene.jam;
   std::printf("granudiff jam: %d disks, mu = %g, from phi %.4f in steps of %g, %lld seed%s from "
@@ -383,6 +407,12 @@ int main(int argc, char** argv) {
   tile_cmd->add_option("--copies", copies, "AxB: copies along x and y, A, B >= 1")->required();
   tile_cmd->add_option("--out", out_path, "tiled packing file (HDF5)")->required();
   tile_cmd->add_flag("--force", force, force_help);
+  std::string threads;
+  for (CLI::App* command : {run_cmd, prepare_cmd, jam_cmd})
+    command->add_option("--threads", threads,
+                        "threads of the dynamics: N >= 1, or auto (the default: one below " +
+                            std::to_string(kThreadedMinDisks) +
+                            " disks, else the free cores; OMP_NUM_THREADS when set)");
   CLI::App* keys_cmd =
       app.add_subcommand("keys", "list every scene key with its default and meaning, by section");
   try {
@@ -405,9 +435,11 @@ int main(int argc, char** argv) {
     check_output_path(out_path);
     if (*export_cmd) return export_run(export_path, format, out_path, force);
     if (*tile_cmd) return tile(tile_path, copies, out_path, force);
-    if (*run_cmd) return run(scene_path, edits_of(*run_cmd), out_path, resume, force, quiet);
-    if (*prepare_cmd) return prepare(scene_path, edits_of(*prepare_cmd), out_path, reuse, force);
-    if (*jam_cmd) return jam(scene_path, edits_of(*jam_cmd), out_path, force);
+    if (*run_cmd) return run(scene_path, edits_of(*run_cmd), out_path, resume, force, quiet,
+                              threads);
+    if (*prepare_cmd) return prepare(scene_path, edits_of(*prepare_cmd), out_path, reuse, force,
+                                      threads);
+    if (*jam_cmd) return jam(scene_path, edits_of(*jam_cmd), out_path, force, threads);
   } catch (const InputError& e) {
     std::fprintf(stderr, "granudiff: error: %s\n", e.what());
     return 2;

@@ -1,9 +1,8 @@
 #pragma once
-// The number of threads the dynamics runs on: OpenMP's, which OMP_NUM_THREADS decides (1 in a
-// build without OpenMP). Recorded in every output file and printed in the run summary.
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+// The number of threads the dynamics runs on, chosen once per process before the run starts
+// (choose_threads, README "Threads") and recorded in every output file (root attributes
+// `threads`, `threads_reason`) and the run summary. 1 in a build without OpenMP.
+#include <string>
 
 namespace granudiff {
 
@@ -12,12 +11,25 @@ namespace granudiff {
 // step). Serial and threaded loops give the same bits, so this changes speed only.
 constexpr long kParallelMin = 256;
 
-inline int thread_count() {
-#ifdef _OPENMP
-  return omp_get_max_threads();
-#else
-  return 1;
-#endif
-}
+// Below this many disks `auto` takes one thread: a step is then too short for the barriers of
+// a threaded step to pay (measured: README "Threads").
+constexpr long kThreadedMinDisks = 50000;
+
+struct ThreadChoice {
+  int threads = 1;
+  std::string reason; // how it was chosen, e.g. "--threads 2" or "auto: 2000 disks < 50000"
+};
+
+// requested > 0: that many (--threads). Otherwise OMP_NUM_THREADS when it is set; otherwise
+// `auto`: one thread below kThreadedMinDisks disks, else the cores the process may run on
+// (its affinity mask) less the other tasks running at the start (/proc/stat procs_running), at
+// least one, so that two runs side by side or a shared node are not oversubscribed.
+ThreadChoice choose_threads(int requested, long disks);
+
+// Makes `choice` the thread count of every later parallel loop and of thread_count().
+void use_threads(const ThreadChoice& choice);
+
+int thread_count();
+const std::string& thread_reason();
 
 } // namespace granudiff

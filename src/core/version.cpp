@@ -11,5 +11,8 @@ const char* git_revision() {
 const char* sundials_version() {
   return SUNDIALS_VERSION_STRING;
 }
+const char* build_target() {
+  return GRANUDIFF_BUILD_TARGET;
+}
 
 } // namespace granudiff

@@ -6,5 +6,6 @@ namespace granudiff {
 const char* version_number();   // the project version, e.g. "0.1.0"
 const char* git_revision();     // short hash at configure time, or "unknown"
 const char* sundials_version(); // the SUNDIALS the build found
+const char* build_target();     // GRANUDIFF_TARGET: "native" (-march=native) or "portable"
 
 } // namespace granudiff

@@ -19,7 +19,8 @@ constexpr const char* kGroup = "n/a (no attributes with a unit; units on each da
 constexpr const char* kUnitSystem =
     "the scene's units (length = small-disk diameter, mass = disk mass m, time = the unit of "
     "integrator.dt, in which Kn, gamma_n, gamma and Gamma are given); schema_version, threads: "
-    "count; granudiff_version, git_revision, library_versions, kind: text";
+    "count; granudiff_version, git_revision, library_versions, build_target, kind, threads_reason: "
+    "text";
 
 constexpr const char* kPackingAttributes =
     "n: count; box: length; phi: 1; pressure: mass/time^2 (contact virial); contact_number: 1; "

@@ -77,8 +77,10 @@ OutputFile::OutputFile(std::string path, const std::string& kind)
   h5::write_attribute(file_.get(), "granudiff_version", std::string(version_number()));
   h5::write_attribute(file_.get(), "git_revision", std::string(git_revision()));
   h5::write_attribute(file_.get(), "library_versions", library_versions());
+  h5::write_attribute(file_.get(), "build_target", std::string(build_target()));
   h5::write_attribute(file_.get(), "kind", kind);
   h5::write_attribute(file_.get(), "threads", static_cast<long long>(thread_count()));
+  h5::write_attribute(file_.get(), "threads_reason", thread_reason());
 }
 
 OutputFile OutputFile::resume(std::string path, const std::string& checkpoint) {
@@ -94,6 +96,9 @@ OutputFile OutputFile::resume(std::string path, const std::string& checkpoint) {
   // The thread count of the resumed leg (the bits do not depend on it).
   if (H5Aexists(out.file_.get(), "threads") > 0) H5Adelete(out.file_.get(), "threads");
   h5::write_attribute(out.file_.get(), "threads", static_cast<long long>(thread_count()));
+  if (H5Aexists(out.file_.get(), "threads_reason") > 0)
+    H5Adelete(out.file_.get(), "threads_reason");
+  h5::write_attribute(out.file_.get(), "threads_reason", thread_reason());
   return out;
 }
 
