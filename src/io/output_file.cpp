@@ -37,6 +37,13 @@ void write_value(hid_t group, const std::string& key, const toml::node& node) {
   if (auto v = node.value_exact<std::string>()) return h5::write_attribute(group, key, *v);
   const toml::array* a = node.as_array();
   if (!a) return;
+  if (!a->empty() && a->is_homogeneous(toml::node_type::string)) {
+    // An array of names (run.observers): one string attribute, as TOML writes it.
+    std::string text = "[";
+    for (const toml::node& e : *a)
+      text += (text.size() > 1 ? ", \"" : "\"") + *e.value<std::string>() + "\"";
+    return h5::write_attribute(group, key, text + "]");
+  }
   std::vector<double> flat;
   std::size_t width = 0;
   for (const toml::node& e : *a) {

@@ -105,6 +105,7 @@ public:
   const DisplacementCorrelator& correlator() const { return c_; }
   DiffusionCurves curves() const; // <d^2>, <d^4> of all disks with their block curves
   DiffusionFit fit() const { return fit_diffusion(curves(), params_.fit); }
+  void summary(ObserverSummary& into) const override { into.diffusion = fit(); }
 
 private:
   DisplacementParams params_;

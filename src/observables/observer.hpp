@@ -13,12 +13,16 @@
 //    observers end with exactly the data of the uninterrupted run.
 //  - write(group): once at the end of production (accumulated results; a stream has already
 //    written its data).
-// Adding an observable: one file pair here and one line in src/observables/registry.cpp.
+//  - summary(into): once at the end of production, after write: the observer's own part of the
+//    run's summary (src/observables/observer_summary.hpp), if it has one.
+// Adding an observable: one file pair here, one row in src/observables/registry.cpp, and its
+// name and keys in src/scene/observer_params.cpp (README "How the code is organised").
 #include "models/model.hpp"
 #include "src/core/archive.hpp"
 #include "src/core/contact_event.hpp"
 #include "src/core/state.hpp"
 #include "src/io/group.hpp"
+#include "src/observables/observer_summary.hpp"
 
 #include <cstdint>
 #include <string>
@@ -53,6 +57,7 @@ public:
   virtual void save(Archive& out) const = 0;
   virtual void load(const Archive& in) = 0;
   virtual void write(const io::Group& group) const = 0;
+  virtual void summary(ObserverSummary& into) const { (void)into; }
 };
 
 } // namespace granudiff

@@ -10,19 +10,64 @@
 
 namespace granudiff {
 
-// One line per observer.
+namespace {
+
+using Made = std::unique_ptr<Observer>;
+
+// One row per observer, in the order they see each step and write their groups: its name (in
+// run.observers, src/scene/observer_params.cpp, and its output group), and how it is made from
+// its parameters (null where its own keys switch it off).
+struct Row {
+  const char* name;
+  bool chosen_by_list; // run.observers lists it; else its own keys alone decide
+  Made (*make)(const ObserverParams&);
+};
+
+const Row kRows[] = {
+    {"thermo", true, [](const ObserverParams& s) -> Made {
+       return std::make_unique<ThermoObserver>(s.check_every);
+     }},
+    {"trajectory", false, [](const ObserverParams& s) -> Made {
+       if (s.trajectory_every == 0) return nullptr;
+       return std::make_unique<TrajectoryObserver>(s.trajectory_every);
+     }},
+    {"pdf", true, [](const ObserverParams& s) -> Made {
+       if (s.pdf.every == 0 || s.pdf.lags.empty()) return nullptr;
+       return std::make_unique<PdfObserver>(s.pdf);
+     }},
+    {"traces", true, [](const ObserverParams& s) -> Made {
+       if (s.traces.every == 0) return nullptr;
+       return std::make_unique<TracesObserver>(s.traces);
+     }},
+    {"fields", true, [](const ObserverParams& s) -> Made {
+       if (s.fields.intervals.empty()) return nullptr;
+       return std::make_unique<FieldsObserver>(s.fields);
+     }},
+    {"collision", false, [](const ObserverParams& s) -> Made {
+       if (!s.collisions) return nullptr; // steppers locate events in two-disk scenes
+       return std::make_unique<CollisionObserver>();
+     }},
+    {"displacement", true, [](const ObserverParams& s) -> Made {
+       if (s.displacement.every == 0) return nullptr;
+       return std::make_unique<DisplacementObserver>(s.displacement);
+     }},
+};
+
+} // namespace
+
 std::vector<std::unique_ptr<Observer>> make_observers(const ObserverParams& s) {
   std::vector<std::unique_ptr<Observer>> out;
-  out.push_back(std::make_unique<ThermoObserver>(s.check_every));
-  if (s.trajectory_every > 0)
-    out.push_back(std::make_unique<TrajectoryObserver>(s.trajectory_every));
-  if (s.pdf.every > 0 && !s.pdf.lags.empty()) out.push_back(std::make_unique<PdfObserver>(s.pdf));
-  if (s.traces.every > 0) out.push_back(std::make_unique<TracesObserver>(s.traces));
-  if (!s.fields.intervals.empty()) out.push_back(std::make_unique<FieldsObserver>(s.fields));
-  if (s.collisions)
-    out.push_back(std::make_unique<CollisionObserver>()); // steppers locate events there
-  if (s.displacement.every > 0)
-    out.push_back(std::make_unique<DisplacementObserver>(s.displacement));
+  for (const Row& row : kRows) {
+    if (row.chosen_by_list && !s.listed(row.name)) continue;
+    if (Made ob = row.make(s)) out.push_back(std::move(ob));
+  }
+  return out;
+}
+
+std::vector<std::string> listable_observers() {
+  std::vector<std::string> out;
+  for (const Row& row : kRows)
+    if (row.chosen_by_list) out.push_back(row.name);
   return out;
 }
 

@@ -4,10 +4,18 @@
 #include "src/scene/observer_params.hpp"
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace granudiff {
 
+// The observers of run.observers (params.observers) and those their own keys ask for (the
+// trajectory, the two-disk contact record), in the registry's order; a listed observer whose own
+// interval key is 0 is left out.
 std::vector<std::unique_ptr<Observer>> make_observers(const ObserverParams& params);
+
+// The names of the registry's rows that run.observers chooses, in its order (a test checks that
+// they are the scene's observer_names()).
+std::vector<std::string> listable_observers();
 
 } // namespace granudiff

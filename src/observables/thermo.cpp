@@ -35,7 +35,7 @@ void ThermoObserver::observe(const Sample& s) {
   elastic_.push_back(s.model.elastic_energy(s.state) / n);
 }
 
-ThermoSummary ThermoObserver::summary() const {
+ThermoSummary ThermoObserver::second_half() const {
   // The second half of production: samples after its midpoint.
   const double middle = first_ + 0.5 * double(last_ - first_);
   std::vector<double> t, pk, pc, z, p;

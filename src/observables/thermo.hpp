@@ -26,11 +26,6 @@ struct ThermoSample {
 
 ThermoSample measure_thermo(const State& state, const Model& model, const Forces& forces);
 
-struct ThermoSummary {
-  MeanError temperature, pressure, pressure_contact, contact_number;
-  std::size_t samples = 0;
-};
-
 class ThermoObserver final : public Observer {
 public:
   explicit ThermoObserver(std::int64_t every) : every_(every) {}
@@ -42,8 +37,9 @@ public:
   void save(Archive& out) const override;
   void load(const Archive& in) override;
   void write(const io::Group& group) const override;
+  void summary(ObserverSummary& into) const override { into.thermo = second_half(); }
 
-  ThermoSummary summary() const;
+  ThermoSummary second_half() const; // the summary: see above
 
 private:
   std::int64_t every_;

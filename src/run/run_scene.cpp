@@ -5,7 +5,6 @@
 #include "src/io/output_file.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/io/run_file.hpp"
-#include "src/observables/displacement.hpp"
 #include "src/observables/registry.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/run/checkpoint.hpp"
@@ -17,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <signal.h>
 
 namespace granudiff {
@@ -53,11 +53,18 @@ private:
   }
   void start_fresh();
   void resume(const CheckpointContent& c);
+  void require_checkpoint_observers(const CheckpointContent& c) const;
   void enter(Stage stage);
   void begin_observers(bool fresh);
   void step_once();
   void check_stability(std::int64_t step);
   std::string continue_advice(double dt) const;
+  // Whether production has /displacement or /pdf, whose lag times are lag steps x dt.
+  bool lag_observers() const {
+    const ObserverParams p = scene_.observer_params();
+    return (p.listed("displacement") && p.displacement.every > 0) ||
+           (p.listed("pdf") && p.pdf.every > 0);
+  }
   void observe();
   void save_checkpoint();
   void stop_for_signal(int signal);
@@ -180,7 +187,7 @@ void Runner::resume(const CheckpointContent& c) {
   const double dt_before = checkpoint_dt(c.scene);
   if (dt_before != scene_.integrator.dt) {
     // Lag times of /displacement and /pdf are lag steps x dt: one dt per production.
-    if (stage_ == production && (scene_.displacement.every > 0 || scene_.pdf.every > 0))
+    if (stage_ == production && lag_observers())
       throw InputError("integrator.dt", fmt("%.10g", scene_.integrator.dt),
                        "may differ from the checkpoint's " + fmt("%.10g", dt_before) +
                            " only before production or without /displacement and /pdf (their "
@@ -198,6 +205,7 @@ void Runner::resume(const CheckpointContent& c) {
     observers_ = make_observers(scene_.observer_params());
     for (auto& extra : o_.extra_observers)
       observers_.push_back(std::move(extra));
+    require_checkpoint_observers(c);
     for (auto& ob : observers_)
       ob->load(c.parts.at("observer." + ob->name()));
     begin_observers(false);
@@ -206,6 +214,27 @@ void Runner::resume(const CheckpointContent& c) {
       stage_name(stage_) + ")");
   progress_.stage(stage_name(stage_), resumed_at_,
                   stage_ == calibrate ? 0 : std::max<std::int64_t>(0, stage_last_ - resumed_at_));
+}
+
+// A production checkpoint holds one part per observer: the resumed run must have the same
+// observers (require_same_scene compares run.observers; this also covers a checkpoint written
+// before run.observers existed, whose scene lacks the key).
+void Runner::require_checkpoint_observers(const CheckpointContent& c) const {
+  std::set<std::string> there, here;
+  for (const auto& [part, archive] : c.parts)
+    if (part.rfind("observer.", 0) == 0) there.insert(part.substr(9));
+  for (const auto& ob : observers_)
+    here.insert(ob->name());
+  if (there == here) return;
+  auto list = [](const std::set<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names)
+      out += (out.empty() ? "" : ", ") + n;
+    return "[" + out + "]";
+  };
+  throw InputError("run.observers", list(here),
+                   "must give the observers of the checkpoint " + checkpoint_ + ", " + list(there) +
+                       " (a resumed production keeps its observers)");
 }
 
 // ---- stages ------------------------------------------------------------------------------------
@@ -309,13 +338,12 @@ std::string Runner::continue_advice(double dt) const {
   const std::string set = "--set integrator.dt=" + fmt("%.3g", dt);
   if (o_.out.empty() || checkpoint_step_ < 0)
     return "run again with " + set + " (no checkpoint to continue from)";
-  const bool lag_observers = scene_.displacement.every > 0 || scene_.pdf.every > 0;
   const std::string at = " (step " + std::to_string(checkpoint_step_) + ")";
-  if (checkpoint_stage_ == production && lag_observers && !scene_.periodic)
+  if (checkpoint_stage_ == production && lag_observers() && !scene_.periodic)
     return "run again with " + set +
            " (the checkpoint is in production with /displacement or "
            "/pdf, whose lag times need one dt, and a start file must be periodic)";
-  if (checkpoint_stage_ == production && lag_observers) {
+  if (checkpoint_stage_ == production && lag_observers()) {
     // The keys of a start that exclude initial.from (the checkpoint gives box and state).
     std::string unset;
     for (const char* key : {"system.box", "initial.position", "initial.placement",
@@ -430,12 +458,11 @@ RunResult Runner::run() {
 
 RunResult Runner::finish() {
   RunResult r;
-  const ThermoObserver* thermo = nullptr;
+  ObserverSummary summary;
   for (const auto& ob : observers_)
-    if (auto* t = dynamic_cast<const ThermoObserver*>(ob.get())) thermo = t;
-  if (thermo) r.thermo = thermo->summary();
-  for (const auto& ob : observers_)
-    if (auto* d = dynamic_cast<const DisplacementObserver*>(ob.get())) r.diffusion = d->fit();
+    ob->summary(summary);
+  if (summary.thermo) r.thermo = *summary.thermo;
+  r.diffusion = summary.diffusion;
   if (cal_) {
     r.calibration = cal_->result();
     const CalibrationParams& c = *scene_.agitation->calibration;

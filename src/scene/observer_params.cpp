@@ -12,6 +12,10 @@ namespace granudiff {
 
 namespace {
 
+const Key kObservers{"run.observers", std::vector<std::string>{"thermo"},
+                     "the observers of production, each at most once: thermo, pdf, traces, "
+                     "fields, displacement ([]: none; README \"Observers\")"};
+
 const Key kEvery{"displacement.every", derived("run.check_every"),
                  "sample positions for the displacement moments every k steps, >= 0 (0: none)"};
 const Key kPointsPerDecade{"displacement.points_per_decade", 8,
@@ -59,6 +63,29 @@ const Key kFieldsIntervals{"fields.intervals",
                            "those longer than the run give one field at its end ([]: no /fields)"};
 
 } // namespace
+
+const std::vector<std::string>& observer_names() {
+  static const std::vector<std::string> names{"thermo", "pdf", "traces", "fields",
+                                              "displacement"};
+  return names;
+}
+
+std::vector<std::string> read_observers(Reader& in) {
+  const std::vector<std::string> listed = in.strings(kObservers);
+  std::string allowed;
+  for (const std::string& n : observer_names())
+    allowed += (allowed.empty() ? "" : ", ") + n;
+  for (std::size_t k = 0; k < listed.size(); ++k) {
+    const auto& names = observer_names();
+    if (std::find(names.begin(), names.end(), listed[k]) == names.end())
+      throw InputError(kObservers.name(), in.shown(kObservers),
+                       "\"" + listed[k] + "\" is no observer: the names are " + allowed);
+    if (std::find(listed.begin(), listed.begin() + k, listed[k]) != listed.begin() + k)
+      throw InputError(kObservers.name(), in.shown(kObservers),
+                       "lists \"" + listed[k] + "\" twice: each of " + allowed + " at most once");
+  }
+  return listed;
+}
 
 DisplacementParams read_displacement(Reader& in, std::int64_t check_every) {
   DisplacementParams p;

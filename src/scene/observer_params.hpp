@@ -1,9 +1,10 @@
 #pragma once
-// The scene sections of the observers: [displacement] (src/observables/displacement.hpp and its
+// The scene's choice of observers, run.observers, and the sections of the observers: [displacement] (src/observables/displacement.hpp and its
 // D fit, diffusion_fit.hpp), [pdf] (pdf.hpp), [traces] (traces.hpp) and [fields] (fields.hpp):
 // their parameters and readers. The keys are declared in observer_params.cpp.
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace granudiff {
@@ -44,9 +45,25 @@ struct FieldsParams {
   std::vector<std::int64_t> intervals; // steps, each capped at run.steps (empty: no /fields)
 };
 
+// The observers run.observers may list, in the order of the registry: thermo, pdf, traces,
+// fields, displacement (README "Observers"). The trajectory (run.trajectory_every) and the
+// two-disk contact record (/collision) are not chosen there.
+const std::vector<std::string>& observer_names();
+
+// run.observers: the observers of production, each name at most once ([] none; absent:
+// ["thermo"]). InputError naming the key, the value and the allowed names otherwise.
+std::vector<std::string> read_observers(Reader& in);
+
 // Which observers a run's production stage has, and their parameters (the registry's input,
-// src/observables/registry.hpp).
+// src/observables/registry.hpp). A listed observer whose own interval key is 0 (pdf.every = 0,
+// ...) is still off, as before run.observers existed.
 struct ObserverParams {
+  std::vector<std::string> observers; // run.observers
+  bool listed(const std::string& name) const {
+    for (const std::string& o : observers)
+      if (o == name) return true;
+    return false;
+  }
   std::int64_t check_every = 100;    // /thermo: every run.check_every steps
   std::int64_t trajectory_every = 0; // /trajectory: every run.trajectory_every steps (0: none)
   bool collisions = false;           // /collisions: the two-disk scenes' contact events

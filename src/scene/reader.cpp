@@ -77,6 +77,12 @@ std::string KeyDefault::text() const {
         out += (k ? ", " : "") + shortest(v[k]);
       return out + "]";
     }
+    std::string operator()(const std::vector<std::string>& v) const {
+      std::string out = "[";
+      for (std::size_t k = 0; k < v.size(); ++k)
+        out += (k ? ", \"" : "\"") + v[k] + '"';
+      return out + "]";
+    }
   };
   return std::visit(Show{}, value_);
 }
@@ -243,6 +249,30 @@ std::vector<double> Reader::array(const Key& key, std::optional<std::vector<doub
   std::vector<double> out;
   for (const toml::node& e : *a) {
     if (auto v = e.value<double>())
+      out.push_back(*v);
+    else
+      throw InputError(key.name(), show_value(*n), what);
+  }
+  return out;
+}
+
+std::vector<std::string> Reader::strings(const Key& key) {
+  const toml::node* n = node(key.name());
+  const std::string what = "must be an array of strings";
+  if (!n) {
+    const auto fallback = declared<std::vector<std::string>>(key);
+    if (!fallback) throw InputError(key.name(), "(missing)", what);
+    toml::array a;
+    for (const std::string& x : *fallback)
+      a.push_back(x);
+    set(key.name(), std::move(a));
+    return *fallback;
+  }
+  const toml::array* a = n->as_array();
+  if (!a) throw InputError(key.name(), show_value(*n), what);
+  std::vector<std::string> out;
+  for (const toml::node& e : *a) {
+    if (auto v = e.value_exact<std::string>())
       out.push_back(*v);
     else
       throw InputError(key.name(), show_value(*n), what);

@@ -43,8 +43,8 @@ inline Derived derived(std::string text) {
 // A declared default: a value, required, or derived.
 class KeyDefault {
 public:
-  using Value =
-      std::variant<std::monostate, double, std::int64_t, bool, std::string, std::vector<double>>;
+  using Value = std::variant<std::monostate, double, std::int64_t, bool, std::string,
+                             std::vector<double>, std::vector<std::string>>;
   KeyDefault(double v) : value_(v) {}
   KeyDefault(int v) : value_(std::int64_t{v}) {}
   KeyDefault(std::int64_t v) : value_(v) {}
@@ -52,6 +52,7 @@ public:
   KeyDefault(const char* v) : value_(std::string(v)) {}
   KeyDefault(std::string v) : value_(std::move(v)) {}
   KeyDefault(std::initializer_list<double> v) : value_(std::vector<double>(v)) {}
+  KeyDefault(std::vector<std::string> v) : value_(std::move(v)) {}
   KeyDefault(Required) : text_("required") {}
   KeyDefault(Derived d) : text_(std::move(d.text)) {}
 
@@ -154,6 +155,8 @@ public:
   // An array of numbers of any length (the declared default, or `fallback` where given).
   std::vector<double> array(const Key& key,
                             std::optional<std::vector<double>> fallback = std::nullopt);
+  // An array of strings of any length (the declared default when absent).
+  std::vector<std::string> strings(const Key& key);
   // An array of `count` pairs [x, y]; a key declared with the default "zeros" gives zeros
   // (recorded as the string "zeros": n pairs of zeros would bloat the record).
   Eigen::Array2Xd points(const Key& key, int count);

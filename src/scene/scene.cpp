@@ -265,10 +265,17 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
   s.equilibrate = in.integer(kEquilibrate);
   in.require(s.equilibrate >= 0, kEquilibrate, double(s.equilibrate), "must be >= 0 steps");
   if (run) {
+    s.observers = read_observers(in);
     s.pdf = read_pdf(in, s.displacement, s.check_every);
     s.traces = read_traces(in, s.check_every);
     s.fields = read_fields(in);
   }
+  // The calibration record compares the production temperature (/thermo) with its target.
+  if (run && s.agitation && s.agitation->calibration &&
+      std::find(s.observers.begin(), s.observers.end(), "thermo") == s.observers.end())
+    throw InputError("run.observers", in.shown("run.observers"),
+                     "must list \"thermo\" with agitation.temperature (the calibration checks the "
+                     "production temperature)");
   if (s.agitation && s.agitation->calibration && s.agitation->calibration->block < s.check_every)
     throw InputError("agitation.calibration_block", std::to_string(s.agitation->calibration->block),
                      "must be at least run.check_every = " + std::to_string(s.check_every) +

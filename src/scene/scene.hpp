@@ -63,7 +63,8 @@ struct Scene {
   std::int64_t checkpoint_every = 0, equilibrate = 0; // run.checkpoint_every, run.equilibrate
   // [displacement] (src/observables/displacement.cpp)
   DisplacementParams displacement;
-  // [pdf], [traces], [fields] (run only; src/scene/observer_params.hpp)
+  // run.observers, [pdf], [traces], [fields] (run only; src/scene/observer_params.hpp)
+  std::vector<std::string> observers;
   PdfParams pdf;
   TracesParams traces;
   FieldsParams fields;
@@ -81,7 +82,7 @@ struct Scene {
   }
   // The observers' parameters (two-disk scenes record their contact events).
   ObserverParams observer_params() const {
-    return {check_every, trajectory_every, n == 2, displacement, pdf, traces, fields};
+    return {observers, check_every, trajectory_every, n == 2, displacement, pdf, traces, fields};
   }
   // Total area of the disks (N/2 small, N - N/2 large).
   double disk_area() const;
