@@ -30,6 +30,7 @@ steps = 6050
 seed = 31
 checkpoint_every = 5000
 trajectory_every = 2000
+observers = ["thermo", "pdf", "traces", "fields", "displacement"]
 [displacement]
 every = 10
 [pdf]

@@ -21,6 +21,7 @@ Gamma = 8.0
 [initial]
 placement = "random"
 [run]
+observers = ["thermo", "pdf", "traces", "fields", "displacement"]
 steps = 150000
 seed = 17
 checkpoint_every = 10000
@@ -39,6 +40,7 @@ calibration_tolerance = 0.03
 [initial]
 placement = "random"
 [run]
+observers = ["thermo", "pdf", "traces", "fields", "displacement"]
 steps = 2000
 seed = 23
 checkpoint_every = 5000

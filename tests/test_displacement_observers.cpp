@@ -57,7 +57,7 @@ TEST_CASE("pdf: free Langevin disks give Gaussian P(d_x) and P(d_y), unit area, 
       "[system]\nn = 2000\nbox = [2000.0, 2000.0]\n"
       "[agitation]\ngamma = 1.0\nGamma = 4.0\nnoise = \"gaussian\"\n"
       "[initial]\nplacement = \"random\"\n[run]\nsteps = 2000\nseed = 5\ncheck_every = 100\n"
-      "[pdf]\nevery = 100\nlags = [2000]\n[traces]\nevery = 0\n[fields]\nintervals = []\n",
+      "observers = [\"pdf\"]\n[pdf]\nevery = 100\nlags = [2000]\n",
       dir);
   const h5::Handle f = h5::open_file_readonly(file);
   const auto edges = h5::read_doubles(f.get(), "pdf/bin_edges");
@@ -105,7 +105,8 @@ TEST_CASE("traces and fields equal the displacements recomputed from /trajectory
   const std::string file = run_to_file(
       "[system]\nn = 120\nbox = [17.0, 17.0]\n[agitation]\ngamma = 1.0\nGamma = 8.0\n"
       "[initial]\nplacement = \"random\"\n[run]\nsteps = 2000\nseed = 7\ncheck_every = 50\n"
-      "trajectory_every = 200\n[traces]\nevery = 200\n[fields]\nintervals = [600, 9000]\n",
+      "trajectory_every = 200\nobservers = [\"traces\", \"fields\"]\n[traces]\nevery = 200\n"
+      "[fields]\nintervals = [600, 9000]\n",
       dir);
   const h5::Handle f = h5::open_file_readonly(file);
   const auto pos = h5::read_doubles(f.get(), "trajectory/position"); // [F, N, 2]
@@ -185,7 +186,7 @@ TEST_CASE("pdf: default lags on the /displacement grid, moments and counts per b
   const std::string file = run_to_file(
       "[system]\nn = 120\nbox = [17.0, 17.0]\n[agitation]\ngamma = 1.0\nGamma = 8.0\n"
       "[initial]\nplacement = \"random\"\n[run]\nsteps = 8000\nseed = 3\ncheck_every = 100\n"
-      "trajectory_every = 100\n[traces]\nevery = 0\n[fields]\nintervals = []\n",
+      "trajectory_every = 100\nobservers = [\"pdf\", \"displacement\"]\n",
       dir);
   const h5::Handle f = h5::open_file_readonly(file);
   const auto lags = h5::read_ints(f.get(), "pdf/lag_steps").data;

@@ -38,7 +38,8 @@ std::string liquid(const std::string& stepper, const std::string& extra = "") {
          "[initial]\nplacement = \"random\"\n[integrator]\nstepper = \"" +
          stepper +
          "\"\n[run]\nsteps = 3000\nseed = 11\ncheck_every = 50\ncheckpoint_every = 700\n" +
-         "trajectory_every = 400\n" +
+         "trajectory_every = 400\n"
+         "observers = [\"thermo\", \"pdf\", \"traces\", \"fields\", \"displacement\"]\n" +
          // The displacement observers at small values: lag 2500 has origins every 70 steps.
          "[pdf]\nevery = 10\nlags = [20, 200, 1000, 2500]\n[traces]\nevery = 100\n"
          "[fields]\nintervals = [1000, 5000]\n" +

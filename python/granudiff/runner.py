@@ -83,10 +83,26 @@ def arguments(set=None, unset=None):
     return out
 
 
+def with_observers(set, observers):
+    """`set` as pairs, with run.observers = `observers` (a list of names) unless None; a `set`
+    that already gives run.observers as well is refused (ValueError)."""
+    pairs = list(set.items() if hasattr(set, "items") else (set or ()))
+    if observers is None:
+        return pairs
+    if isinstance(observers, str):
+        raise TypeError("granudiff.run: observers must be a list of names, not the string %r"
+                        % observers)
+    if any(key == "run.observers" for key, _ in pairs):
+        raise ValueError("granudiff.run: give the observers once, as observers= or as "
+                         "set={'run.observers': ...}")
+    return pairs + [("run.observers", list(observers))]
+
+
 def command(scene, set=None, unset=None, out=None, resume=False, force=False, binary=None,
-            quiet=True):
+            quiet=True, observers=None):
     """The argument list granudiff.run would execute."""
-    cmd = [find_binary(binary), "run", os.fspath(scene)] + arguments(set, unset)
+    cmd = [find_binary(binary), "run", os.fspath(scene)]
+    cmd += arguments(with_observers(set, observers), unset)
     cmd += ["--out", os.fspath(out)]
     if resume:
         cmd.append("--resume")
@@ -166,15 +182,16 @@ def _checked(cmd, **options):
 
 
 def run(scene, set=None, unset=None, out=None, resume=False, force=False, binary=None,
-        quiet=True, env=None, timed=False):
+        quiet=True, env=None, timed=False, observers=None):
     """Runs one scene and returns its Run, with .process (Process) set. `set`: dict (or pairs)
-    key -> Python value; `unset`: keys; `out`: the run file (None: run.h5 in a new temporary
+    key -> Python value; `unset`: keys; `observers`: the names of run.observers (None: the
+    scene's, README "Observers"; [] none, ["thermo", "displacement"] ...); `out`: the run file (None: run.h5 in a new temporary
     directory, the caller's to remove); resume, force: --resume, --force (README "Running a
     scene": an existing --out is refused without them). quiet=False shows the binary's progress
     and summary; env, timed: as for execute. Raises RunError on failure."""
     if out is None:
         out = os.path.join(tempfile.mkdtemp(prefix="granudiff-run-"), "run.h5")
-    cmd = command(scene, set, unset, out, resume, force, binary, quiet)
+    cmd = command(scene, set, unset, out, resume, force, binary, quiet, observers)
     process = _checked(cmd, quiet=quiet, env=env, timed=timed)
     result = Run(out)
     result.process = process

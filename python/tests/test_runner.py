@@ -39,6 +39,31 @@ def test_command_passes_resume_and_force_only_when_asked(tmp_path):
     assert both[-2:] == ["--resume", "--force"]
 
 
+def test_observers_become_run_observers_once(tmp_path):
+    cmd = runner.command(SCENE, {"run.steps": 10}, out="o.h5", binary="b",
+                         observers=["thermo", "pdf"])
+    assert cmd[3:7] == ["--set", "run.steps=10", "--set", 'run.observers=["thermo", "pdf"]']
+    assert "run.observers" not in " ".join(runner.command(SCENE, out="o.h5", binary="b"))
+    with pytest.raises(ValueError):
+        runner.command(SCENE, {"run.observers": []}, out="o.h5", binary="b", observers=[])
+    with pytest.raises(TypeError):
+        runner.command(SCENE, out="o.h5", binary="b", observers="pdf")
+
+
+def test_observers_choose_the_groups_of_a_run(binary, tmp_path):
+    # The scene lists every observer; observers=[...] replaces its list.
+    sets = dict(SMALL, **{"run.steps": 1000})
+    only = granudiff.run(SCENE, set=sets, out=tmp_path / "pdf.h5", binary=binary,
+                         observers=["pdf"])
+    none = granudiff.run(SCENE, set=sets, out=tmp_path / "none.h5", binary=binary, observers=[])
+    with h5py.File(only.path) as a, h5py.File(none.path) as b:
+        measured = {"thermo", "pdf", "traces", "fields", "displacement"}
+        assert measured & set(a) == {"pdf"}
+        assert measured & set(b) == set()
+        assert "trajectory" in a  # not chosen by run.observers: run.trajectory_every
+    assert only.parameters["run.observers"] == '["pdf"]'
+
+
 def test_binary_discovery_order(monkeypatch, tmp_path):
     monkeypatch.setenv("GRANUDIFF", "/from/env")
     assert granudiff.find_binary("/from/arg") == "/from/arg"

@@ -79,6 +79,15 @@ double checkpoint_dt(const std::string& checkpoint_scene) {
   return toml::parse(checkpoint_scene)["integrator"]["dt"].value_or(std::nan(""));
 }
 
+bool scene_has_key(const std::string& checkpoint_scene, const std::string& key) {
+  try {
+    const toml::table t = toml::parse(checkpoint_scene);
+    return t.at_path(key).node() != nullptr;
+  } catch (const toml::parse_error&) {
+    return false;
+  }
+}
+
 void require_same_scene(const std::string& checkpoint_scene, const toml::table& resolved,
                         const std::string& path, const std::set<std::string>& may_differ) {
   if (checkpoint_scene == scene_text(resolved)) return;

@@ -22,6 +22,9 @@ void require_same_scene(const std::string& checkpoint_scene, const toml::table& 
                         const std::string& checkpoint_path,
                         const std::set<std::string>& may_differ = {});
 
+// Whether a checkpoint's scene text holds "section.key" (false for text that cannot be read).
+bool scene_has_key(const std::string& checkpoint_scene, const std::string& key);
+
 // integrator.dt of a checkpoint's scene text.
 double checkpoint_dt(const std::string& checkpoint_scene);
 

@@ -408,7 +408,11 @@ RunResult Runner::run() {
   const bool has_checkpoint = !o_.out.empty() && fs::exists(checkpoint_);
   if (o_.resume && has_checkpoint) {
     const CheckpointContent c = read_checkpoint(checkpoint_);
-    require_same_scene(c.scene, scene_.resolved, checkpoint_, {"integrator.dt", "run.steps"});
+    std::set<std::string> may_differ{"integrator.dt", "run.steps"};
+    // A checkpoint written before run.observers existed: its observers are its parts
+    // (require_checkpoint_observers).
+    if (!scene_has_key(c.scene, "run.observers")) may_differ.insert("run.observers");
+    require_same_scene(c.scene, scene_.resolved, checkpoint_, may_differ);
     if (has_output && finished_at_length(c, scene_.steps)) {
       log("granudiff: " + o_.out + " has finished its " + std::to_string(scene_.steps) +
           " production steps: nothing to do (a larger run.steps extends it)");
