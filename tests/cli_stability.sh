@@ -17,7 +17,7 @@ set -uo pipefail
 source "$(dirname "$0")/harness.sh" cli_stability.sh "$@"
 py=/usr/bin/python3
 two="$src/studies/scenes/two-disk.toml"
-quiet=(--set pdf.every=0 --set displacement.every=0 --quiet)
+quiet=(--set 'run.observers=["thermo", "traces", "fields"]' --quiet)
 
 # (a) physical overlap: no dt helps.
 "$bin" run "$two" --set 'initial.velocity=[[50,0],[-50,0]]' --set integrator.dt=1e-6 \

@@ -6,6 +6,7 @@
 #include "src/io/checkpoint_file.hpp"
 #include "src/io/hdf5_file.hpp"
 #include "src/io/packing_file.hpp"
+#include "src/observables/registry.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/run/signals.hpp"
@@ -319,4 +320,11 @@ TEST_CASE("run layer: run.equilibrate runs unmeasured steps before production, a
   CHECK(r.sim.state.step == 1700);
   CHECK(r.thermo.samples == 5); // steps 1200 .. 1700 every 100: the second half of production
   fs::remove_all(dir);
+}
+
+TEST_CASE("run layer: run.observers accepts exactly the names of the registry's listed rows",
+          "[run]") {
+  // Reference: the scene's observer_names() (what run.observers accepts) and the registry's rows
+  // chosen by the list must be one list, in one order.
+  CHECK(listable_observers() == observer_names());
 }

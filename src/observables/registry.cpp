@@ -24,30 +24,37 @@ struct Row {
 };
 
 const Row kRows[] = {
-    {"thermo", true, [](const ObserverParams& s) -> Made {
+    {"thermo", true,
+     [](const ObserverParams& s) -> Made {
        return std::make_unique<ThermoObserver>(s.check_every);
      }},
-    {"trajectory", false, [](const ObserverParams& s) -> Made {
+    {"trajectory", false,
+     [](const ObserverParams& s) -> Made {
        if (s.trajectory_every == 0) return nullptr;
        return std::make_unique<TrajectoryObserver>(s.trajectory_every);
      }},
-    {"pdf", true, [](const ObserverParams& s) -> Made {
+    {"pdf", true,
+     [](const ObserverParams& s) -> Made {
        if (s.pdf.every == 0 || s.pdf.lags.empty()) return nullptr;
        return std::make_unique<PdfObserver>(s.pdf);
      }},
-    {"traces", true, [](const ObserverParams& s) -> Made {
+    {"traces", true,
+     [](const ObserverParams& s) -> Made {
        if (s.traces.every == 0) return nullptr;
        return std::make_unique<TracesObserver>(s.traces);
      }},
-    {"fields", true, [](const ObserverParams& s) -> Made {
+    {"fields", true,
+     [](const ObserverParams& s) -> Made {
        if (s.fields.intervals.empty()) return nullptr;
        return std::make_unique<FieldsObserver>(s.fields);
      }},
-    {"collision", false, [](const ObserverParams& s) -> Made {
+    {"collision", false,
+     [](const ObserverParams& s) -> Made {
        if (!s.collisions) return nullptr; // steppers locate events in two-disk scenes
        return std::make_unique<CollisionObserver>();
      }},
-    {"displacement", true, [](const ObserverParams& s) -> Made {
+    {"displacement", true,
+     [](const ObserverParams& s) -> Made {
        if (s.displacement.every == 0) return nullptr;
        return std::make_unique<DisplacementObserver>(s.displacement);
      }},

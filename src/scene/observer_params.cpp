@@ -65,8 +65,7 @@ const Key kFieldsIntervals{"fields.intervals",
 } // namespace
 
 const std::vector<std::string>& observer_names() {
-  static const std::vector<std::string> names{"thermo", "pdf", "traces", "fields",
-                                              "displacement"};
+  static const std::vector<std::string> names{"thermo", "pdf", "traces", "fields", "displacement"};
   return names;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// The scene's choice of observers, run.observers, and the sections of the observers: [displacement] (src/observables/displacement.hpp and its
-// D fit, diffusion_fit.hpp), [pdf] (pdf.hpp), [traces] (traces.hpp) and [fields] (fields.hpp):
-// their parameters and readers. The keys are declared in observer_params.cpp.
+// The scene's choice of observers, run.observers, and the sections of the observers: [displacement]
+// (src/observables/displacement.hpp and its D fit, diffusion_fit.hpp), [pdf] (pdf.hpp), [traces]
+// (traces.hpp) and [fields] (fields.hpp): their parameters and readers. The keys are declared in
+// observer_params.cpp.
 #include <cmath>
 #include <cstdint>
 #include <string>

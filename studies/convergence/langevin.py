@@ -48,7 +48,7 @@ def measure(cfg, noise, t_run, scratch):
             "agitation.noise": noise, "run.steps": int(round(t_run / dt)),
             "run.equilibrate": int(round(EQUILIBRATE / dt)), "run.check_every": 1,
             "displacement.every": 1, "displacement.points_per_decade": 20,
-            "neighbours.skin": 20.0, "pdf.every": 0, "traces.every": 0, "fields.intervals": []}
+            "neighbours.skin": 20.0, "run.observers": ["thermo", "displacement"]}
     if "splitting" in cfg:
         sets["integrator.splitting"] = cfg["splitting"]
     with tempfile.TemporaryDirectory(dir=scratch) as here:

@@ -38,8 +38,7 @@ def plan(quick):
 
 
 def common(p, phi):
-    return {"system.n": p["n"], "system.phi": phi, "pdf.every": 0, "traces.every": 0,
-            "fields.intervals": []}
+    return {"system.n": p["n"], "system.phi": phi, "run.observers": ["thermo", "displacement"]}
 
 
 def calibrate(p, phi, scratch):
@@ -64,8 +63,8 @@ def measure(p, phi, start, seed, gamma_big, stepper, dt, scratch):
     sets = {"initial.from": start, "system.n": p["n"], "agitation.Gamma": gamma_big,
             "run.seed": seed, "integrator.stepper": stepper, "integrator.dt": dt,
             "run.equilibrate": int(round(p["equil"] / dt)), "run.steps": int(round(p["prod"] / dt)),
-            "run.check_every": max(1, int(round(0.01 / dt))), "pdf.every": 0, "traces.every": 0,
-            "fields.intervals": []}
+            "run.check_every": max(1, int(round(0.01 / dt))),
+            "run.observers": ["thermo", "displacement"]}
     with tempfile.TemporaryDirectory(dir=scratch) as here:
         run = granudiff.run(SCENE, sets, unset=["agitation.temperature", "system.phi"],
                             out=os.path.join(here, "pk.h5"))

@@ -20,7 +20,5 @@ calibration:
     calibration_block: 1000
     calibration_warmup: 2000
 run_sets:
-  pdf.every: 0
-  traces.every: 0
-  fields.intervals: []
+  run.observers: [thermo, displacement]
 nice: 10

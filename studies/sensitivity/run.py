@@ -97,7 +97,7 @@ def child_cpu():
 
 
 def base_sets(plan, phi):
-    sets = {"system.n": plan["n"], "pdf.every": 0, "traces.every": 0, "fields.intervals": []}
+    sets = {"system.n": plan["n"], "run.observers": ["thermo", "displacement"]}
     if plan["free"]:
         sets.update({"neighbours.skin": 20.0, "displacement.points_per_decade": 4})
     else:

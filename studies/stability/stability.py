@@ -29,7 +29,7 @@ import granudiff  # noqa: E402
 
 STEPPERS = ["verlet", "heun", "euler", "baoab", "gjf", "arkode"]
 FAILURES = []  # runs that ended with an exit status other than 0 and 3, counted as unstable
-QUIET = {"pdf.every": 0, "displacement.every": 0, "traces.every": 0, "fields.intervals": []}
+QUIET = {"run.observers": ["thermo"]}
 
 
 delta_max = granudiff.contact.hertz_max_overlap
