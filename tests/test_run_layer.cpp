@@ -6,6 +6,7 @@
 #include "src/io/checkpoint_file.hpp"
 #include "src/io/hdf5_file.hpp"
 #include "src/io/packing_file.hpp"
+#include "src/observables/registry.hpp"
 #include "src/protocols/compress.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/run/signals.hpp"
@@ -38,7 +39,8 @@ std::string liquid(const std::string& stepper, const std::string& extra = "") {
          "[initial]\nplacement = \"random\"\n[integrator]\nstepper = \"" +
          stepper +
          "\"\n[run]\nsteps = 3000\nseed = 11\ncheck_every = 50\ncheckpoint_every = 700\n" +
-         "trajectory_every = 400\n" +
+         "trajectory_every = 400\n"
+         "observers = [\"thermo\", \"pdf\", \"traces\", \"fields\", \"displacement\"]\n" +
          // The displacement observers at small values: lag 2500 has origins every 70 steps.
          "[pdf]\nevery = 10\nlags = [20, 200, 1000, 2500]\n[traces]\nevery = 100\n"
          "[fields]\nintervals = [1000, 5000]\n" +
@@ -318,4 +320,11 @@ TEST_CASE("run layer: run.equilibrate runs unmeasured steps before production, a
   CHECK(r.sim.state.step == 1700);
   CHECK(r.thermo.samples == 5); // steps 1200 .. 1700 every 100: the second half of production
   fs::remove_all(dir);
+}
+
+TEST_CASE("run layer: run.observers accepts exactly the names of the registry's listed rows",
+          "[run]") {
+  // Reference: the scene's observer_names() (what run.observers accepts) and the registry's rows
+  // chosen by the list must be one list, in one order.
+  CHECK(listable_observers() == observer_names());
 }
