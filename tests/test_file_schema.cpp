@@ -122,11 +122,13 @@ std::string packing_file() {
   return path;
 }
 
-std::string tiled_file(const std::string& packing) {
-  const PackingRecord p = read_packing(packing);
-  const std::string path = (scratch() / "tiled.h5").string();
+// A tiled copy of `source` (a packing file, or a run file: then with velocities and spins).
+std::string tiled_file(const std::string& source, const std::string& name) {
+  std::string kind;
+  const PackingRecord p = read_start(source, kind, "packing");
+  const std::string path = (scratch() / name).string();
   fs::remove(path);
-  write_tiled_packing(path, tile_packing(p, 2, 1), packing, 2, 1, p.position.cols(),
+  write_tiled_packing(path, tile_packing(p, 2, 1), source, 2, 1, p.position.cols(),
                       p.preparation_key);
   return path;
 }
@@ -211,7 +213,9 @@ TEST_CASE("file schema: every object of every output file is described by its ta
   for (const std::string& name : scene_names())
     files.push_back(run_file(name));
   const std::string packing = packing_file();
-  for (const std::string& path : {resumed_file(), packing, tiled_file(packing), jam_file()})
+  const std::string tiled_run = tiled_file(files.front(), "tiled-run.h5");
+  for (const std::string& path :
+       {resumed_file(), packing, tiled_file(packing, "tiled.h5"), tiled_run, jam_file()})
     files.push_back(path);
   std::set<const ObjectSchema*> met;
   std::set<std::string> counts;

@@ -435,10 +435,10 @@ int main(int argc, char** argv) {
     check_output_path(out_path);
     if (*export_cmd) return export_run(export_path, format, out_path, force);
     if (*tile_cmd) return tile(tile_path, copies, out_path, force);
-    if (*run_cmd) return run(scene_path, edits_of(*run_cmd), out_path, resume, force, quiet,
-                              threads);
-    if (*prepare_cmd) return prepare(scene_path, edits_of(*prepare_cmd), out_path, reuse, force,
-                                      threads);
+    if (*run_cmd)
+      return run(scene_path, edits_of(*run_cmd), out_path, resume, force, quiet, threads);
+    if (*prepare_cmd)
+      return prepare(scene_path, edits_of(*prepare_cmd), out_path, reuse, force, threads);
     if (*jam_cmd) return jam(scene_path, edits_of(*jam_cmd), out_path, force, threads);
   } catch (const InputError& e) {
     std::fprintf(stderr, "granudiff: error: %s\n", e.what());

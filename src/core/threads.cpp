@@ -45,8 +45,8 @@ ThreadChoice choose_threads(int requested, long disks) {
   const int cores = affinity_cores();
   const int others = std::max(0, running_tasks() - 1);
   const int free = std::clamp(cores - others, 1, cores);
-  return {free, "auto: " + std::to_string(free) + " of " + std::to_string(cores) +
-                    " cores free (" + std::to_string(others) + " other tasks running)"};
+  return {free, "auto: " + std::to_string(free) + " of " + std::to_string(cores) + " cores free (" +
+                    std::to_string(others) + " other tasks running)"};
 #else
   (void)disks;
   return {1, "a build without OpenMP"};
@@ -68,6 +68,8 @@ int thread_count() {
 #endif
 }
 
-const std::string& thread_reason() { return chosen_reason; }
+const std::string& thread_reason() {
+  return chosen_reason;
+}
 
 } // namespace granudiff

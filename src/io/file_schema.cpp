@@ -206,6 +206,9 @@ std::vector<ObjectSchema> build_table() {
     add(g + "/pairs", "index", "[P, 2] the touching pairs (i < j), sorted");
     add(g + "/history", "length", "[P] tangential contact histories s (zeros without friction)");
   }
+  // A packing tiled from a moving state (a run file) keeps its velocities and spins.
+  add("/packing/velocity", "length/time", "[N, 2] velocities (a packing tiled from a run file)");
+  add("/packing/omega", "1/time", "[N] spins, counter-clockwise positive (tiled from a run file)");
   add("/tiling", "source, source_preparation_key: text; copies, source_n: count",
       "provenance of a tiled packing (granudiff tile); /parameters and /compression are the "
       "source's");
