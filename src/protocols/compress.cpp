@@ -129,7 +129,9 @@ void compress(Packing& packing, double phi_target,
   while (packing.phi() < phi_target) {
     ++step.index;
     double phi = phi0 + (coarse + 1) * o.dphi_coarse;
-    if (phi <= o.phi_fine) {
+    // A coarse step that lands on phi_fine up to rounding is taken (0.4 + 30 x 0.01 rounds to
+    // just above 0.7 when the build fuses the multiply-add, to 0.7 when not).
+    if (phi <= o.phi_fine * (1 + 1e-12)) {
       ++coarse;
     } else {
       const double base = std::max(phi0, std::min(o.phi_fine, phi0 + coarse * o.dphi_coarse));
