@@ -12,15 +12,8 @@
 set -uo pipefail
 source "$(dirname "$0")/harness.sh" cli_observers.sh "$@"
 cd "$tmp"
-cat >scene.toml <<'TOML'
-[system]
-n = 100
-box = [15.0, 15.0]
-[agitation]
-gamma = 1.0
-Gamma = 8.0
-[initial]
-placement = "random"
+liquid_scene scene.toml
+cat >>scene.toml <<'TOML'
 [run]
 steps = 2000
 seed = 17

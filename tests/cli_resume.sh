@@ -11,15 +11,8 @@ set -uo pipefail
 
 source "$(dirname "$0")/harness.sh" cli_resume.sh "$@"
 
-cat >"$tmp/liquid.toml" <<'TOML'
-[system]
-n = 100
-box = [15.0, 15.0]
-[agitation]
-gamma = 1.0
-Gamma = 8.0
-[initial]
-placement = "random"
+liquid_scene "$tmp/liquid.toml"
+cat >>"$tmp/liquid.toml" <<'TOML'
 [run]
 observers = ["thermo", "pdf", "traces", "fields", "displacement"]
 steps = 150000

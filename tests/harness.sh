@@ -16,3 +16,17 @@ fail() {
 same_h5() {
   h5diff -c --exclude-path /timing "$1" "$2" >"$3" 2>&1 && ! grep -qi "not comparable" "$3"
 }
+# liquid_scene FILE: a small agitated liquid (100 disks at phi 0.52, fixed Gamma, random start)
+# without its [run] section, which the test appends.
+liquid_scene() {
+  cat >"$1" <<'TOML'
+[system]
+n = 100
+box = [15.0, 15.0]
+[agitation]
+gamma = 1.0
+Gamma = 8.0
+[initial]
+placement = "random"
+TOML
+}
