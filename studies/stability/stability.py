@@ -168,7 +168,7 @@ def main():
         p88 = os.path.join(scratch_root, "packing-088.h5")
         for phi, path in ((0.83, p83), (0.88, p88)):
             granudiff.prepare(os.path.join(ROOT, "studies/scenes/agitated.toml"),
-                              set={"system.phi": phi}, reuse=True, out=path)
+                              set={"system.phi": phi}, reuse=True, force=True, out=path)
         # Gamma: the seed's packing needs 43.4 for T = 1.5 (README "The demo"), 7.2 times the
         # free-disk 4 m gamma T; the other temperatures take the same ratio.
         scenes += [packing("seed packing T=1.5", p83, 43.4),
