@@ -22,6 +22,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <limits>
 #include <numbers>
 
 using namespace granudiff;
@@ -104,12 +105,27 @@ TEST_CASE("tile: A x B copies of a jammed packing have its phi, z, pressure and,
       CHECK(worst <= 1e-12 * fmax);
       // The tiled histories are those the original carries on the same contacts: the trial
       // histories of the evaluation sum to A B times the original's.
-      double sum_t = 0, sum_b = 0;
-      for (double s : ft.history)
-        sum_t += s;
+      // Bound: the tiled coordinates (up to L = the tiled box) shift every separation by up to a
+      // few ulps of L, and an overlap delta = R_i + R_j - r is a small difference of such
+      // numbers: a history proportional to delta (on the Coulomb cap) moves by up to
+      // |s| eps L / delta. The sum's deviation is bounded by 16 such terms summed over the
+      // contacts; one missing or wrong history is of order |s|, far beyond it.
+      double sum_t = 0, sum_b = 0, bound = 0;
+      const double L = std::max(t.lx, t.ly), eps = std::numeric_limits<double>::epsilon();
+      const Box tiled_box{t.lx, t.ly, true};
+      for (std::size_t k = 0; k < ft.history.size(); ++k) {
+        sum_t += ft.history[k];
+        if (ft.history[k] == 0) continue;
+        const Pair& p = st.pairs[k];
+        const double delta = t.radius[p.i] + t.radius[p.j] -
+                             std::sqrt(separation(tiled_box, st.position, p.i, p.j).r2());
+        bound += 16 * eps * std::abs(ft.history[k]) * L / delta;
+      }
       for (double s : fb.history)
         sum_b += s;
-      CHECK(sum_t == Approx(ax * by * sum_b).epsilon(1e-12));
+      INFO(std::setprecision(17) << "sum_t " << sum_t << ", A B sum_b " << ax * by * sum_b
+                                 << ", bound " << bound);
+      CHECK(std::abs(sum_t - ax * by * sum_b) <= bound);
     }
   }
 }
