@@ -30,6 +30,12 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
 endif()
 if(GRANUDIFF_TARGET STREQUAL "native")
   add_compile_options(-march=native)
+  if(GRANUDIFF_WERROR AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # GCC 12's AVX-512 headers initialise a register by itself (`__m256d __Y = __Y;`, GCC bug
+    # 105593, fixed in 13), which -Wmaybe-uninitialized reports wherever Eigen inlines them on
+    # an AVX-512 machine: that one warning stays a warning there.
+    add_compile_options(-Wno-error=maybe-uninitialized)
+  endif()
 endif()
 if(GRANUDIFF_SANITIZE)
   # Debug (-g, assertions on) at -O1: Eigen at -O0 is ~400x slower than Release, too slow for

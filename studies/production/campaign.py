@@ -6,10 +6,12 @@ order whose partial results are usable, its extracts written into the repository
                                          [--snakemake "OPTIONS"]
 
 Series, in order (config.yaml with the overlay series/NAME.yaml; README "Production study"):
-dt-check (the stepper's dt near jamming, before the sweep is trusted there), the sweep's
-first seed (every point), then gas, delta-dt, delta-stepper, size-2000, fast-compression,
-size-4000 (so that every part of the analysis has data early), then the sweep's other seeds. Each series has its own working directory WORKDIR/NAME (packings,
-calibrations, run files, checkpoints: never committed) and writes one extract per run into
+revision-check (a new build against the extracts of the build before it), dt-check (the
+stepper's dt near jamming, before the sweep is trusted there), the sweep's first seed (every
+point), then gas, delta-dt, delta-stepper, size-2000, fast-compression, size-4000 (so that every
+part of the analysis has data early), then the sweep's other seeds.
+Each series has its own working directory WORKDIR/NAME (packings, calibrations, run files,
+checkpoints: never committed) and writes one extract per run into
 studies/production/results/extracts/NAME/ (committed). Only runs whose extract is missing are
 asked for, so a campaign continued on a machine that has lost WORKDIR redoes no finished run;
 one that still has WORKDIR continues killed runs from their checkpoints (every run passes
@@ -26,7 +28,7 @@ import sys
 import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SERIES = ["dt-check", "sweep", "gas", "delta-dt", "delta-stepper", "size-2000",
+SERIES = ["revision-check", "dt-check", "sweep", "gas", "delta-dt", "delta-stepper", "size-2000",
           "fast-compression", "size-4000"]
 EXTRACTS = os.path.join(HERE, "results", "extracts")
 
