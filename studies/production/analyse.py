@@ -764,12 +764,35 @@ def longest_alpha2(p):
     return float(c[0][-1]), float(c[1][-1]), float(c[2][-1])
 
 
+def revision_check(points):
+    """The campaign's second build against its first (issue item 2): the revision-check run at
+    0.800/1.55 seed 1 against the sweep's run of that seed made by another revision: T, P and D
+    (each run's own errors), or a not-yet string."""
+    a = point_at(points, "revision-check", 0.8, 1.55)
+    b = point_at(points, "sweep", 0.8, 1.55)
+    if not a:
+        return not_yet(0, 1)
+    new = a["runs"][0]
+    old = [r for r in (b["runs"] if b else [])
+           if r["run"]["seed"] == new["run"]["seed"] and r["run"]["git_revision"] != new["run"]["git_revision"]]
+    if not old:
+        return "no sweep run of that seed by another revision"
+    old = old[0]
+    out = dict(revisions=[new["run"]["git_revision"], old["run"]["git_revision"]])
+    for key, group, value, error in (("T", "summary", "temperature", "temperature_error"),
+                                     ("P", "summary", "pressure", "pressure_error"),
+                                     ("D", "fit", "D", "D_error")):
+        va, ea, vb, eb = (num(r[group][k]) for r in (new, old) for k in (value, error))
+        out[key] = dict(new=va, new_error=ea, old=vb, old_error=eb, compare=compare(va, ea, vb, eb))
+    return out
+
+
 def checks(points, arr_sweep, counts, gamma):
     """The study's checks (issue item 1): dt-check against the sweep at 0.828/1.16 (D and
     alpha_2 at the longest lag), the shifts of Delta(0.815) at half the dt (delta-dt) and with
     verlet (delta-stepper), D at N = 1000, 2000, 4000 at 0.815/1.55, the gas against Eq. diff
     (the seed's D = 4 D_Einstein) and against a free disk's D = T/(m gamma)."""
-    out = {}
+    out = {"revision_check": revision_check(points)}
     a, b = point_at(points, "dt-check", 0.828, 1.16), point_at(points, "sweep", 0.828, 1.16)
     if a and b:
         ta, aa, ea = longest_alpha2(a)
@@ -1428,6 +1451,11 @@ def claims_table(R, have, of):
 def checks_table(C, ageing_rows, prep, have_counts, expected):
     """claims.md's second table: the study's own checks (dt, stepper, size, ageing, preparation)."""
     rows = ["| check | result |", "| --- | --- |"]
+    v = C["revision_check"]
+    rows.append("| build " + (" vs ".join(v["revisions"]) if isinstance(v, dict) else "") + " at 0.800/1.55 seed 1 | " + (
+        "; ".join(f"{k} {fmt(v[k]['new'], v[k]['new_error'])} vs {fmt(v[k]['old'], v[k]['old_error'])} "
+                  f"({fmt(v[k]['compare']['sigmas'], digits=2)} sigma)" for k in ("T", "P", "D"))
+        if isinstance(v, dict) else v) + " |")
     d = C["dt_check"]
     rows.append("| dt 5e-4 vs 1e-3 at 0.828/1.16 | " + (
         f"D {fmt(d['D_half_dt'], d['D_half_dt_error'])} vs {fmt(d['D'], d['D_error'])} "
