@@ -8,8 +8,8 @@
 
 namespace granudiff {
 
-// The order of an integrator.table (one of kArkodeTableNames).
-int arkode_table_order(const std::string& table);
+// The order of an integrator.table.
+int arkode_table_order(ErkTableKind table);
 
 // The stepper "arkode" for `options`.
 std::unique_ptr<Stepper> make_arkode_stepper(const StepperOptions& options);

@@ -63,7 +63,7 @@ private:
 };
 
 // The registry (integrators/stepper_registry.cpp), one row per StepperKind.
-// A stepper from options (validate_stepper_options first: InputError for a bad name).
+// A stepper from options (their names were checked by the reader: the kinds are enums).
 std::unique_ptr<Stepper> make_stepper(const StepperOptions& options);
 // What the stepper claims of itself (integrators/stepper_traits.hpp).
 const StepperTraits& stepper_traits(StepperKind kind);

@@ -119,7 +119,6 @@ const Row& row(StepperKind kind) {
 } // namespace
 
 std::unique_ptr<Stepper> make_stepper(const StepperOptions& o) {
-  validate_stepper_options(o);
   return row(o.stepper).make(o);
 }
 

@@ -12,6 +12,7 @@
 #include "src/core/box.hpp"
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace granudiff {
 
@@ -43,5 +44,33 @@ struct ContactGeometry {
   double vn;         // normal relative velocity
   double vt;         // slip velocity at the contact point
 };
+
+// The one place that turns a pair's separation into its contact geometry, for the pair loop,
+// the energy, the event functions and the stability check: the geometry of disks of radii
+// summing to `reach` at separation (dx, dy), r2 = dx^2 + dy^2 > 0: r, n and delta = reach - r
+// (negative: the gap). sqrt_delta, the velocities and the lever arms are left unset.
+inline ContactGeometry pair_geometry(double dx, double dy, double r2, double reach) {
+  ContactGeometry g{};
+  g.r = std::sqrt(r2);
+  const double inv_r = 1 / g.r;
+  g.nx = dx * inv_r;
+  g.ny = dy * inv_r;
+  g.delta = reach - g.r;
+  return g;
+}
+
+// The normal rate v_n = (v_i - v_j) . n of `g`, from the velocity difference (dvx, dvy).
+inline void set_normal_rate(ContactGeometry& g, double dvx, double dvy) {
+  g.vn = dvx * g.nx + dvy * g.ny;
+}
+
+// The lever arms l = R - delta/2 of disks of radii ri, rj and the slip velocity v_t at the
+// contact point for their spins wi, wj (conventions above).
+inline void set_slip(ContactGeometry& g, double ri, double rj, double dvx, double dvy, double wi,
+                     double wj) {
+  g.li = ri - 0.5 * g.delta;
+  g.lj = rj - 0.5 * g.delta;
+  g.vt = (-dvx * g.ny + dvy * g.nx) - (g.li * wi + g.lj * wj);
+}
 
 } // namespace granudiff

@@ -99,8 +99,8 @@ public:
     for (std::size_t k = 0; k < state.pairs.size(); ++k) {
       const Pair& p = state.pairs[k];
       const auto s = separation<Periodic>(box_, state.position, p.i, p.j);
-      ContactGeometry g{};
-      g.delta = particles_.radius[p.i] + particles_.radius[p.j] - std::sqrt(s.r2());
+      ContactGeometry g =
+          pair_geometry(s.dx, s.dy, s.r2(), particles_.radius[p.i] + particles_.radius[p.j]);
       if (g.delta <= 0) continue;
       g.sqrt_delta = std::sqrt(g.delta);
       energy += law_.normal.energy(g);
@@ -127,18 +127,15 @@ public:
     const auto& radius = particles_.radius;
     for (std::size_t k = 0; k < state.pairs.size(); ++k) {
       const Pair& p = state.pairs[k];
-      const auto [dx, dy] = separation<Periodic>(box_, x, p.i, p.j);
-      ContactGeometry g{};
-      g.r = std::sqrt(dx * dx + dy * dy);
-      out[2 * k] = g.r - (radius[p.i] + radius[p.j]);
+      const auto s = separation<Periodic>(box_, x, p.i, p.j);
+      ContactGeometry g = pair_geometry(s.dx, s.dy, s.r2(), radius[p.i] + radius[p.j]);
+      out[2 * k] = -g.delta;
       if constexpr (Law::can_clamp) {
         // Continued to separated pairs with delta_+ = 0 (the damping term alone), so that
         // neither onset nor release is a sign change of this function.
-        g.nx = dx / g.r;
-        g.ny = dy / g.r;
-        g.delta = std::max(0.0, -out[2 * k]);
+        g.delta = std::max(0.0, g.delta);
         g.sqrt_delta = std::sqrt(g.delta);
-        g.vn = (v(0, p.i) - v(0, p.j)) * g.nx + (v(1, p.i) - v(1, p.j)) * g.ny;
+        set_normal_rate(g, v(0, p.i) - v(0, p.j), v(1, p.i) - v(1, p.j));
         out[2 * k + 1] = law_.unclamped_normal(g);
       }
     }
@@ -176,20 +173,13 @@ private:
     }
     const double* v = state.velocity.data();
     const double* w = state.omega.data();
-    ContactGeometry g;
-    g.r = std::sqrt(r2);
-    const double inv_r = 1 / g.r;
-    g.nx = dx * inv_r;
-    g.ny = dy * inv_r;
-    g.delta = reach - g.r;
+    ContactGeometry g = pair_geometry(dx, dy, r2, reach);
     g.sqrt_delta = std::sqrt(g.delta);
     const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
-    g.vn = dvx * g.nx + dvy * g.ny;
+    set_normal_rate(g, dvx, dvy);
     double s_trial = 0;
     if constexpr (Law::has_history) {
-      g.li = radius[i] - 0.5 * g.delta;
-      g.lj = radius[j] - 0.5 * g.delta;
-      g.vt = (-dvx * g.ny + dvy * g.nx) - (g.li * w[i] + g.lj * w[j]);
+      set_slip(g, radius[i], radius[j], dvx, dvy, w[i], w[j]);
       s_trial = state.history[k] + h * g.vt;
     }
     const PairForce f = law_.evaluate(g, s_trial);

@@ -281,7 +281,7 @@ TEST_CASE("ARKODE fixed step: every table converges at its order on a smooth str
           p.x0 = {1.0, 1.0};
           p.x1 = {3.0, 1.0};
           granudiff::Scene scene = p.scene();
-          scene.integrator.table = table;
+          scene.integrator.table = granudiff::erk_table_kind(table);
           Simulation sim = granudiff::build_simulation(scene);
           // Start at maximal compression (a scene may not start overlapping; the state may).
           sim.state.position(0, 1) = 1.0 + p.r_small + p.r_large - dmax;
@@ -300,7 +300,8 @@ TEST_CASE("ARKODE fixed step: every table converges at its order on a smooth str
         }
         const double slope = fitted_slope(dts, errs);
         CAPTURE(errs.front(), errs.back(), slope);
-        CHECK(slope == Approx(granudiff::arkode_table_order(table)).margin(0.3));
+        CHECK(slope ==
+              Approx(granudiff::arkode_table_order(granudiff::erk_table_kind(table))).margin(0.3));
       }
     }
   }

@@ -57,7 +57,7 @@ std::vector<Row> rows() {
   }
   StepperOptions strang;
   strang.stepper = StepperKind::arkode;
-  strang.splitting = "strang";
+  strang.splitting = Splitting::strang;
   out.push_back({"arkode strang", strang});
   StepperOptions adaptive;
   adaptive.stepper = StepperKind::arkode;

@@ -18,7 +18,7 @@ using namespace arkode;
 namespace {} // namespace
 
 struct ArkodeErk::Impl : ErkCore {
-  const ErkTable& table;
+  const ErkTable table;
   double gamma = 0; // background damping rate (0 without agitation)
   Forces forces, projected;
 
@@ -195,7 +195,7 @@ struct ArkodeErk::Impl : ErkCore {
       scratch.pair_index = s.pair_index;
       builds_seen = builds;
     }
-    const bool strang_kick = agitation && options_.splitting == "strang";
+    const bool strang_kick = agitation && options_.splitting == Splitting::strang;
     if (!mem) {
       // Root finding needs the model's event functions (the gap and, with damping, the clamp).
       roots = s.size() == 2 && event_values(s).size() == 2;
@@ -227,7 +227,7 @@ struct ArkodeErk::Impl : ErkCore {
     integrate(t0, t1);
 
     projected_at_end = false; // only the final kick's projection is at the returned state
-    if (agitation) kick(*agitation, options_.splitting == "strang" ? 0.5 : 1.0);
+    if (agitation) kick(*agitation, options_.splitting == Splitting::strang ? 0.5 : 1.0);
     s.time = t1;
     ++s.step;
     primed_step = s.step;

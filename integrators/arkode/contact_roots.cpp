@@ -70,9 +70,10 @@ void ContactRoots::restep_to(State& state, double t) {
 namespace {
 // d(gap)/dt of the pair (0, 1).
 double gap_rate(const State& s, const Model& model) {
-  const auto [dx, dy] = separation(model.box(), s.position, 0, 1);
-  const double dvx = s.velocity(0, 0) - s.velocity(0, 1), dvy = s.velocity(1, 0) - s.velocity(1, 1);
-  return (dx * dvx + dy * dvy) / std::hypot(dx, dy);
+  const Separation d = separation(model.box(), s.position, 0, 1);
+  ContactGeometry g = pair_geometry(d.dx, d.dy, d.r2(), 0);
+  set_normal_rate(g, s.velocity(0, 0) - s.velocity(0, 1), s.velocity(1, 0) - s.velocity(1, 1));
+  return g.vn;
 }
 
 ContactEvent event(const State& s, ContactEvent::Kind kind, double time) {

@@ -28,7 +28,8 @@ void reject_overlaps(const Simulation& sim) {
   const auto& x = sim.state.position;
   const auto& r = sim.model->particles().radius;
   for (const Pair& p : sim.state.pairs) {
-    const double gap = std::sqrt(separation(sim.model->box(), x, p.i, p.j).r2()) - r[p.i] - r[p.j];
+    const Separation d = separation(sim.model->box(), x, p.i, p.j);
+    const double gap = -pair_geometry(d.dx, d.dy, d.r2(), r[p.i] + r[p.j]).delta;
     if (gap < 0) {
       std::ostringstream what;
       what << "disks " << p.i << " and " << p.j << " overlap by " << -gap;

@@ -44,11 +44,11 @@ PairView worst_pair(const Simulation& sim) {
   PairView worst;
   for (const Pair& q : s.pairs) {
     const Separation d = separation(sim.model->box(), s.position, q.i, q.j);
-    const double r = std::sqrt(d.r2()), sum = p.radius[q.i] + p.radius[q.j];
-    const double nx = d.dx / r, ny = d.dy / r;
-    const double vn = (s.velocity(0, q.i) - s.velocity(0, q.j)) * nx +
-                      (s.velocity(1, q.i) - s.velocity(1, q.j)) * ny;
-    const double delta = std::max(0.0, sum - r);
+    const double sum = p.radius[q.i] + p.radius[q.j];
+    ContactGeometry g = pair_geometry(d.dx, d.dy, d.r2(), sum);
+    set_normal_rate(g, s.velocity(0, q.i) - s.velocity(0, q.j),
+                    s.velocity(1, q.i) - s.velocity(1, q.j));
+    const double vn = g.vn, delta = std::max(0.0, g.delta);
     const double m_eff = p.mass[q.i] * p.mass[q.j] / (p.mass[q.i] + p.mass[q.j]);
     const double v0 = sim.model->impact_speed(m_eff, vn, delta);
     const double reach = v0 > 0 ? sim.model->impact(m_eff, v0).max_overlap / sum : 0;

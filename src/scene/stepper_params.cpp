@@ -27,7 +27,7 @@ const Key kDt{"integrator.dt", 5e-4, "time step, > 0"};
 const Key kSplitting{"integrator.splitting", "lie",
                      "how the kicks are split from the ERK steps: \"lie\" or \"strang\"", kArkode};
 const Key kTable{"integrator.table", "dormand-prince",
-                 "ERK table: " + listed(kArkodeTableNames, ", ", false), kArkode};
+                 "ERK table: " + listed(arkode_table_names(), ", ", false), kArkode};
 const Key kAdaptive{"integrator.adaptive", false,
                     "rtol/atol error control with internal steps <= dt (false: one ERK step of dt)",
                     kArkode};
@@ -53,8 +53,26 @@ const std::vector<std::string>& stepper_names() {
 }
 
 const std::vector<std::string>& arkode_table_names() {
-  static const std::vector<std::string> names(kArkodeTableNames.begin(), kArkodeTableNames.end());
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const ErkTableName& row : kErkTableNames)
+      out.emplace_back(row.name);
+    return out;
+  }();
   return names;
+}
+
+std::string erk_table_name(ErkTableKind kind) {
+  for (const ErkTableName& row : kErkTableNames)
+    if (row.kind == kind) return std::string(row.name);
+  return "?"; // not reached: every kind has a row
+}
+
+ErkTableKind erk_table_kind(std::string_view name) {
+  for (const ErkTableName& row : kErkTableNames)
+    if (row.name == name) return row.kind;
+  throw InputError("integrator.table", "\"" + std::string(name) + "\"",
+                   "must be one of " + listed(arkode_table_names(), ", ", true));
 }
 
 StepperKind stepper_kind(std::string_view name) {
@@ -62,17 +80,6 @@ StepperKind stepper_kind(std::string_view name) {
     if (row.name == name) return row.kind;
   throw InputError("integrator.stepper", "\"" + std::string(name) + "\"",
                    "must be one of " + listed(stepper_names(), ", ", false));
-}
-
-void validate_stepper_options(const StepperOptions& o) {
-  if (o.splitting != "lie" && o.splitting != "strang")
-    throw InputError("integrator.splitting", "\"" + o.splitting + "\"",
-                     "must be \"lie\" or \"strang\"");
-  // integrator.table is checked for every stepper: a typo is an error.
-  if (std::find(kArkodeTableNames.begin(), kArkodeTableNames.end(), o.table) ==
-      kArkodeTableNames.end())
-    throw InputError("integrator.table", "\"" + o.table + "\"",
-                     "must be one of " + listed(kArkodeTableNames, ", ", true));
 }
 
 StepperOptions read_stepper_options(Reader& in) {
@@ -84,15 +91,19 @@ StepperOptions read_stepper_options(Reader& in) {
   const std::string name = in.string(kStepper);
   o.dt = in.number(kDt);
   in.require(o.dt > 0 && std::isfinite(o.dt), kDt, o.dt, "must be > 0");
-  o.splitting = in.string(kSplitting);
-  o.table = in.string(kTable);
+  const std::string splitting = in.string(kSplitting), table = in.string(kTable);
   o.adaptive = in.boolean(kAdaptive);
   o.rtol = in.number(kRtol);
   in.require(o.rtol > 0 && std::isfinite(o.rtol), kRtol, o.rtol, "must be > 0");
   o.atol = in.number(kAtol);
   in.require(o.atol > 0 && std::isfinite(o.atol), kAtol, o.atol, "must be > 0");
   o.stepper = stepper_kind(name);
-  validate_stepper_options(o);
+  // integrator.splitting and integrator.table are checked for every stepper: a typo is an error.
+  if (splitting != "lie" && splitting != "strang")
+    throw InputError("integrator.splitting", "\"" + splitting + "\"",
+                     "must be \"lie\" or \"strang\"");
+  o.splitting = splitting == "strang" ? Splitting::strang : Splitting::lie;
+  o.table = erk_table_kind(table);
   // The ARKODE options mean nothing to another stepper: given explicitly, they are a mistake
   // (their defaults are recorded for every stepper all the same).
   if (o.stepper != StepperKind::arkode && !arkode_given.empty()) {

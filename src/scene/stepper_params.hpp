@@ -28,16 +28,33 @@ inline constexpr std::array<StepperName, 6> kStepperNames{{
     {StepperKind::arkode, "arkode"},
 }};
 
-// Names accepted by integrator.table (the SUNDIALS tables behind them:
-// integrators/arkode/erk_tables.cpp).
-inline constexpr std::array<std::string_view, 5> kArkodeTableNames{
-    "heun-euler", "bogacki-shampine", "dormand-prince", "verner", "fehlberg"};
+// The ERK tables of integrator.table, in the order of their name table (the SUNDIALS tables
+// behind them: integrators/arkode/erk_tables.cpp, a `switch`).
+enum class ErkTableKind { heun_euler, bogacki_shampine, dormand_prince, verner, fehlberg };
+struct ErkTableName {
+  ErkTableKind kind;
+  std::string_view name; // integrator.table
+};
+inline constexpr std::array<ErkTableName, 5> kErkTableNames{{
+    {ErkTableKind::heun_euler, "heun-euler"},
+    {ErkTableKind::bogacki_shampine, "bogacki-shampine"},
+    {ErkTableKind::dormand_prince, "dormand-prince"},
+    {ErkTableKind::verner, "verner"},
+    {ErkTableKind::fehlberg, "fehlberg"},
+}};
+
+// integrator.splitting: how ARKODE's ERK steps and the kicks are split (README "Steppers").
+enum class Splitting { lie, strang };
 
 std::string stepper_name(StepperKind kind);
 // Names accepted by integrator.stepper, in table order.
 const std::vector<std::string>& stepper_names();
 // Names accepted by integrator.table, in table order.
 const std::vector<std::string>& arkode_table_names();
+std::string erk_table_name(ErkTableKind kind);
+// The table of a name (case-sensitive); InputError naming integrator.table, the value and the
+// valid names otherwise.
+ErkTableKind erk_table_kind(std::string_view name);
 // The kind of a stepper name (case-sensitive); InputError naming integrator.stepper, the value
 // and the valid names otherwise.
 StepperKind stepper_kind(std::string_view name);
@@ -46,17 +63,13 @@ struct StepperOptions {
   StepperKind stepper = StepperKind::verlet;
   double dt = 5e-4;
   // arkode only
-  // "lie" (the default: reproduces the defining free-disk AR(1), README "Steppers") or
-  // "strang": how the kicks are split from the ERK steps
-  std::string splitting = "lie";
-  std::string table = "dormand-prince";
+  // lie (the default: reproduces the defining free-disk AR(1), README "Steppers") or strang:
+  // how the kicks are split from the ERK steps
+  Splitting splitting = Splitting::lie;
+  ErkTableKind table = ErkTableKind::dormand_prince;
   bool adaptive = false; // false: one fixed ERK step of dt per macro step
   double rtol = 1e-8, atol = 1e-10;
 };
-
-// Throws InputError for an option value no stepper accepts (stepper, splitting or table name),
-// listing the valid ones.
-void validate_stepper_options(const StepperOptions& options);
 
 // Reads [integrator] (defaults recorded for every stepper) and validates it: stepper, table and
 // splitting names; dt, rtol, atol > 0; and the ARKODE options (splitting, table, adaptive, rtol,
