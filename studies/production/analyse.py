@@ -778,7 +778,10 @@ def revision_check(points):
     if not old:
         return "no sweep run of that seed by another revision"
     old = old[0]
-    out = dict(revisions=[new["run"]["git_revision"], old["run"]["git_revision"]])
+    # Each revision calibrated its own Gamma (to agitation.calibration_tolerance): T and P follow
+    # the Gamma, so the code is checked by D at the measured T and by T against Gamma's ratio.
+    out = dict(revisions=[new["run"]["git_revision"], old["run"]["git_revision"]],
+               Gamma_ratio=num(new["run"]["Gamma"]) / num(old["run"]["Gamma"]))
     for key, group, value, error in (("T", "summary", "temperature", "temperature_error"),
                                      ("P", "summary", "pressure", "pressure_error"),
                                      ("D", "fit", "D", "D_error")):
@@ -1455,6 +1458,7 @@ def checks_table(C, ageing_rows, prep, have_counts, expected):
     rows.append("| build " + (" vs ".join(v["revisions"]) if isinstance(v, dict) else "") + " at 0.800/1.55 seed 1 | " + (
         "; ".join(f"{k} {fmt(v[k]['new'], v[k]['new_error'])} vs {fmt(v[k]['old'], v[k]['old_error'])} "
                   f"({fmt(v[k]['compare']['sigmas'], digits=2)} sigma)" for k in ("T", "P", "D"))
+        + f"; Gamma ratio {fmt(v['Gamma_ratio'], digits=4)} (each build calibrated its own)"
         if isinstance(v, dict) else v) + " |")
     d = C["dt_check"]
     rows.append("| dt 5e-4 vs 1e-3 at 0.828/1.16 | " + (
