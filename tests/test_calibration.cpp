@@ -67,7 +67,7 @@ TEST_CASE("calibration: free disks reach the exact discrete Gamma", "[calibratio
                  "calibration_tolerance = 0.01\ncalibration_block = 100\ncalibration_warmup = 0\n"),
       {}, "calibration test");
   Simulation sim = build_simulation(scene);
-  const CalibrationResult r = calibrate_temperature(sim, {});
+  const CalibrationResult r = calibrate_temperature(scene, sim, {});
   const double exact = 2 * target * (1 - std::exp(-2 * gamma * dt)) / dt;
   INFO("calibrated Gamma " << r.Gamma << ", exact " << exact << ", guess " << r.Gamma_initial
                            << ", rounds " << r.rounds << ", steps " << r.equilibration_steps);
@@ -84,7 +84,8 @@ TEST_CASE("calibration: free disks reach the exact discrete Gamma", "[calibratio
   g << r.Gamma;
   const Scene plain_scene =
       parse_scene(free_disks(gamma, dt, "Gamma = " + g.str(), ""), {}, "plain");
-  Simulation plain = restore_simulation(plain_scene, sim.model->box(), sim.state);
+  Simulation plain = restore_simulation(plain_scene.model_params(), plain_scene.integrator,
+                                        sim.model->box(), sim.state);
   Archive model, stepper;
   sim.model->save(model);
   sim.stepper->save(stepper);
@@ -109,7 +110,7 @@ TEST_CASE("calibration: production of a collisional packing hits the target T wi
   // (the calibrated Gamma is several times the free-disk guess).
   const Scene prep = parse_scene("[system]\nn = 100\nphi = 0.7\n[run]\nseed = 9\n", {},
                                  "calibration test", ScenePurpose::prepare);
-  const PreparedPacking p = prepare_packing(prep, {});
+  const PreparedPacking p = prepare_packing(packing_params(prep), *prep.phi, {});
   write_packing(file, p.record, p.log, prep.resolved);
 
   const double target = 1.5;
@@ -147,10 +148,10 @@ TEST_CASE("calibration: production of a collisional packing hits the target T wi
 
 TEST_CASE("calibration: an unreachable target is an error naming the cause", "[calibration]") {
   const auto error_of = [](const std::string& extra) -> std::string {
-    Simulation sim =
-        build_simulation(parse_scene(free_disks(2, 0.05, "temperature = 0.3", extra), {}, "c"));
+    const Scene scene = parse_scene(free_disks(2, 0.05, "temperature = 0.3", extra), {}, "c");
+    Simulation sim = build_simulation(scene);
     try {
-      calibrate_temperature(sim, {});
+      calibrate_temperature(scene, sim, {});
     } catch (const InputError& e) {
       return e.what();
     }

@@ -15,7 +15,7 @@
 #include "src/io/group.hpp"
 #include "src/io/hdf5_file.hpp"
 #include "src/observables/displacement.hpp"
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 
 #include <catch2/catch.hpp>

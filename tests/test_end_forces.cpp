@@ -14,7 +14,7 @@
 // Every registered stepper (stepper_names()), plus arkode with strang splitting; an agitated
 // frictional periodic packing of 160 disks at phi = 0.6 (contacts, rebuilds, the cap).
 #include "integrators/stepper.hpp"
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
 

@@ -115,7 +115,7 @@ Scene small_packing_scene(ScenePurpose purpose, const std::vector<std::string>& 
 
 std::string packing_file() {
   const Scene scene = small_packing_scene(ScenePurpose::prepare);
-  const PreparedPacking p = prepare_packing(scene, {});
+  const PreparedPacking p = prepare_packing(packing_params(scene), *scene.phi, {});
   const std::string path = (scratch() / "packing.h5").string();
   fs::remove(path);
   write_packing(path, p.record, p.log, scene.resolved);
@@ -137,7 +137,8 @@ std::string jam_file() {
   const Scene scene = small_packing_scene(ScenePurpose::jam, {"jam.seeds=2"});
   const std::string path = (scratch() / "jam.h5").string();
   fs::remove(path);
-  write_jam(path, measure_jamming(scene, {}), scene);
+  write_jam(path, measure_jamming(packing_params(scene), scene.jam, {}), scene.jam,
+            scene.prepare.dphi, scene.resolved);
   return path;
 }
 

@@ -21,7 +21,7 @@
 // why) skips only the checks that need it, with a warning.
 #include "models/agitation.hpp"
 #include "src/core/rng.hpp"
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
 

@@ -23,6 +23,7 @@
 // mean of the 4 seeds within 3 standard errors of the difference, 3 sqrt(spread^2 / 4 +
 // 0.0012^2) (+ 1e-3). Measured: 0.825, 0.819, 0.8155, 0.8102 (mean 0.8174).
 #include "src/protocols/compress.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 
 #include <catch2/catch.hpp>
@@ -44,7 +45,7 @@ BranchFit fit_seed(std::uint64_t seed) {
   const Scene scene = parse_scene("[system]\nn = 128\n[run]\nseed = " + std::to_string(seed) + "\n",
                                   {}, "jamming test", ScenePurpose::jam);
   const double threshold = 1e-6, stop = 1e-3;
-  Packing packing(scene);
+  Packing packing(packing_params(scene));
   std::vector<double> phi, pressure;
   double last_unjammed = 0;
   compress(packing, 0.9, [&](const CompressionStep& s) {

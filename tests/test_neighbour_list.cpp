@@ -5,7 +5,7 @@
 // pair sets (both use the same separation and the same strict inequality).
 #include "models/neighbour_list.hpp"
 #include "src/core/errors.hpp"
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
 
@@ -278,7 +278,8 @@ TEST_CASE("neighbour list: agitated dense run (phi = 0.6) never misses a contact
   for (const auto& stepper : granudiff::test::steppers_under_test())
     for (const bool frictional : {true, false}) {
       DYNAMIC_SECTION(stepper << (frictional ? ", frictional" : ", frictionless")) {
-        Simulation sim = build_simulation(dense_scene(stepper, frictional));
+        const Scene scene = dense_scene(stepper, frictional);
+        Simulation sim = build_simulation(scene);
         const Box box = sim.model->box();
         const Eigen::ArrayXd& r = sim.model->particles().radius;
         const int n = sim.state.size();
@@ -299,7 +300,7 @@ TEST_CASE("neighbour list: agitated dense run (phi = 0.6) never misses a contact
           const State& s = sim.state;
           if (sim.model->neighbour_builds() != last_builds) {
             last_builds = sim.model->neighbour_builds();
-            CHECK(plain(s.pairs) == brute_pairs(box, r, s.position, sim.scene.skin));
+            CHECK(plain(s.pairs) == brute_pairs(box, r, s.position, scene.skin));
             ++rebuild_checks;
           }
           // Touching pairs by brute force must be listed.

@@ -14,7 +14,7 @@
 #include "src/core/errors.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/protocols/compress.hpp"
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 
 #include <catch2/catch.hpp>
@@ -48,7 +48,7 @@ TEST_CASE("prepare: below jamming the relaxed packing carries no pressure and no
           "[prepare]") {
   // phi = 0.75 is far below our phi_J (0.81 to 0.83 for mu = 0.1, README "Jamming point").
   const Scene scene = packing_scene(128, 0.75, 7);
-  const PreparedPacking p = prepare_packing(scene, {});
+  const PreparedPacking p = prepare_packing(packing_params(scene), *scene.phi, {});
   const PackingRecord& r = p.record;
   CHECK(r.phi == Approx(0.75).epsilon(1e-12));
   CHECK(r.lx * r.ly == Approx(scene.disk_area() / 0.75).epsilon(1e-12));
@@ -72,9 +72,10 @@ TEST_CASE("prepare: below jamming the relaxed packing carries no pressure and no
 
 TEST_CASE("prepare: the same seed gives the same packing bit for bit, another seed another",
           "[prepare]") {
-  const PackingRecord a = prepare_packing(packing_scene(64, 0.8, 11), {}).record;
-  const PackingRecord b = prepare_packing(packing_scene(64, 0.8, 11), {}).record;
-  const PackingRecord c = prepare_packing(packing_scene(64, 0.8, 12), {}).record;
+  const auto prepared = [](std::uint64_t seed) {
+    return prepare_packing(packing_params(packing_scene(64, 0.8, seed)), 0.8, {}).record;
+  };
+  const PackingRecord a = prepared(11), b = prepared(11), c = prepared(12);
   REQUIRE(a.position.cols() == 64);
   CHECK((a.position == b.position).all());
   CHECK(a.lx == b.lx);
@@ -97,7 +98,7 @@ TEST_CASE("packing file: a run starts from the packing's box, positions and hist
   const std::string file = (dir / "p.h5").string();
   // Above jamming (0.86 > phi_J), so that frictional contacts carry loaded tangential springs.
   const Scene scene = packing_scene(64, 0.86, 3);
-  const PreparedPacking p = prepare_packing(scene, {});
+  const PreparedPacking p = prepare_packing(packing_params(scene), *scene.phi, {});
   write_packing(file, p.record, p.log, scene.resolved);
   REQUIRE(fs::exists(file));
   CHECK(!fs::exists(file + ".partial"));

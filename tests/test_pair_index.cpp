@@ -9,7 +9,7 @@
 // that 16 bits hold.
 #include "models/model.hpp"
 #include "src/core/pair_index.hpp"
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/kicked_packing.hpp"
 

@@ -54,7 +54,7 @@ TEST_CASE("reorder: forces, torques and histories of a permuted packing are the 
           "and a sign flip of swapped histories would be seen",
           "[reorder]") {
   const Scene scene = jammed_scene(128, 0.84, 4);
-  PackingRecord base = prepare_packing(scene, {}).record;
+  PackingRecord base = prepare_packing(packing_params(scene), *scene.phi, {}).record;
   set_motion(base);
   double largest_s = 0;
   for (double s : base.history)
@@ -104,7 +104,8 @@ TEST_CASE("reorder: forces, torques and histories of a permuted packing are the 
 TEST_CASE("reorder: the curve order keeps species blocks and puts neighbours close in memory",
           "[reorder]") {
   const Scene scene = jammed_scene(400, 0.8, 6);
-  const PackingRecord base = prepare_packing(scene, {}).record; // prepare orders already
+  const PackingRecord base =
+      prepare_packing(packing_params(scene), *scene.phi, {}).record; // prepare orders already
   PackingRecord shuffled = base;
   permute(shuffled, shuffled_blocks(400, 9));
   PackingRecord ordered = shuffled;
@@ -143,7 +144,7 @@ TEST_CASE("reorder: a run from a renumbered packing gives the T and z of the ori
   fs::remove_all(dir);
   fs::create_directories(dir);
   const Scene prep = jammed_scene(256, 0.8, 8);
-  const PreparedPacking p = prepare_packing(prep, {});
+  const PreparedPacking p = prepare_packing(packing_params(prep), *prep.phi, {});
   PackingRecord shuffled = p.record;
   permute(shuffled, shuffled_blocks(256, 5));
   const std::string a = (dir / "ordered.h5").string(), b = (dir / "shuffled.h5").string();

@@ -274,7 +274,7 @@ TEST_CASE("run layer: a scene at system.phi without initial.from prepares its pa
                             "[run]\nsteps = 1000\nseed = 5\n";
   // prepare, then a run from the file
   const Scene prep = parse_scene(scene, {}, "prepare", ScenePurpose::prepare);
-  const PreparedPacking p = prepare_packing(prep, {});
+  const PreparedPacking p = prepare_packing(packing_params(prep), *prep.phi, {});
   const std::string file = (dir / "p.h5").string();
   write_packing(file, p.record, p.log, prep.resolved);
   RunOptions from_file;

@@ -4,7 +4,7 @@
 // bad input must throw granudiff::InputError whose one-line message names the key, the value given
 // and what is allowed ("key = value: allowed"). Exact string checks (Contains).
 #include "src/core/errors.hpp"
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/key_catalogue.hpp"
 #include "src/scene/reader.hpp"
 #include "src/scene/scene.hpp"

@@ -15,7 +15,7 @@
 #include "models/normal_hertz.hpp"
 #include "src/core/errors.hpp"
 #include "src/protocols/compress.hpp"
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/run/stability.hpp"
 #include "src/scene/scene.hpp"
 
@@ -81,7 +81,7 @@ bool trips(const PackingRecord& packing, double dt, int steps) {
 
 TEST_CASE("verlet's limit on a jammed packing at rest is the linear 2 / omega_max") {
   const Scene scene = parse_scene(kPacking, SceneEdits{});
-  const PreparedPacking prepared = prepare_packing(scene, {});
+  const PreparedPacking prepared = prepare_packing(packing_params(scene), *scene.phi, {});
   const Simulation sim = build_simulation(scene, &prepared.record);
   const double limit = 2 / omega_max(sim);
   INFO("2 / omega_max = " << limit);

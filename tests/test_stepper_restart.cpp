@@ -18,7 +18,7 @@
 #include "integrators/stepper.hpp"
 #include "models/make_model.hpp"
 #include "src/core/archive.hpp"
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
 #include "tests/problems/two_disk.hpp"

@@ -2,7 +2,7 @@
 // clear errors; without agitation, BAOAB and G-JF are velocity Verlet.
 #include "integrators/stepper.hpp"
 #include "src/core/errors.hpp"
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
 #include "tests/problems/two_disk.hpp"

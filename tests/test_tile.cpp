@@ -54,7 +54,7 @@ TEST_CASE("tile: A x B copies of a jammed packing have its phi, z, pressure and,
           "its forces and torques",
           "[tile]") {
   const Scene base_scene = jammed_scene(64, 0.84, 3);
-  PackingRecord base = prepare_packing(base_scene, {}).record;
+  PackingRecord base = prepare_packing(packing_params(base_scene), *base_scene.phi, {}).record;
   REQUIRE(base.pressure > 0); // jammed: load-bearing contacts
   set_motion(base);
   State sb;
@@ -136,7 +136,7 @@ TEST_CASE("tile: a tiled packing written to a file runs from it, and bad input i
   fs::remove_all(dir);
   fs::create_directories(dir);
   const Scene base_scene = jammed_scene(64, 0.84, 3);
-  const PreparedPacking p = prepare_packing(base_scene, {});
+  const PreparedPacking p = prepare_packing(packing_params(base_scene), *base_scene.phi, {});
   const std::string src = (dir / "base.h5").string(), out = (dir / "tiled.h5").string();
   write_packing(src, p.record, p.log, base_scene.resolved);
   const PackingRecord t = tile_packing(read_packing(src), 2, 2);

@@ -177,7 +177,8 @@ int prepare(const std::string& scene_path, const SceneEdits& sets, const std::st
   const Scene scene = load_scene(scene_path, sets, ScenePurpose::prepare);
   set_threads(threads, scene.n);
   if (out_path.empty()) throw InputError("--out", "(missing)", "prepare needs --out PACKING.h5");
-  const std::string key = preparation_key(scene.resolved);
+  const PackingParams params = packing_params(scene);
+  const std::string& key = params.preparation_key;
   if (reuse && std::filesystem::exists(out_path)) {
     try {
       const PackingRecord old = read_packing(out_path, "--out");
@@ -205,7 +206,7 @@ int prepare(const std::string& scene_path, const SceneEdits& sets, const std::st
               "energy/disk", "residual", "FIRE steps");
   const auto start = std::chrono::steady_clock::now();
   int last_percent = -1;
-  const PreparedPacking p = prepare_packing(scene, [&](const CompressionStep& s) {
+  const PreparedPacking p = prepare_packing(params, *scene.phi, [&](const CompressionStep& s) {
     const int percent = static_cast<int>(std::floor(100 * s.measures.phi + 1e-9));
     if (percent != last_percent || s.measures.phi >= *scene.phi) print_step(s);
     last_percent = percent;
@@ -241,9 +242,10 @@ int jam(const std::string& scene_path, const SceneEdits& sets, const std::string
               (long long)j.seeds, j.seeds > 1 ? "s" : "", (unsigned long long)scene.seed,
               j.pressure_threshold);
   double last_pressure = 0;
-  const JamResult r = measure_jamming(scene, [&](std::uint64_t, const CompressionStep& s) {
-    last_pressure = s.measures.pressure / scene.kn;
-  });
+  const JamResult r =
+      measure_jamming(packing_params(scene), j, [&](std::uint64_t, const CompressionStep& s) {
+        last_pressure = s.measures.pressure / scene.kn;
+      });
   for (const JamCurve& c : r.curves)
     std::printf("  seed %-6llu phi_J %.4f  z_J %.3f  (stopped at phi %.4f, P / Kn %.3g)\n",
                 (unsigned long long)c.seed, c.phi_J, c.z_J, c.log.phi.back(),
@@ -254,7 +256,7 @@ int jam(const std::string& scene_path, const SceneEdits& sets, const std::string
               r.phi_J_mean, r.phi_J_error, r.curves.size(), r.phi_J_std, scene.prepare.dphi);
   std::printf("  wall time                    %.3g s\n", r.seconds);
   if (!out_path.empty()) {
-    write_jam(out_path, r, scene);
+    write_jam(out_path, r, j, scene.prepare.dphi, scene.resolved);
     std::printf("  wrote %s\n", out_path.c_str());
   }
   return 0;

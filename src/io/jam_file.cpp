@@ -4,9 +4,10 @@
 
 namespace granudiff {
 
-void write_jam(const std::string& path, const JamResult& r, const Scene& scene) {
+void write_jam(const std::string& path, const JamResult& r, const JamParams& jam, double dphi,
+               const toml::table& resolved) {
   OutputFile out(path, "jam");
-  out.write_parameters(scene.resolved);
+  out.write_parameters(resolved);
   {
     const io::Group g = out.group("jam");
     const hid_t id = g.id();
@@ -14,9 +15,9 @@ void write_jam(const std::string& path, const JamResult& r, const Scene& scene) 
     h5::write_attribute(id, "phi_J_std", r.phi_J_std);
     h5::write_attribute(id, "phi_J_error", r.phi_J_error);
     h5::write_attribute(id, "seeds", static_cast<long long>(r.curves.size()));
-    h5::write_attribute(id, "pressure_threshold", scene.jam.pressure_threshold);
-    h5::write_attribute(id, "pressure_stop", scene.jam.pressure_stop);
-    h5::write_attribute(id, "dphi", scene.prepare.dphi);
+    h5::write_attribute(id, "pressure_threshold", jam.pressure_threshold);
+    h5::write_attribute(id, "pressure_stop", jam.pressure_stop);
+    h5::write_attribute(id, "dphi", dphi);
     h5::write_attribute(id, "wall_seconds", r.seconds);
     std::vector<double> phi_J, z_J;
     std::vector<long long> seeds;

@@ -4,10 +4,11 @@
 // z_J, seed [k]; per seed /jam/seed_<s>/ phi, pressure (P / Kn), contact_number, energy,
 // residual, relaxation_steps.
 #include "src/io/packing_file.hpp"
-#include "src/scene/scene.hpp"
+#include "src/scene/prepare_params.hpp"
 
 #include <cstdint>
 #include <string>
+#include <toml++/toml.h>
 #include <vector>
 
 namespace granudiff {
@@ -26,6 +27,9 @@ struct JamResult {
   double seconds = 0;
 };
 
-void write_jam(const std::string& path, const JamResult& result, const Scene& scene);
+// `jam` and `dphi` (prepare.dphi) are the measurement's parameters; `resolved` the scene's keys
+// for /parameters.
+void write_jam(const std::string& path, const JamResult& result, const JamParams& jam, double dphi,
+               const toml::table& resolved);
 
 } // namespace granudiff

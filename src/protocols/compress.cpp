@@ -23,20 +23,22 @@ std::string show(double v) {
 }
 } // namespace
 
-Packing::Packing(const Scene& scene)
-    // Relaxation is mechanical only: no background damping, no kicks.
-    : scene_(scene), model_(make_model(scene.model_params(), Box{scene.lx, scene.ly, true}, false)),
-      lx0_(scene.lx), ly0_(scene.ly), phi0_(scene.disk_area() / (scene.lx * scene.ly)) {
-  state_.position = scene.placement == "random"
-                        ? place_randomly(model_->particles().radius, model_->box(), scene.seed)
-                        : scene.position;
-  state_.velocity = Eigen::Array2Xd::Zero(2, scene.n);
-  state_.omega = Eigen::ArrayXd::Zero(scene.n);
+Packing::Packing(const PackingParams& params)
+    : prepare_(params.prepare), seed_(params.model.seed), preparation_key_(params.preparation_key),
+      disk_area_(params.model.disk_area()),
+      // Relaxation is mechanical only: no background damping, no kicks.
+      model_(make_model(params.model, Box{params.lx, params.ly, true}, false)), lx0_(params.lx),
+      ly0_(params.ly), phi0_(disk_area_ / (params.lx * params.ly)) {
+  state_.position = params.placement == "random"
+                        ? place_randomly(model_->particles().radius, model_->box(), seed_)
+                        : params.position;
+  state_.velocity = Eigen::Array2Xd::Zero(2, params.model.n);
+  state_.omega = Eigen::ArrayXd::Zero(params.model.n);
   model_->refresh_pairs(state_);
 }
 
 double Packing::phi() const {
-  return scene_.disk_area() / (box().lx * box().ly);
+  return disk_area_ / (box().lx * box().ly);
 }
 
 void Packing::scale_to(double phi) {
@@ -49,9 +51,9 @@ void Packing::scale_to(double phi) {
 
 FireResult Packing::relax() {
   FireOptions o;
-  o.dt_start = scene_.prepare.fire_dt;
-  o.force_tolerance = scene_.prepare.force_tolerance;
-  o.max_steps = scene_.prepare.max_relax_steps;
+  o.dt_start = prepare_.fire_dt;
+  o.force_tolerance = prepare_.force_tolerance;
+  o.max_steps = prepare_.max_relax_steps;
   const FireResult r = fire_relax(state_, *model_, o);
   if (!r.converged)
     throw InputError("prepare.max_relax_steps", std::to_string(o.max_steps),
@@ -110,14 +112,14 @@ PackingRecord Packing::record() const {
   p.energy = m.energy;
   p.force_residual = m.residual;
   p.max_overlap = m.max_overlap;
-  p.seed = static_cast<long long>(scene_.seed);
-  p.preparation_key = preparation_key(scene_.resolved);
+  p.seed = static_cast<long long>(seed_);
+  p.preparation_key = preparation_key_;
   return p;
 }
 
 void compress(Packing& packing, double phi_target,
               const std::function<bool(const CompressionStep&)>& on_step) {
-  const PrepareParams& o = packing.scene().prepare;
+  const PrepareParams& o = packing.prepare();
   CompressionStep step;
   step.relax_steps = packing.relax().steps;
   step.measures = packing.measure();
@@ -150,12 +152,12 @@ void compress(Packing& packing, double phi_target,
 
 namespace granudiff {
 
-PreparedPacking prepare_packing(const Scene& scene,
+PreparedPacking prepare_packing(const PackingParams& params, double phi,
                                 const std::function<void(const CompressionStep&)>& progress) {
-  Packing packing(scene);
+  Packing packing(params);
   PreparedPacking out;
   long long relax_total = 0, steps = 0;
-  compress(packing, *scene.phi, [&](const CompressionStep& s) {
+  compress(packing, phi, [&](const CompressionStep& s) {
     CompressionLog& l = out.log;
     l.phi.push_back(s.measures.phi);
     l.pressure.push_back(s.measures.pressure);

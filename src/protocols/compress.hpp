@@ -1,9 +1,10 @@
 #pragma once
 // Quasistatic compression, the seed's preparation protocol.
 //
-// Start: the scene's disks (random sequential placement, src/protocols/placement.hpp, unless
-// initial.position is given) in the initial box (system.box, or the seed-shaped 57 : 102 box
-// of area fraction prepare.phi_initial), at rest, without agitation. Then, until the target:
+// Start (src/scene/packing_params.hpp, built by the run layer from a scene): the disks (random
+// sequential placement, src/protocols/placement.hpp, unless initial.position is given) in the
+// initial box (system.box, or the seed-shaped 57 : 102 box of area fraction
+// prepare.phi_initial), at rest, without agitation. Then, until the target:
 //   1. affine compression: phi <- min(phi + dphi, target), with dphi = prepare.dphi_coarse (0.01)
 //      up to prepare.phi_fine (0.7, far below jamming for any friction: the random-loose limit of
 //      frictional disks is about 0.77) and prepare.dphi (1e-3) above it; box and unwrapped
@@ -23,10 +24,13 @@
 #include "src/core/state.hpp"
 #include "src/io/packing_file.hpp"
 #include "src/protocols/fire.hpp"
-#include "src/scene/scene.hpp"
+#include "src/scene/packing_params.hpp"
+#include "src/scene/prepare_params.hpp"
 
+#include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 
 namespace granudiff {
 
@@ -42,9 +46,9 @@ struct CompressionStep {
 
 class Packing {
 public:
-  // Places the scene's disks in its box (scene.lx, scene.ly); no relaxation yet. The scene must
-  // outlive the packing.
-  explicit Packing(const Scene& scene);
+  // Places the disks in the initial box (params.lx, params.ly); no relaxation yet. Keeps what it
+  // needs of `params` (the [prepare] keys, the seed, the preparation key).
+  explicit Packing(const PackingParams& params);
 
   double phi() const;
   // Affine compression (or expansion) to area fraction phi; no relaxation.
@@ -53,7 +57,7 @@ public:
   FireResult relax();
   PackingMeasures measure() const;
 
-  const Scene& scene() const { return scene_; }
+  const PrepareParams& prepare() const { return prepare_; }
   const Box& box() const { return model_->box(); }
   const State& state() const { return state_; }
   const Model& model() const { return *model_; }
@@ -63,7 +67,10 @@ public:
   PackingRecord record() const;
 
 private:
-  const Scene& scene_;
+  PrepareParams prepare_;
+  std::uint64_t seed_;
+  std::string preparation_key_;
+  double disk_area_;
   State state_;
   std::unique_ptr<Model> model_;
   double lx0_, ly0_, phi0_; // the initial box: every box is computed from it (no drift)
@@ -75,7 +82,7 @@ private:
 void compress(Packing& packing, double phi_target,
               const std::function<bool(const CompressionStep&)>& on_step);
 
-// The whole preparation of `granudiff prepare`: place, compress to system.phi, report every
+// The whole preparation of `granudiff prepare`: place, compress to phi (system.phi), report every
 // step to `progress` (may be empty), and renumber the disks of each species block along a
 // space-filling curve (src/protocols/reorder.hpp; the run layer's in-process preparation goes
 // through here too, so both give the same packing).
@@ -83,7 +90,7 @@ struct PreparedPacking {
   PackingRecord record;
   CompressionLog log;
 };
-PreparedPacking prepare_packing(const Scene& scene,
+PreparedPacking prepare_packing(const PackingParams& params, double phi,
                                 const std::function<void(const CompressionStep&)>& progress);
 
 } // namespace granudiff

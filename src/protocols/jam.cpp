@@ -10,21 +10,21 @@
 namespace granudiff {
 
 JamResult
-measure_jamming(const Scene& scene,
+measure_jamming(const PackingParams& params, const JamParams& jam,
                 const std::function<void(std::uint64_t seed, const CompressionStep&)>& progress) {
   const auto start = std::chrono::steady_clock::now();
-  const JamParams& j = scene.jam;
   JamResult out;
-  for (std::int64_t k = 0; k < j.seeds; ++k) {
-    Scene s = scene;
-    s.seed = scene.seed + static_cast<std::uint64_t>(k);
+  for (std::int64_t k = 0; k < jam.seeds; ++k) {
+    PackingParams s = params;
+    s.model.seed = params.model.seed + static_cast<std::uint64_t>(k);
     Packing packing(s);
+    const double kn = packing.model().normal_stiffness();
     JamCurve curve;
-    curve.seed = s.seed;
+    curve.seed = s.model.seed;
     bool jammed = false;
-    compress(packing, j.phi_max, [&](const CompressionStep& step) {
+    compress(packing, jam.phi_max, [&](const CompressionStep& step) {
       const PackingMeasures& m = step.measures;
-      const double p = m.pressure / scene.kn;
+      const double p = m.pressure / kn;
       CompressionLog& l = curve.log;
       l.phi.push_back(m.phi);
       l.pressure.push_back(p);
@@ -33,25 +33,25 @@ measure_jamming(const Scene& scene,
       l.residual.push_back(m.residual);
       l.relaxation_steps.push_back(double(step.relax_steps));
       // Small packings jam and unjam again near the onset: phi_J starts the final jammed branch.
-      if (p <= j.pressure_threshold) {
+      if (p <= jam.pressure_threshold) {
         jammed = false;
       } else if (!jammed) {
         jammed = true;
         curve.phi_J = m.phi;
         curve.z_J = m.contact_number;
       }
-      if (progress) progress(s.seed, step);
-      return p <= j.pressure_stop;
+      if (progress) progress(s.model.seed, step);
+      return p <= jam.pressure_stop;
     });
     if (!jammed) {
       std::ostringstream what;
       what.precision(4);
-      what << "no jamming below it: with seed " << s.seed
+      what << "no jamming below it: with seed " << s.model.seed
            << " P / Kn = " << curve.log.pressure.back()
            << " <= jam.pressure_threshold at phi = " << curve.log.phi.back()
            << "; raise jam.phi_max";
       std::ostringstream v;
-      v << j.phi_max;
+      v << jam.phi_max;
       throw InputError("jam.phi_max", v.str(), what.str());
     }
     out.curves.push_back(std::move(curve));

@@ -1,5 +1,5 @@
 #pragma once
-// The jamming point of the scene's packings (`granudiff jam`).
+// The jamming point of a scene's packings (`granudiff jam`).
 //
 // For each of jam.seeds seeds (run.seed, run.seed + 1, ...): the preparation protocol of
 // src/protocols/compress.hpp (random placement in the initial box, affine steps of prepare.dphi,
@@ -20,7 +20,8 @@
 // 1e-5 gives 0.8202 (some first jammed steps stay below it).
 #include "src/io/jam_file.hpp"
 #include "src/protocols/compress.hpp"
-#include "src/scene/scene.hpp"
+#include "src/scene/packing_params.hpp"
+#include "src/scene/prepare_params.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -29,9 +30,11 @@
 
 namespace granudiff {
 
-// Throws InputError (jam.phi_max) when a packing does not jam below jam.phi_max.
+// The packings start from `params`, seed k from model.seed + k; the pressure is in units of
+// the model's normal stiffness (Model::normal_stiffness). Throws InputError (jam.phi_max) when a
+// packing does not jam below jam.phi_max.
 JamResult
-measure_jamming(const Scene& scene,
+measure_jamming(const PackingParams& params, const JamParams& jam,
                 const std::function<void(std::uint64_t seed, const CompressionStep&)>& progress);
 
 } // namespace granudiff

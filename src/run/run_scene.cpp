@@ -114,9 +114,10 @@ void Runner::start_fresh() {
     log(fmt("granudiff: preparing the packing in-process: %.0f disks to phi %.4f", scene_.n,
             *scene_.phi));
     progress_.stage("preparation", 0, 0);
-    const PreparedPacking p = prepare_packing(scene_, [&](const CompressionStep& s) {
-      progress_.update(s.index, 0, 0, s.measures.pressure);
-    });
+    const PreparedPacking p =
+        prepare_packing(packing_params(scene_), *scene_.phi, [&](const CompressionStep& s) {
+          progress_.update(s.index, 0, 0, s.measures.pressure);
+        });
     progress_.end_stage();
     if (out_) {
       write_packing_group(out_->group("preparation"), p.record);
@@ -150,7 +151,8 @@ void Runner::start_fresh() {
 void Runner::resume(const CheckpointContent& c) {
   const Archive& run = c.parts.at("run");
   const auto& box = run.get_reals("box");
-  sim_ = restore_simulation(scene_, Box{box.at(0), box.at(1), scene_.periodic},
+  sim_ = restore_simulation(scene_.model_params(), scene_.integrator,
+                            Box{box.at(0), box.at(1), scene_.periodic},
                             load_state(c.parts.at("state")));
   sim_.model->load(c.parts.at("model"));
   sim_.stepper->load(c.parts.at("stepper"));
@@ -552,7 +554,7 @@ RunResult Runner::finish() {
 }
 
 CalibrationResult Runner::calibrate_only(Simulation& sim) {
-  const Scene& sc = sim.scene;
+  const Scene& sc = scene_;
   const auto& ag = *sc.agitation;
   for (int i = 0; i < sc.n; ++i)
     mass_.push_back(sc.mass);
@@ -576,11 +578,41 @@ RunResult run_scene(const Scene& scene, RunOptions& options) {
   return Runner(scene, options).run();
 }
 
-CalibrationResult calibrate_temperature(Simulation& sim,
+SimulationParams simulation_params(const Scene& scene) {
+  SimulationParams p;
+  p.model = scene.model_params();
+  p.integrator = scene.integrator;
+  p.lx = scene.lx, p.ly = scene.ly;
+  p.periodic = scene.periodic;
+  p.phi = scene.phi;
+  p.from = scene.from;
+  p.placement = scene.placement;
+  p.position = scene.position;
+  p.velocity = scene.velocity;
+  p.omega = scene.omega;
+  return p;
+}
+
+Simulation build_simulation(const Scene& scene, const PackingRecord* start) {
+  return build_simulation(simulation_params(scene), start);
+}
+
+PackingParams packing_params(const Scene& scene) {
+  PackingParams p;
+  p.model = scene.model_params();
+  p.lx = scene.lx, p.ly = scene.ly;
+  p.placement = scene.placement;
+  p.position = scene.position;
+  p.prepare = scene.prepare;
+  p.preparation_key = preparation_key(scene.resolved);
+  return p;
+}
+
+CalibrationResult calibrate_temperature(const Scene& scene, Simulation& sim,
                                         const std::function<void(const std::string&)>& log) {
   RunOptions options;
   options.log = log;
-  return Runner(sim.scene, options).calibrate_only(sim);
+  return Runner(scene, options).calibrate_only(sim);
 }
 
 } // namespace granudiff

@@ -21,12 +21,17 @@
 // finished run's (result.already_finished) and, with a larger run.steps, continues production
 // to the new length: the output equals that of the run asked for at the longer length at once
 // (README "Extending a run").
+// The Scene ends here (and in the command line): the simulation, the compression, the model
+// and the observers get the parameters built from it below and in Scene::model_params() and
+// Scene::observer_params(), never the Scene.
 #include "src/observables/diffusion_fit.hpp"
 #include "src/observables/observer.hpp"
 #include "src/observables/thermo.hpp"
 #include "src/protocols/calibrate.hpp"
 #include "src/run/simulation.hpp"
+#include "src/scene/packing_params.hpp"
 #include "src/scene/scene.hpp"
+#include "src/scene/simulation_params.hpp"
 
 #include <functional>
 #include <memory>
@@ -72,9 +77,17 @@ struct RunResult {
 
 RunResult run_scene(const Scene& scene, RunOptions& options);
 
-// The calibration stage alone on a built simulation (no file, no checkpoints): leaves the model
-// at the calibrated Gamma and the state where the calibration ended.
-CalibrationResult calibrate_temperature(Simulation& sim,
+// What a simulation is built from: the scene's model, stepper and start.
+SimulationParams simulation_params(const Scene& scene);
+// build_simulation(simulation_params(scene), start) (src/run/simulation.hpp).
+Simulation build_simulation(const Scene& scene, const PackingRecord* start = nullptr);
+// What the compression starts from (prepare, jam, and a run at system.phi): the scene's model,
+// initial box, start positions, run.seed, [prepare] and its preparation key.
+PackingParams packing_params(const Scene& scene);
+
+// The calibration stage alone on a simulation built from `scene` (no file, no checkpoints):
+// leaves the model at the calibrated Gamma and the state where the calibration ended.
+CalibrationResult calibrate_temperature(const Scene& scene, Simulation& sim,
                                         const std::function<void(const std::string&)>& log);
 
 } // namespace granudiff

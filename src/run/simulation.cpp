@@ -38,12 +38,12 @@ void reject_overlaps(const Simulation& sim) {
 }
 
 // initial.from: a packing, a run file (its final state) or a checkpoint (the state it holds).
-PackingRecord read_start_file(const Scene& scene) {
-  if (!is_checkpoint_file(scene.from)) {
+PackingRecord read_start_file(const SimulationParams& params) {
+  if (!is_checkpoint_file(params.from)) {
     std::string kind;
-    return read_start(scene.from, kind);
+    return read_start(params.from, kind);
   }
-  const CheckpointContent c = read_checkpoint(scene.from, "initial.from");
+  const CheckpointContent c = read_checkpoint(params.from, "initial.from");
   State s = load_state(c.parts.at("state"));
   const auto& box = c.parts.at("run").get_reals("box");
   PackingRecord p;
@@ -57,51 +57,51 @@ PackingRecord read_start_file(const Scene& scene) {
                                                  : std::vector<double>(s.pairs.size());
   p.lx = box.at(0);
   p.ly = box.at(1);
-  p.radius = Particles::binary(scene.n, scene.r_small, scene.r_large, scene.mass).radius;
-  p.phi = scene.disk_area() / (p.lx * p.ly);
+  const ModelParams& m = params.model;
+  p.radius = Particles::binary(m.n, m.r_small, m.r_large, m.mass).radius;
+  p.phi = m.disk_area() / (p.lx * p.ly);
   return p;
 }
 
-// A start file must match the scene: N, radii, periodicity and (when given) phi.
-void check_start(const Scene& sc, const PackingRecord& p) {
-  const std::string file = "\"" + sc.from + "\"";
-  if (p.position.cols() != sc.n)
-    throw InputError("system.n", std::to_string(sc.n),
+// A start file must match the parameters: N, radii, periodicity and (when given) phi.
+void check_start(const SimulationParams& params, const PackingRecord& p) {
+  const ModelParams& m = params.model;
+  const std::string file = "\"" + params.from + "\"";
+  if (p.position.cols() != m.n)
+    throw InputError("system.n", std::to_string(m.n),
                      "must equal the N = " + std::to_string(p.position.cols()) +
                          " of the packing " + file);
-  const Particles expected = Particles::binary(sc.n, sc.r_small, sc.r_large, sc.mass);
+  const Particles expected = Particles::binary(m.n, m.r_small, m.r_large, m.mass);
   if (((p.radius - expected.radius).abs() > 1e-12 * expected.radius).any())
-    throw InputError("system.radii", "[" + show(sc.r_small) + ", " + show(sc.r_large) + "]",
+    throw InputError("system.radii", "[" + show(m.r_small) + ", " + show(m.r_large) + "]",
                      "must equal the radii of the packing " + file);
-  if (!sc.periodic)
+  if (!params.periodic)
     throw InputError("system.periodic", "false",
                      "must be true with initial.from: packings are periodic");
-  if (sc.phi && std::abs(*sc.phi - p.phi) > 1e-9 * p.phi)
-    throw InputError("system.phi", show(*sc.phi),
+  if (params.phi && std::abs(*params.phi - p.phi) > 1e-9 * p.phi)
+    throw InputError("system.phi", show(*params.phi),
                      "must equal the phi = " + show(p.phi) + " of " + file +
                          " (--set system.phi=" + show(p.phi) + " runs it as it is)");
 }
 } // namespace
 
-Simulation build_simulation(const Scene& scene, const PackingRecord* start) {
+Simulation build_simulation(const SimulationParams& params, const PackingRecord* start) {
   Simulation sim;
-  sim.scene = scene;
+  sim.integrator = params.integrator;
   State& s = sim.state;
   PackingRecord read;
-  if (!start && !scene.from.empty()) {
-    read = read_start_file(scene);
+  if (!start && !params.from.empty()) {
+    read = read_start_file(params);
     start = &read;
   }
-  Box box{scene.lx, scene.ly, scene.periodic};
+  Box box{params.lx, params.ly, params.periodic};
   if (start) {
-    check_start(scene, *start);
+    check_start(params, *start);
     box = Box{start->lx, start->ly, true};
-    Scene check = scene; // a copy, to validate the start's box against the skin
-    check.lx = box.lx, check.ly = box.ly;
-    validate_box(check);
+    validate_box(params.model, box.lx, box.ly, params.periodic); // the start's box and the skin
   }
-  sim.model = make_model(scene.model_params(), box);
-  sim.stepper = make_stepper(scene.integrator);
+  sim.model = make_model(params.model, box);
+  sim.stepper = make_stepper(params.integrator);
   // A record read here is moved into the State (not held twice while the model and the first
   // neighbour list are built: the set-up's peak memory at large N); a caller's is copied.
   const auto take = [owned = start == &read](auto& mine, const auto& theirs) {
@@ -109,23 +109,23 @@ Simulation build_simulation(const Scene& scene, const PackingRecord* start) {
   };
   if (start) {
     s.position = take(read.position, start->position);
-    s.velocity = start->velocity.size() ? take(read.velocity, start->velocity) : scene.velocity;
-    s.omega = start->omega.size() ? take(read.omega, start->omega) : scene.omega;
+    s.velocity = start->velocity.size() ? take(read.velocity, start->velocity) : params.velocity;
+    s.omega = start->omega.size() ? take(read.omega, start->omega) : params.omega;
     s.time = start->time;
     s.step = start->step;
-    if (scene.frictional()) {
+    if (params.model.frictional()) {
       s.pairs = take(read.pairs, start->pairs);
       s.history = take(read.history, start->history);
     }
     read = PackingRecord{};
   } else {
-    s.position = scene.placement == "random"
-                     ? place_randomly(sim.model->particles().radius, box, scene.seed)
-                     : scene.position;
-    s.velocity = scene.velocity;
-    s.omega = scene.omega;
+    s.position = params.placement == "random"
+                     ? place_randomly(sim.model->particles().radius, box, params.model.seed)
+                     : params.position;
+    s.velocity = params.velocity;
+    s.omega = params.omega;
   }
-  // Scene velocities and spins are empty when zero (src/scene/scene.hpp).
+  // Velocities and spins are empty when zero (src/scene/simulation_params.hpp).
   if (s.velocity.size() == 0) s.velocity = Eigen::Array2Xd::Zero(2, s.position.cols());
   if (s.omega.size() == 0) s.omega = Eigen::ArrayXd::Zero(s.position.cols());
   sim.model->refresh_pairs(s);
@@ -133,12 +133,13 @@ Simulation build_simulation(const Scene& scene, const PackingRecord* start) {
   return sim;
 }
 
-Simulation restore_simulation(const Scene& scene, const Box& box, State state) {
+Simulation restore_simulation(const ModelParams& model, const StepperOptions& integrator,
+                              const Box& box, State state) {
   Simulation sim;
-  sim.scene = scene;
+  sim.integrator = integrator;
   sim.state = std::move(state);
-  sim.model = make_model(scene.model_params(), box);
-  sim.stepper = make_stepper(scene.integrator);
+  sim.model = make_model(model, box);
+  sim.stepper = make_stepper(integrator);
   return sim;
 }
 

@@ -92,7 +92,7 @@ double total_energy(const Simulation& sim) {
 }
 
 StabilityGuard::StabilityGuard(const Simulation& sim, double reference_energy)
-    : conservative_(!sim.scene.agitation) {
+    : conservative_(!sim.model->agitation()) { // no [agitation]: no damping, no kicks
   if (conservative_)
     reference_energy_ = reference_energy >= 0 ? reference_energy : total_energy(sim);
   note_speeds(sim);
@@ -107,12 +107,11 @@ void StabilityGuard::note_speeds(const Simulation& sim) {
 }
 
 void StabilityGuard::check(const Simulation& sim, std::int64_t step) {
-  const Scene& sc = sim.scene;
   const State& s = sim.state;
-  const double dt = sc.integrator.dt;
-  const std::string stepper = stepper_name(sc.integrator.stepper);
+  const double dt = sim.integrator.dt;
+  const std::string stepper = stepper_name(sim.integrator.stepper);
   const double m_eff = 0.5 * sim.model->particles().mass.minCoeff();
-  const double fraction = stepper_traits(sc.integrator.stepper).stability_limit;
+  const double fraction = stepper_traits(sim.integrator.stepper).stability_limit;
   const std::string at = " by step " + std::to_string(step) + " (stepper " + stepper +
                          ", integrator.dt = " + show(dt, 10) + ")";
 

@@ -1,9 +1,12 @@
 #pragma once
 // The model's parameters (models/make_model.hpp): the disks of [system], the contact law of
 // [contact], the agitation of [agitation], the Verlet skin of [neighbours] and run.seed (the
-// kicks' stream). Read by src/scene/scene.cpp.
+// kicks' stream). Read by src/scene/scene.cpp; the geometry of the disks in a box (their area,
+// close packing, validate_box) is here for everyone who places them (the scene's reader, the
+// simulation's start, the compression).
 #include "src/scene/calibration_params.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -20,6 +23,11 @@ struct AgitationParams {
   std::string Gamma_from; // agitation.Gamma_from: a run file whose calibrated Gamma to use; ""
 };
 
+// Total area of n disks, n/2 of radius r_small and n - n/2 of radius r_large.
+inline double area_of_disks(int n, double r_small, double r_large) {
+  return M_PI * (n / 2 * r_small * r_small + (n - n / 2) * r_large * r_large);
+}
+
 struct ModelParams {
   int n = 0;                                       // disks: N/2 small, N - N/2 large
   double r_small = 0.5, r_large = 0.7, mass = 1.0; // radii, and the mass of every disk
@@ -28,6 +36,16 @@ struct ModelParams {
   double skin = 0.3;
   std::uint64_t seed = 0;
   bool frictional() const { return mu > 0 && kt > 0; }
+  // Total area of the disks (N/2 small, N - N/2 large).
+  double disk_area() const { return area_of_disks(n, r_small, r_large); }
 };
+
+// The close-packing fraction of disks, pi / (2 sqrt 3), an upper bound for every area fraction.
+inline constexpr double kClosePacking = 0.9069;
+
+// Geometry checks that need the box lx x ly (it may come from a packing file): the disks must
+// cover less than 0.9069 of it, and a periodic side must exceed twice the listing range.
+// InputError naming system.box otherwise.
+void validate_box(const ModelParams& disks, double lx, double ly, bool periodic);
 
 } // namespace granudiff

@@ -1,7 +1,7 @@
 #include "src/scene/prepare_params.hpp"
 
+#include "src/scene/model_params.hpp"
 #include "src/scene/reader.hpp"
-#include "src/scene/scene.hpp"
 
 #include <cmath>
 

@@ -282,7 +282,7 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
                          " (temperature is sampled at the checks)");
 
   if (s.from.empty()) {
-    validate_box(s);
+    validate_box(s.model_params(), s.lx, s.ly, s.periodic);
     const double phi_box = s.disk_area() / (s.lx * s.ly);
     if (s.phi && compressed && purpose != ScenePurpose::jam && *s.phi < phi_box * (1 - 1e-12))
       throw InputError(kPhi.name(), show_number(*s.phi),
@@ -301,32 +301,13 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
 } // namespace
 
 double Scene::disk_area() const {
-  return M_PI * (n / 2 * r_small * r_small + (n - n / 2) * r_large * r_large);
+  return area_of_disks(n, r_small, r_large);
 }
 
 std::pair<double, double> seed_box(double disk_area, double phi) {
   const double area = disk_area / phi;
   const double lx = std::sqrt(area * 57.0 / 102.0);
   return {lx, area / lx};
-}
-
-void validate_box(const Scene& s) {
-  if (s.disk_area() >= kClosePacking * s.lx * s.ly)
-    throw InputError("system.box", "[" + std::to_string(s.lx) + ", " + std::to_string(s.ly) + "]",
-                     "too small: the disks would cover more than the close-packing fraction "
-                     "0.9069 of it");
-  if (s.periodic) {
-    // The minimum image must be unique for every listed pair: a side must exceed twice the
-    // largest listing range (two-disk scenes list their pair without a skin).
-    const double r_max = std::max(s.r_small, s.r_large);
-    const bool two = s.n == 2;
-    const double need = 2 * (2 * r_max + (two ? 0.0 : s.skin));
-    if (std::min(s.lx, s.ly) <= need)
-      throw InputError("system.box", "[" + std::to_string(s.lx) + ", " + std::to_string(s.ly) + "]",
-                       std::string("too small: a periodic side must exceed ") +
-                           (two ? "2 (2 R_max)" : "2 (2 R_max + neighbours.skin)") + " = " +
-                           std::to_string(need));
-  }
 }
 
 Scene parse_scene(std::string_view toml_text, const SceneEdits& edits, const std::string& origin,

@@ -7,9 +7,9 @@
 // [fields]); each key is declared once (src/scene/reader.hpp: Key) with its default and meaning.
 // key_catalogue lists them (`granudiff keys`) and refuses unknown ones; scene_edits applies
 // --set and --unset; README "Scene keys" explains the keys. Errors throw InputError naming the
-// key, the value and what is allowed. The model and the observers get their own parameters
-// (model_params(), observer_params()), never the Scene; the run layer and the commands prepare
-// and jam read it.
+// key, the value and what is allowed. Only the run layer (src/run/run_scene.hpp) and the
+// command line read a Scene: every other part gets its own parameters, built from it there
+// (model_params(), observer_params(), and the run layer's simulation_params and packing_params).
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
@@ -47,8 +47,8 @@ struct Scene {
   std::string from;         // initial.from: a packing file (granudiff prepare); "" if none
   std::string placement;    // "" (explicit initial.position or initial.from) or "random"
   Eigen::Array2Xd position; // explicit positions (empty with placement = "random")
-  // Empty when all zero (the default): a scene is copied (Simulation::scene), so it holds no
-  // N-sized arrays of zeros; build_simulation makes the zeros in the State.
+  // Empty when all zero (the default): a scene's start is copied (SimulationParams), so it holds
+  // no N-sized arrays of zeros; build_simulation makes the zeros in the State.
   Eigen::Array2Xd velocity;
   Eigen::ArrayXd omega;
   // [integrator], [neighbours]
@@ -103,13 +103,5 @@ Scene load_scene(const std::string& path, const SceneEdits& edits,
 // The seed's box shape Lx : Ly = 57 : 102 (small diameters), scaled so that disks of total area
 // `disk_area` cover the fraction `phi`.
 std::pair<double, double> seed_box(double disk_area, double phi);
-
-// Geometry checks that need the box (it may come from a packing file): the disks must cover less
-// than 0.9069 of it, and a periodic side must exceed twice the listing range. InputError naming
-// system.box otherwise.
-void validate_box(const Scene& scene);
-
-// The close-packing fraction of disks, pi / (2 sqrt 3), an upper bound for every area fraction.
-inline constexpr double kClosePacking = 0.9069;
 
 } // namespace granudiff

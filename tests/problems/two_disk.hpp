@@ -2,7 +2,7 @@
 // Two-disk collision problems shared by the verification tests: build a scene for a pair of
 // disks (disk 0 small, disk 1 large unless radii are given), step it until the contact has begun
 // and ended, and record what the analytic references are stated in.
-#include "src/run/simulation.hpp"
+#include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 
 #include <array>
