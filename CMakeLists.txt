@@ -93,6 +93,10 @@ target_link_libraries(granudiff_core PRIVATE
 add_executable(granudiff src/cli/main.cpp)
 target_link_libraries(granudiff PRIVATE granudiff_core CLI11::CLI11)
 
+# The memory bandwidth of the machine, for the limit of the kernel (studies/bench/PROFILE.md).
+add_executable(bandwidth studies/bench/bandwidth.cpp)
+target_link_libraries(bandwidth PRIVATE OpenMP::OpenMP_CXX)
+
 # cmake --install build --prefix P: the binary into P/bin and, once there are any, the plotting
 # scripts of studies/plots/ into P/share/granudiff/plots.
 include(GNUInstallDirs)
