@@ -3,7 +3,7 @@
 check_export.py RUN.h5 RUN.xyz RUN.xmf
 
 XYZ: parsed line by line (no OVITO here): one frame per /trajectory frame, N, the header's
-Lattice (the /run box), Properties, Time and Step, and per disk species, x y (/trajectory
+Lattice (the /final box), Properties, Time and Step, and per disk species, x y (/trajectory
 position folded into the box), radius, vx vy, omega, all equal to the HDF5 values as printed
 with 17 significant digits (so exactly, after parsing).
 XMF: parsed with xml.etree (no ParaView here): a temporal collection of one Uniform grid per
@@ -48,7 +48,7 @@ def check_xyz(h, path):
     tr = h["trajectory"]
     pos, vel, om, time, step = (tr[k][()] for k in ("position", "velocity", "omega", "time", "step"))
     radius = h["final/radius"][()]
-    box = np.asarray(h["run"].attrs["box"], float)
+    box = np.asarray(h["final"].attrs["box"], float)
     frames, n = pos.shape[0], pos.shape[1]
     lines = open(path).read().splitlines()
     if len(lines) != frames * (n + 2):

@@ -75,12 +75,16 @@ cont=(--unset agitation.temperature --set run.steps=1000 --quiet)
   fail "the first continuation failed"
 "$bin" run "$tmp/cal.toml" "${cont[@]}" --set agitation.Gamma_from="$tmp/c1.h5" --out "$tmp/c2.h5" >/dev/null 2>"$tmp/c2.err" ||
   fail "Gamma_from a continuation file refused: $(cat "$tmp/c2.err")"
-/usr/bin/python3 - "$tmp/cal.h5" "$tmp/c2.h5" <<'PY' || fail "the continuation of a continuation has another Gamma"
+# The calibrated Gamma is /run Gamma with Gamma_source "calibrated" (README "Output"); each
+# continuation names the file it took Gamma from. Reference: the calibrated file, exact.
+/usr/bin/python3 - "$tmp/cal.h5" "$tmp/c1.h5" "$tmp/c2.h5" <<'PY' || fail "the continuation of a continuation has another Gamma"
 import sys, h5py
-a = h5py.File(sys.argv[1], "r")["calibration"].attrs["Gamma"]
-b = h5py.File(sys.argv[2], "r")["run"].attrs["Gamma"]
-print("calibrated Gamma", a, "-> the second continuation's", b)
-sys.exit(int(a != b))
+cal, c1, c2 = (h5py.File(p, "r")["run"].attrs for p in sys.argv[1:])
+source = lambda a: a["Gamma_source"].decode() if isinstance(a["Gamma_source"], bytes) else a["Gamma_source"]
+print("calibrated Gamma", cal["Gamma"], "(", source(cal), ") -> the second continuation's",
+      c2["Gamma"], "(", source(c2), ")")
+sys.exit(int(not (source(cal) == "calibrated" and source(c1) == sys.argv[1]
+                  and source(c2) == sys.argv[2] and cal["Gamma"] == c1["Gamma"] == c2["Gamma"])))
 PY
 
 # scripts/demo with an existing binary and an output folder.

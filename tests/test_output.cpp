@@ -1,17 +1,23 @@
-// The HDF5 run file: layout, every resolved scene key, unwrapped trajectories, and no file that
-// looks whole after a failed run. Reference: the layout in src/io/output_file.hpp,
-// src/run/run_scene.cpp and README "Output"; the trajectory is checked against the state the run
-// itself reached, the final state against the last frame.
+// The HDF5 run file: layout, every resolved scene key, unwrapped trajectories, no file that
+// looks whole after a failed run, each value written once, and files of schema_version 2 read.
+// Reference: the layout in src/io/output_file.hpp, src/run/run_scene.cpp and README "Output"; the
+// trajectory is checked against the state the run itself reached, the final state against the last
+// frame.
+#include "src/io/hdf5_file.hpp"
 #include "src/io/output_file.hpp"
 #include "src/io/packing_file.hpp"
+#include "src/io/run_file.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/kicked_packing.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <hdf5.h>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -187,5 +193,176 @@ TEST_CASE("run file: /final holds the run's final state exactly, pairs and histo
   CHECK(f.history == s.history);
   CHECK(f.time == s.time);
   CHECK(f.step == s.step);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// The attribute names of one object of a file.
+std::set<std::string> attribute_names(const std::string& path, const std::string& object) {
+  const h5::Handle file = h5::open_file_readonly(path);
+  const h5::Handle o(H5Oopen(file.get(), object.c_str(), H5P_DEFAULT), H5Oclose, "H5Oopen");
+  std::set<std::string> names;
+  H5Aiterate2(
+      o.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
+        static_cast<std::set<std::string>*>(out)->insert(name);
+        return 0;
+      },
+      &names);
+  return names;
+}
+
+// A calibrated run of the kicked packing (friction, so /final has histories); its file `path`.
+RunResult calibrated_run(const std::string& path) {
+  SceneEdits e;
+  e.unset("agitation.Gamma")
+      .set("agitation.temperature=8.0")
+      .set("agitation.calibration_warmup=0")
+      .set("agitation.calibration_block=200")
+      .set("agitation.calibration_tolerance=0.2")
+      .set("run.steps=400");
+  RunOptions o;
+  o.out = path;
+  return run_scene(parse_scene(granudiff::test::kKickedPacking, e), o);
+}
+
+// A continuation of `from`: its final state (initial.from) and its calibrated Gamma
+// (agitation.Gamma_from), 100 steps.
+RunResult continuation(const std::string& from) {
+  SceneEdits e;
+  e.unset("system.box")
+      .unset("initial.placement")
+      .unset("agitation.Gamma")
+      .set("initial.from=\"" + from + "\"")
+      .set("agitation.Gamma_from=\"" + from + "\"")
+      .set("run.steps=100");
+  RunOptions o;
+  return run_scene(parse_scene(granudiff::test::kKickedPacking, e), o);
+}
+
+// Adds what a run file of schema_version 2 (the binary of 2e4a603) had besides the values of
+// version 3: /run box and last_step, /summary final_time, /calibration Gamma, temperature and
+// temperature_error, and in /final the thermo copies and the packing placeholders.
+void make_version_2(const std::string& path) {
+  const h5::Handle file = h5::open_file_readwrite(path);
+  const h5::Handle run = h5::open_group(file.get(), "run");
+  const h5::Handle summary = h5::open_group(file.get(), "summary");
+  const h5::Handle calibration = h5::open_group(file.get(), "calibration");
+  const h5::Handle final = h5::open_group(file.get(), "final");
+  H5Adelete(file.get(), "schema_version");
+  h5::write_attribute(file.get(), "schema_version", 2LL);
+  h5::write_attribute(run.get(), "box", h5::read_doubles_attribute(final.get(), "box"));
+  h5::write_attribute(run.get(), "last_step", h5::read_int_attribute(final.get(), "step"));
+  h5::write_attribute(summary.get(), "final_time", h5::read_double_attribute(final.get(), "time"));
+  h5::write_attribute(calibration.get(), "Gamma", h5::read_double_attribute(run.get(), "Gamma"));
+  for (const char* name : {"temperature", "temperature_error"})
+    h5::write_attribute(calibration.get(), name, h5::read_double_attribute(summary.get(), name));
+  for (const char* name : {"pressure", "contact_number"})
+    h5::write_attribute(final.get(), name, h5::read_double_attribute(summary.get(), name));
+  h5::write_attribute(final.get(), "force_residual", double(NAN));
+  h5::write_attribute(final.get(), "max_overlap", double(NAN));
+  h5::write_attribute(final.get(), "compression_steps", 0LL);
+  h5::write_attribute(final.get(), "relaxation_steps", 0LL);
+  h5::write_attribute(final.get(), "preparation_key", std::string());
+}
+
+} // namespace
+
+// README "Output", each value once: in the run file's own groups (/run, /summary,
+// /calibration, /final) every value sits in one group, and /final has only its state's own
+// attributes. Reference: the layout of README "Output" and the values the run returned; exact.
+TEST_CASE("run file: each value is written once (schema_version 3), and read from there",
+          "[output]") {
+  const fs::path dir = scratch_dir("once");
+  const std::string path = (dir / "calibrated.h5").string();
+  const RunResult r = calibrated_run(path);
+  REQUIRE(r.calibration);
+  const h5::Handle file = h5::open_file_readonly(path);
+  CHECK(h5::read_int_attribute(file.get(), "schema_version") == 3);
+  std::map<std::string, std::set<std::string>> names;
+  for (const char* g : {"run", "summary", "calibration", "final"})
+    names[g] = attribute_names(path, g);
+  // How many of the four groups hold each name: one where the value stays, none where removed.
+  const std::map<std::string, int> holders = {{"box", 1},
+                                              {"Gamma", 1},
+                                              {"Gamma_source", 1},
+                                              {"temperature", 1},
+                                              {"pressure", 1},
+                                              {"contact_number", 1},
+                                              {"temperature_error", 1},
+                                              {"time", 1},
+                                              {"step", 1},
+                                              {"first_step", 1},
+                                              {"force_evaluations", 1},
+                                              {"last_step", 0},
+                                              {"final_time", 0},
+                                              {"force_residual", 0},
+                                              {"max_overlap", 0},
+                                              {"compression_steps", 0},
+                                              {"relaxation_steps", 0},
+                                              {"preparation_key", 0}};
+  for (const auto& [name, count] : holders) {
+    int found = 0;
+    std::string where;
+    for (const auto& [g, set] : names)
+      if (set.count(name)) ++found, where += " /" + g;
+    INFO(name << " in" << where);
+    CHECK(found == count);
+  }
+  CHECK(names["final"] == std::set<std::string>{"n", "box", "phi", "energy", "seed", "time", "step",
+                                                "units", "description"});
+  // Where they stay, the values the run had: /run Gamma is the calibrated Gamma, /final box
+  // the model's, /final step production's last.
+  const h5::Handle run = h5::open_group(file.get(), "run");
+  const h5::Handle final = h5::open_group(file.get(), "final");
+  CHECK(h5::read_double_attribute(run.get(), "Gamma") == r.calibration->Gamma);
+  CHECK(h5::read_string_attribute(run.get(), "Gamma_source") == "calibrated");
+  CHECK(h5::read_doubles_attribute(final.get(), "box") ==
+        std::vector<double>{r.sim.model->box().lx, r.sim.model->box().ly});
+  CHECK(h5::read_int_attribute(final.get(), "step") == r.last_step);
+  // Read back: Gamma_from takes /run Gamma; a start from the file has no preparation values.
+  CHECK(read_calibrated_Gamma(path, "agitation.Gamma_from") == r.calibration->Gamma);
+  std::string kind;
+  const PackingRecord p = read_start(path, kind);
+  CHECK(kind == "run");
+  CHECK(std::isnan(p.pressure));
+  CHECK(std::isnan(p.contact_number));
+  CHECK(std::isnan(p.force_residual));
+  CHECK(std::isnan(p.max_overlap));
+  CHECK(p.compression_steps == 0);
+  CHECK(p.relaxation_steps == 0);
+  CHECK(p.preparation_key == "");
+  CHECK(p.lx == r.sim.model->box().lx);
+  fs::remove_all(dir);
+}
+
+// A run file of schema_version 2 (its copies added to a file of this build, as
+// make_version_2 lists them) is still a start (initial.from) and a Gamma_from. Reference: the
+// same file without the copies; the continuations of both are the same run bit for bit, and the
+// copies themselves are read where a record has them.
+TEST_CASE("run file: a file of schema_version 2, with the copies, is still read by initial.from "
+          "and agitation.Gamma_from",
+          "[output]") {
+  const fs::path dir = scratch_dir("version2");
+  const std::string now = (dir / "v3.h5").string(), old = (dir / "v2.h5").string();
+  const RunResult r = calibrated_run(now);
+  fs::copy_file(now, old);
+  make_version_2(old);
+  CHECK(attribute_names(old, "final").count("pressure") == 1);
+  CHECK(read_calibrated_Gamma(old, "agitation.Gamma_from") == r.calibration->Gamma);
+  std::string kind;
+  const PackingRecord p = read_start(old, kind);
+  CHECK(p.pressure == r.thermo.pressure.mean); // the copy of /summary, read as it is
+  CHECK(p.contact_number == r.thermo.contact_number.mean);
+  CHECK(std::isnan(p.force_residual));
+  const RunResult a = continuation(now), b = continuation(old);
+  CHECK(a.Gamma == r.calibration->Gamma);
+  CHECK(b.Gamma == a.Gamma);
+  CHECK(b.Gamma_source == old);
+  CHECK(b.first_step == r.last_step);
+  CHECK((b.sim.state.position == a.sim.state.position).all());
+  CHECK((b.sim.state.velocity == a.sim.state.velocity).all());
+  CHECK(b.sim.state.history == a.sim.state.history);
   fs::remove_all(dir);
 }

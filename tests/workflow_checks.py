@@ -6,8 +6,9 @@ References, each independent of the code under test (studies/production/scripts)
 - each row against its run file, read here with h5py (exact, the row stores repr of the
   float): T, T_error, P, z from /summary, D, D_error and the flag (either name) from
   /displacement, N, stepper, dt, steps from /parameters, git_revision from the root;
-- Gamma: every seed's row and run file carry the calibration file's /calibration Gamma (exact:
-  frozen once per (phi, T)), and /run Gamma_source names that file;
+- Gamma: every seed's row and run file carry the calibration file's /run Gamma, whose
+  Gamma_source is "calibrated" (exact: frozen once per (phi, T)), and /run Gamma_source names
+  that file;
 - git_revision: the one `granudiff --version` prints (VERSION);
 - each leg's SLURM job id matches LEGS_RE ("-" outside SLURM);
 - D_table.tsv: per (phi, T) the mean over seeds of the rows' D and sd / sqrt(n) (numpy,
@@ -66,8 +67,10 @@ def main():
             bad += [] if int(r["diffusive"]) == 1 - int(attr(disp, flag)) else ["diffusive"]
             bad += [] if r["git_revision"] == attr(f, "git_revision") else ["git_revision"]
             check(not bad, f"{stem}: the row equals its run file" + (f" (differ: {bad})" if bad else ""))
-            cal_gamma = attr(c["calibration"], "Gamma")
-            check(float(r["Gamma"]) == cal_gamma and attr(f["run"], "Gamma_source") == cal_path,
+            # The calibrated Gamma: /run Gamma with Gamma_source "calibrated" (README "Output").
+            cal_gamma = attr(c["run"], "Gamma")
+            check(attr(c["run"], "Gamma_source") == "calibrated" and float(r["Gamma"]) == cal_gamma
+                  and attr(f["run"], "Gamma_source") == cal_path,
                   f"{stem}: Gamma {r['Gamma']} is the calibration's {cal_gamma!r} from "
                   f"{attr(f['run'], 'Gamma_source')}")
         check(r["git_revision"] != "" and r["git_revision"] in version,

@@ -7,6 +7,7 @@ import os
 from functools import cached_property
 
 import h5py
+import numpy as np
 
 from .groups import Group, attributes, dataset_value, decode, read_group
 
@@ -42,8 +43,8 @@ class Pdf(Group):
 
 
 class Run:
-    """One run file. Run.path; parameters, summary, run_info, calibration, timing: dicts;
-    displacement, pdf, thermo, traces, fields, final, trajectory: Groups of numpy arrays (None
+    """One run file. Run.path; parameters, summary, run_info, calibration, timing: dicts; box:
+    the run's box (/final box); displacement, pdf, thermo, traces, fields, final, trajectory: Groups of numpy arrays (None
     when absent); any other group by group(name).
     """
 
@@ -83,11 +84,23 @@ class Run:
 
     @cached_property
     def run_info(self):
-        """/run attributes: box, Gamma, Gamma_source, first_step, last_step, ..."""
+        """/run attributes: Gamma (of production: the calibrated one when Gamma_source is
+        "calibrated"), Gamma_source, first_step, prepared_in_process (files of schema_version 2
+        also have box and last_step)."""
         return self._attrs("run")
 
     @cached_property
+    def box(self):
+        """The run's box [Lx, Ly] as a numpy array: /final box (constant in a run), read without
+        the final state's arrays; None without /final."""
+        with h5py.File(self.path, "r") as f:
+            return np.asarray(f["final"].attrs["box"], dtype=float) if "final" in f else None
+
+    @cached_property
     def calibration(self):
+        """/calibration attributes (None without a calibration): temperature_target,
+        Gamma_initial, temperature_within_tolerance, equilibration_*, rounds; the calibrated Gamma
+        is run_info["Gamma"], the production T summary["temperature"]."""
         return self._attrs("calibration")
 
     @cached_property

@@ -79,6 +79,14 @@ def test_attribute_groups(one_run, prop, group):
             assert equal(read[k], plain(f[group].attrs[k])), k
 
 
+def test_box_is_the_final_box(one_run):
+    # README "Output", each value once: the box is /final's (not /run's, schema_version 3).
+    with h5py.File(one_run.path) as f:
+        assert "box" not in f["run"].attrs
+        assert equal(one_run.box, f["final"].attrs["box"])
+    assert one_run.box.tolist() == SMALL["system.box"]
+
+
 def test_calibration_absent_is_none(one_run):
     # The liquid scene sets Gamma, so there is no calibration.
     with h5py.File(one_run.path) as f:

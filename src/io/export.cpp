@@ -23,11 +23,11 @@ Trajectory read_trajectory(const std::string& path, bool data) {
   if (!h5::exists(file.get(), "trajectory"))
     throw std::runtime_error(path + ": no /trajectory (run with run.trajectory_every > 0)");
   const h5::Handle g = h5::open_group(file.get(), "trajectory");
-  const h5::Handle run = h5::open_group(file.get(), "run");
   const h5::Handle fin = h5::open_group(file.get(), "final");
   Trajectory t;
-  const auto box = h5::read_doubles_attribute(run.get(), "box");
-  if (box.size() != 2) throw std::runtime_error(path + ": /run box is not [Lx, Ly]");
+  // The box is constant in a run: /final box (every run file has it).
+  const auto box = h5::read_doubles_attribute(fin.get(), "box");
+  if (box.size() != 2) throw std::runtime_error(path + ": /final box is not [Lx, Ly]");
   t.lx = box[0], t.ly = box[1];
   t.time = h5::read_doubles(g.get(), "time");
   t.step = h5::read_doubles(g.get(), "step");

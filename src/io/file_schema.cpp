@@ -153,8 +153,11 @@ std::vector<ObjectSchema> build_table() {
   add("/displacement/blocks/origins", "count", "[block, lag] origins of each block and lag");
 
   // Run file: the run layer's groups.
-  add("/final", std::string(kPackingAttributes) + "; time: time; step: steps",
-      "the final state; a later run can start from it (initial.from)");
+  add("/final",
+      "n: count; box: length; phi: 1; energy: mass length^2/time^2 (elastic, per disk); seed: 1; "
+      "time: time; step: steps",
+      "the final state, with its own attributes (the box of the run; time and step end "
+      "production); a later run can start from it (initial.from)");
   add("/final/position", "length", "[N, 2] positions, unwrapped");
   add("/final/velocity", "length/time", "[N, 2] velocities");
   add("/final/omega", "1/time", "[N] spins, counter-clockwise positive");
@@ -164,14 +167,14 @@ std::vector<ObjectSchema> build_table() {
   add("/summary",
       "temperature, temperature_error: mass length^2/time^2; pressure, pressure_error, "
       "pressure_contact: mass/time^2; pressure_over_kn: length^(1/2); contact_number: 1; "
-      "neighbour_builds, force_evaluations: count; final_time: time",
+      "neighbour_builds, force_evaluations: count",
       "production averages over its second half, with block-average errors, and the run's "
-      "counters");
+      "counters: force_evaluations, every force evaluation of the run, is its cost");
   add("/run",
-      std::string("box: length; Gamma: ") + kKick +
-          "; Gamma_source: text; first_step, last_step: steps; prepared_in_process: 0 or 1",
-      "what the run decided: box, production Gamma and its source, production's first and last "
-      "absolute steps");
+      std::string("Gamma: ") + kKick +
+          "; Gamma_source: text; first_step: steps; prepared_in_process: 0 or 1",
+      "what the run decided: production Gamma and its source (\"calibrated\": the calibrated, "
+      "frozen Gamma), production's first absolute step (its last is /final step)");
   add("/timing",
       "wall_seconds, prepare_seconds, calibration_seconds, equilibration_seconds, "
       "production_seconds: s (wall clock); particle_steps_per_second: 1/s (wall clock)",
@@ -179,17 +182,21 @@ std::vector<ObjectSchema> build_table() {
   add("/integrator",
       "steps, step_attempts, rhs_evaluations, error_test_failures, projections, resets, "
       "root_returns: count",
-      "the stepper's own counters (ARKODE)");
+      "the ARKODE stepper's own counters: steps, step_attempts, rhs_evaluations, "
+      "error_test_failures are ERKStep's statistics (ERKStepGetTimestepperStats), projections, "
+      "resets, root_returns the adapter's; rhs_evaluations is ARKODE's statistic, not the run's "
+      "cost (/summary force_evaluations: every right-hand-side call and projection)");
   add("/collision", "count: count; t_start, t_end: time",
       "contact events located by the stepper (two disks): onsets, the first onset, the first "
       "release after it");
   add("/calibration",
-      std::string("temperature_target, temperature, temperature_error, equilibration_temperature, "
+      std::string("temperature_target, equilibration_temperature, "
                   "equilibration_temperature_error: ") +
-          kEnergy + "; Gamma, Gamma_initial: " + kKick +
+          kEnergy + "; Gamma_initial: " + kKick +
           "; temperature_within_tolerance: 0 or 1; equilibration_steps: steps; "
           "equilibration_time: time; rounds: count",
-      "the calibration of Gamma to agitation.temperature and the production T it gave");
+      "the calibration of Gamma to agitation.temperature: the Gamma it froze is /run Gamma, the "
+      "production T it gave /summary temperature");
   add("/resumes", "meaning: text", "resumes that changed integrator.dt");
   add("/resumes/step", "steps", "absolute step from which dt_after applies");
   add("/resumes/dt_before", "time", "integrator.dt before the resume");

@@ -16,7 +16,10 @@
 namespace granudiff {
 
 namespace {
-constexpr long long kSchemaVersion = 2;
+// 3: a run file writes each value once (README "Output"): no /run box and last_step, /summary
+// final_time, /calibration Gamma, temperature and temperature_error, nor the preparation's
+// attributes in /final. Files of version 2 are still read.
+constexpr long long kSchemaVersion = 3;
 
 std::string library_versions() {
   unsigned major, minor, release;
@@ -100,6 +103,10 @@ OutputFile OutputFile::resume(std::string path, const std::string& checkpoint) {
                              std::filesystem::copy_options::overwrite_existing);
   out.file_ = h5::open_file_readwrite(out.partial_);
   h5::delete_link(out.file_.get(), "checkpoint");
+  // The layout of this build: the groups written at the run's end are its own.
+  if (H5Aexists(out.file_.get(), "schema_version") > 0)
+    H5Adelete(out.file_.get(), "schema_version");
+  h5::write_attribute(out.file_.get(), "schema_version", kSchemaVersion);
   // The thread count of the resumed leg (the bits do not depend on it).
   if (H5Aexists(out.file_.get(), "threads") > 0) H5Adelete(out.file_.get(), "threads");
   h5::write_attribute(out.file_.get(), "threads", static_cast<long long>(thread_count()));

@@ -6,6 +6,7 @@
 #include "src/io/hdf5_file.hpp"
 #include "src/io/output_file.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -73,20 +74,31 @@ struct GroupArrays {
   const Eigen::ArrayXd* omega;
 };
 
-void write_group(const io::Group& g, const PackingRecord& p, const GroupArrays& a) {
+// The attributes a packing has of its preparation (the relaxed packing's pressure, contact
+// number, force residual and largest overlap, the protocol's step counts and key): a run's final
+// state has none of its own (README "Output": a run file's thermo averages are /summary's).
+constexpr const char* kPreparationDoubles[] = {"pressure", "contact_number", "force_residual",
+                                               "max_overlap"};
+constexpr const char* kPreparationInts[] = {"compression_steps", "relaxation_steps"};
+
+// `preparation`: a packing (/packing, /preparation) with the attributes above; else a run's
+// /final, with only what is its state's own: n, box, phi, energy, seed, time and step.
+void write_group(const io::Group& g, const PackingRecord& p, const GroupArrays& a,
+                 bool preparation) {
   const hid_t id = g.id();
   h5::write_attribute(id, "n", static_cast<long long>(a.position.cols()));
   h5::write_attribute(id, "box", std::vector<double>{p.lx, p.ly});
   h5::write_attribute(id, "phi", p.phi);
-  h5::write_attribute(id, "pressure", p.pressure);
-  h5::write_attribute(id, "contact_number", p.contact_number);
   h5::write_attribute(id, "energy", p.energy);
-  h5::write_attribute(id, "force_residual", p.force_residual);
-  h5::write_attribute(id, "max_overlap", p.max_overlap);
   h5::write_attribute(id, "seed", p.seed);
-  h5::write_attribute(id, "compression_steps", p.compression_steps);
-  h5::write_attribute(id, "relaxation_steps", p.relaxation_steps);
-  h5::write_attribute(id, "preparation_key", p.preparation_key);
+  if (preparation) {
+    const double doubles[] = {p.pressure, p.contact_number, p.force_residual, p.max_overlap};
+    for (int k = 0; k < 4; ++k)
+      h5::write_attribute(id, kPreparationDoubles[k], doubles[k]);
+    h5::write_attribute(id, kPreparationInts[0], p.compression_steps);
+    h5::write_attribute(id, kPreparationInts[1], p.relaxation_steps);
+    h5::write_attribute(id, "preparation_key", p.preparation_key);
+  }
   const hsize_t n = a.position.cols(), np = a.pairs.size();
   h5::write_dataset(id, "position", {n, 2}, a.position.data());
   h5::write_dataset(id, "radius", {n}, a.radius.data());
@@ -106,7 +118,8 @@ void write_packing_group(const io::Group& g, const PackingRecord& p) {
   const bool moving = p.velocity.size() != 0;
   write_group(g, p,
               {p.position, p.radius, p.pairs, p.history, moving ? &p.velocity : nullptr,
-               moving ? &p.omega : nullptr});
+               moving ? &p.omega : nullptr},
+              true);
 }
 
 void write_final_group(const io::Group& g, const PackingRecord& attributes, const State& s,
@@ -115,7 +128,8 @@ void write_final_group(const io::Group& g, const PackingRecord& attributes, cons
   const std::vector<double> zeros(history ? 0 : s.pairs.size(), 0.0); // frictionless: no history
   write_group(
       g, attributes,
-      {s.position, radius, s.pairs.list(), history ? s.history : zeros, &s.velocity, &s.omega});
+      {s.position, radius, s.pairs.list(), history ? s.history : zeros, &s.velocity, &s.omega},
+      false);
 }
 
 void write_compression_log(const io::Group& g, const CompressionLog& log) {
@@ -138,7 +152,10 @@ void write_packing(const std::string& path, const PackingRecord& p, const Compre
 }
 
 namespace {
-PackingRecord read_group(hid_t id) {
+// `final`: a run file's /final, where the preparation's attributes are absent (files of
+// schema_version 2 have them, copies of /summary or placeholders: read when present); in memory
+// they are then NaN, 0 and "". A packing's /packing must have them.
+PackingRecord read_group(hid_t id, bool final) {
   PackingRecord p;
   const long long n = h5::read_int_attribute(id, "n");
   const auto position = h5::read_doubles(id, "position");
@@ -173,15 +190,18 @@ PackingRecord read_group(hid_t id) {
   }
   p.history = history.data;
   p.phi = h5::read_double_attribute(id, "phi");
-  p.pressure = h5::read_double_attribute(id, "pressure");
-  p.contact_number = h5::read_double_attribute(id, "contact_number");
   p.energy = h5::read_double_attribute(id, "energy");
-  p.force_residual = h5::read_double_attribute(id, "force_residual");
-  p.max_overlap = h5::read_double_attribute(id, "max_overlap");
   p.seed = h5::read_int_attribute(id, "seed");
-  p.compression_steps = h5::read_int_attribute(id, "compression_steps");
-  p.relaxation_steps = h5::read_int_attribute(id, "relaxation_steps");
-  p.preparation_key = h5::read_string_attribute(id, "preparation_key");
+  const auto there = [&](const char* name) { return !final || H5Aexists(id, name) > 0; };
+  double* doubles[] = {&p.pressure, &p.contact_number, &p.force_residual, &p.max_overlap};
+  for (int k = 0; k < 4; ++k)
+    *doubles[k] =
+        there(kPreparationDoubles[k]) ? h5::read_double_attribute(id, kPreparationDoubles[k]) : NAN;
+  long long* ints[] = {&p.compression_steps, &p.relaxation_steps};
+  for (int k = 0; k < 2; ++k)
+    *ints[k] = there(kPreparationInts[k]) ? h5::read_int_attribute(id, kPreparationInts[k]) : 0;
+  p.preparation_key =
+      there("preparation_key") ? h5::read_string_attribute(id, "preparation_key") : "";
   if (h5::exists(id, "velocity")) {
     const auto v = h5::read_doubles(id, "velocity");
     const auto w = h5::read_doubles(id, "omega");
@@ -210,7 +230,7 @@ PackingRecord read_file(const std::string& path, const std::string& key, std::st
       throw std::runtime_error(kind ? "no /packing or /final group" : "no /packing group");
     if (kind) *kind = group == "final" ? "run" : "packing";
     h5::Handle g = h5::open_group(file.get(), group);
-    p = read_group(g.get());
+    p = read_group(g.get(), group == "final");
     p.granudiff_version = h5::read_string_attribute(file.get(), "granudiff_version") + " (" +
                           h5::read_string_attribute(file.get(), "git_revision") + ")";
   } catch (const std::runtime_error& e) {

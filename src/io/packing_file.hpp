@@ -30,8 +30,12 @@ struct PackingRecord {
   double lx = 0, ly = 0;
   std::vector<Pair> pairs;
   std::vector<double> history;
-  double phi = 0, pressure = 0, contact_number = 0, energy = 0, force_residual = 0, max_overlap = 0;
-  long long seed = 0, compression_steps = 0, relaxation_steps = 0;
+  double phi = 0, energy = 0;
+  long long seed = 0;
+  // Of the preparation: a packing's own; a run's final state (/final) has none of them, so a
+  // record read from a run file has NaN, 0 and "" (copies in files of schema_version 2 aside).
+  double pressure = 0, contact_number = 0, force_residual = 0, max_overlap = 0;
+  long long compression_steps = 0, relaxation_steps = 0;
   // The preparation parameters as one string (system, contact, prepare keys and run.seed), so
   // that a cached packing can be recognised (granudiff prepare --reuse).
   std::string preparation_key;
@@ -55,8 +59,9 @@ void write_packing(const std::string& path, const PackingRecord& packing, const 
 // /preparation when it prepared its packing in-process).
 void write_packing_group(const io::Group& group, const PackingRecord& packing);
 // A run's /final group straight from its state (no copy of its arrays: at large N the copies
-// were the peak memory of a run): the attributes (phi, pressure, ..., time and step aside) from
-// `attributes`, whose arrays are not read; positions, velocities, spins, pairs and histories
+// were the peak memory of a run): the state's own attributes box, phi, energy, seed, time and
+// step from `attributes` (n from the state; the preparation's attributes above are not written,
+// and the arrays of `attributes` not read); positions, velocities, spins, pairs and histories
 // (zeros when the state keeps none) from `state`; radii from `radius`.
 void write_final_group(const io::Group& group, const PackingRecord& attributes, const State& state,
                        const Eigen::ArrayXd& radius);
@@ -65,8 +70,8 @@ void write_compression_log(const io::Group& group, const CompressionLog& log);
 // Reads a packing; a missing or malformed file is an InputError naming `key` (initial.from).
 PackingRecord read_packing(const std::string& path, const std::string& key = "initial.from");
 // Reads what a run can start from (initial.from): a packing (/packing), a run file (its final
-// state /final) or a checkpoint (the state it holds). `kind` is set to "packing", "run" or
-// "checkpoint".
+// state /final; without the preparation's attributes, which are then NaN, 0 and "") or a
+// checkpoint (the state it holds). `kind` is set to "packing", "run" or "checkpoint".
 PackingRecord read_start(const std::string& path, std::string& kind,
                          const std::string& key = "initial.from");
 

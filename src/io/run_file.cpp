@@ -3,7 +3,6 @@
 #include "src/core/errors.hpp"
 #include "src/io/hdf5_file.hpp"
 
-#include <cmath>
 #include <filesystem>
 
 namespace granudiff {
@@ -20,13 +19,12 @@ void write_run_end(OutputFile& out, const RunFileEnd& e, const State& state,
   summary.attribute("contact_number", e.contact_number);
   summary.attribute("neighbour_builds", (long long)e.neighbour_builds);
   summary.attribute("force_evaluations", (long long)e.force_evaluations);
-  summary.attribute("final_time", e.final_time);
+  // Each value once (README "Output"): the box, the final time and step (production's last) are
+  // /final's, the calibrated Gamma is /run's, the production T /summary's.
   const io::Group run = out.group("run");
-  run.attribute("box", std::vector<double>{e.lx, e.ly});
   run.attribute("Gamma", e.Gamma);
   run.attribute("Gamma_source", e.Gamma_source);
   run.attribute("first_step", (long long)e.first_step);
-  run.attribute("last_step", (long long)e.last_step);
   run.attribute("prepared_in_process", (long long)e.prepared_in_process);
   const io::Group timing = out.group("timing");
   timing.attribute("wall_seconds", e.prepare_seconds + e.calibration_seconds +
@@ -49,10 +47,7 @@ void write_run_end(OutputFile& out, const RunFileEnd& e, const State& state,
     const CalibrationRecord& c = *e.calibration;
     const io::Group g = out.group("calibration");
     g.attribute("temperature_target", c.temperature_target);
-    g.attribute("Gamma", c.Gamma);
     g.attribute("Gamma_initial", c.Gamma_initial);
-    g.attribute("temperature", c.temperature.mean);
-    g.attribute("temperature_error", c.temperature.error);
     g.attribute("temperature_within_tolerance", (long long)c.temperature_within_tolerance);
     g.attribute("equilibration_temperature", c.equilibration_temperature.mean);
     g.attribute("equilibration_temperature_error", c.equilibration_temperature.error);
@@ -72,21 +67,16 @@ double read_calibrated_Gamma(const std::string& path, const std::string& key) {
   try {
     if (H5Fis_hdf5(path.c_str()) <= 0) throw std::runtime_error("not HDF5");
     h5::Handle file = h5::open_file_readonly(path);
-    double Gamma = NAN;
-    if (h5::exists(file.get(), "calibration")) {
-      h5::Handle g = h5::open_group(file.get(), "calibration");
-      Gamma = h5::read_double_attribute(g.get(), "Gamma");
-    } else if (h5::exists(file.get(), "run")) {
-      // A continuation (agitation.Gamma_from) of a calibrated run: its frozen Gamma is the
-      // calibration's, recorded with where it came from.
-      h5::Handle g = h5::open_group(file.get(), "run");
-      const std::string source = h5::read_string_attribute(g.get(), "Gamma_source");
-      if (source == "scene")
-        throw std::runtime_error("no /calibration group, and its Gamma was the scene's");
-      Gamma = h5::read_double_attribute(g.get(), "Gamma");
-    } else {
-      throw std::runtime_error("no /calibration group");
-    }
+    if (!h5::exists(file.get(), "run")) throw std::runtime_error("no /run group");
+    // /run Gamma is the frozen Gamma of production, with where it came from: the calibration
+    // ("calibrated") or a continuation's Gamma_from file (a path). Files of schema_version 2
+    // also copy it to /calibration Gamma, the same double (both were the kick strength the
+    // calibration froze), so every run file is read here.
+    h5::Handle g = h5::open_group(file.get(), "run");
+    const std::string source = h5::read_string_attribute(g.get(), "Gamma_source");
+    if (source == "scene")
+      throw std::runtime_error("its /run Gamma_source is \"scene\": Gamma was the scene's");
+    const double Gamma = h5::read_double_attribute(g.get(), "Gamma");
     if (!(Gamma >= 0)) throw std::runtime_error("bad Gamma");
     return Gamma;
   } catch (const std::runtime_error& e) {

@@ -17,27 +17,29 @@
 
 namespace granudiff {
 
-// /calibration: the temperature calibration of Gamma (src/protocols/calibrate.hpp).
+// /calibration: the temperature calibration of Gamma (src/protocols/calibrate.hpp). The
+// calibrated Gamma is /run Gamma (Gamma_source "calibrated"), the production T /summary's: each
+// value is written once.
 struct CalibrationRecord {
-  double temperature_target = 0, Gamma = 0, Gamma_initial = 0;
-  MeanError temperature; // production, second half
-  bool temperature_within_tolerance = true;
-  MeanError equilibration_temperature; // the calibration's last round, at the frozen Gamma
+  double temperature_target = 0, Gamma_initial = 0;
+  bool temperature_within_tolerance = true; // /summary temperature against the target
+  MeanError equilibration_temperature;      // the calibration's last round, at the frozen Gamma
   std::int64_t equilibration_steps = 0, rounds = 0;
   double equilibration_time = 0;
 };
 
 // What a finished run records besides its observers' groups.
 struct RunFileEnd {
-  // /summary: production's second half (src/observables/thermo.hpp), and the run's counts.
+  // /summary: production's second half (src/observables/thermo.hpp), and the run's counts:
+  // force_evaluations is its one cost count (Stepper::force_evaluations, every evaluation).
   MeanError temperature, pressure;
   double pressure_contact = 0, pressure_over_kn = 0, contact_number = 0;
   std::int64_t neighbour_builds = 0, force_evaluations = 0;
-  double final_time = 0;
-  // /run: the box, the kick strength and where it came from, production's absolute steps.
-  double lx = 0, ly = 0, Gamma = 0;
+  // /run: the kick strength and where it came from, production's first absolute step (the box,
+  // the final time and step, production's last, are /final's).
+  double Gamma = 0;
   std::string Gamma_source;
-  std::int64_t first_step = 0, last_step = 0;
+  std::int64_t first_step = 0;
   bool prepared_in_process = false;
   // /timing (wall clock, s), and the stepper's counters ("group/name" -> value).
   double prepare_seconds = 0, calibration_seconds = 0, equilibration_seconds = 0,
@@ -47,7 +49,8 @@ struct RunFileEnd {
   std::vector<long long> dt_change_step;
   std::vector<double> dt_before, dt_after;
   std::optional<CalibrationRecord> calibration;
-  // /final: its attributes (arrays from the state, radii from the model).
+  // /final: its attributes n, box, phi, energy, seed, time, step (arrays from the state, radii
+  // from the model; write_final_group).
   PackingRecord final_attributes;
 };
 
@@ -55,10 +58,11 @@ struct RunFileEnd {
 void write_run_end(OutputFile& out, const RunFileEnd& end, const State& state,
                    const Eigen::ArrayXd& radius);
 
-// The calibrated, frozen Gamma of a run file: /calibration attribute Gamma, or for a run that
-// took its Gamma from another file (agitation.Gamma_from, /run Gamma_source a path) its /run
-// Gamma, so a chain of continuations leads back to the calibration. InputError naming `key` for
-// a file that is not a run file, or whose Gamma was the scene's.
+// The calibrated, frozen Gamma of a run file: its /run Gamma when /run Gamma_source is
+// "calibrated" or a path (a run that took its Gamma from another file, agitation.Gamma_from), so
+// a chain of continuations leads back to the calibration. Files of schema_version 2 have it
+// there too (and a copy in /calibration). InputError naming `key` for a file that is not a run
+// file, or whose Gamma was the scene's.
 double read_calibrated_Gamma(const std::string& path, const std::string& key);
 
 } // namespace granudiff

@@ -501,13 +501,9 @@ RunResult Runner::finish() {
     e.contact_number = r.thermo.contact_number.mean;
     e.neighbour_builds = r.neighbour_builds;
     e.force_evaluations = r.force_evaluations;
-    e.final_time = s.time;
-    e.lx = box.lx;
-    e.ly = box.ly;
     e.Gamma = r.Gamma;
     e.Gamma_source = r.Gamma_source;
     e.first_step = first_;
-    e.last_step = last_;
     e.prepared_in_process = prepared_;
     e.prepare_seconds = seconds_.prepare;
     e.calibration_seconds = seconds_.calibration;
@@ -523,26 +519,22 @@ RunResult Runner::finish() {
     if (r.calibration) {
       const CalibrationResult& c = *r.calibration;
       e.calibration = CalibrationRecord{c.temperature_target,
-                                        c.Gamma,
                                         c.Gamma_initial,
-                                        r.thermo.temperature,
                                         !r.temperature_outside_tolerance,
                                         {c.temperature, c.temperature_error},
                                         c.equilibration_steps,
                                         c.rounds,
                                         c.equilibration_time};
     }
+    // The final state's own attributes (its pressure and contact number are not measured
+    // here: /summary has production's averages).
     PackingRecord& f = e.final_attributes;
     f.time = s.time;
     f.step = s.step;
     f.lx = box.lx;
     f.ly = box.ly;
     f.phi = scene_.disk_area() / (f.lx * f.ly);
-    f.pressure = r.thermo.pressure.mean;
-    f.contact_number = r.thermo.contact_number.mean;
     f.energy = sim_.model->elastic_energy(s) / scene_.n;
-    f.force_residual = NAN;
-    f.max_overlap = NAN;
     f.seed = static_cast<long long>(scene_.seed);
     write_run_end(*out_, e, s, sim_.model->particles().radius);
     out_->finish();

@@ -226,9 +226,8 @@ def plot_traces(run, out):
 
 
 def box_of(run):
-    if run.run_info is not None and "box" in run.run_info:
-        return np.asarray(run.run_info["box"], float)
-    return None
+    """The run's box: /final box (None without /final)."""
+    return run.box
 
 
 def plot_fields(run, out):
@@ -263,7 +262,7 @@ def plot_packing(run, out):
         return skip("packing.png", "no /final in the file")
     box = box_of(run)
     if box is None:
-        return skip("packing.png", "no /run box attribute")
+        return skip("packing.png", "no /final box attribute")
     p, r = g["position"], g["radius"]
     n = len(r)
     p = np.mod(p, box)

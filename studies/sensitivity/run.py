@@ -118,7 +118,7 @@ def calibration(plan, phi, temp, results, scratch):
             "agitation.temperature": temp, "run.seed": 1000, "run.steps": 2000,
             "agitation.calibration_warmup": plan["cal_warmup"]}), out=os.path.join(here, "cal.h5"))
         gamma_big = float(run.run_info["Gamma"])
-        t_cal = float(run.calibration["temperature"])
+        t_cal = float(run.summary["temperature"])  # production's second half
     append_csv(path, ["phi", "T_target", "n", "Gamma", "T_calibration", "cpu_seconds"],
                dict(phi=phi, T_target=temp, n=plan["n"], Gamma=gamma_big, T_calibration=t_cal,
                     cpu_seconds=round(child_cpu() - c0, 2)))

@@ -85,9 +85,8 @@ def run(scene, stepper, dt, scratch, trajectory=False):
 
 def trajectory_and_final(r):
     """What impact_speed needs of a run, read before its file is removed."""
-    box = r.final.attrs.get("box", None)
     return dict(velocity=r.trajectory["velocity"], position=r.final["position"],
-                radius=r.final["radius"], box=box if box is not None else r.run_info["box"])
+                radius=r.final["radius"], box=r.final.attrs["box"])
 
 
 def largest_stable(scene, stepper, iterations, scratch):

@@ -115,7 +115,7 @@ def extract(path, tag, target, figure):
         out["pdf"]["y"] = np.asarray(pdf["y"]).tolist()
     f = r.fields
     if f is not None:
-        box = np.asarray(info["box"], dtype=float)
+        box = r.box  # /final box
         fields = []
         for name, g in sorted(f.items()):
             # The intervals are the subgroups interval_<k> and interval_end; the datasets
