@@ -119,13 +119,10 @@ def measure(case, cfg, scratch):
 
 
 def cost(run):
-    """Force evaluations and production wall seconds of a run (README "Output"); ARKODE counts
-    its right-hand-side evaluations in /integrator."""
-    integrator = run.group("integrator")
-    evaluations = (integrator.attrs["rhs_evaluations"]
-                   if integrator is not None and "rhs_evaluations" in integrator.attrs
-                   else run.summary["force_evaluations"])
-    return dict(force_evaluations=float(evaluations),
+    """Force evaluations and production wall seconds of a run (README "Output"): /summary
+    force_evaluations, every stepper's one cost count (ARKODE: its right-hand-side calls and
+    projections; /integrator rhs_evaluations is ARKODE's own statistic, not this)."""
+    return dict(force_evaluations=float(run.summary["force_evaluations"]),
                 production_seconds=float(run.timing["production_seconds"]))
 
 
