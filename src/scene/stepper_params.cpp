@@ -36,50 +36,50 @@ const Key kAtol{"integrator.atol", 1e-10, "absolute tolerance of adaptive steps,
 
 } // namespace
 
+namespace {
+
+template <class Kind, std::size_t N>
+std::vector<std::string> names_of(const std::array<NamedKind<Kind>, N>& rows) {
+  std::vector<std::string> out;
+  for (const NamedKind<Kind>& row : rows)
+    out.emplace_back(row.name);
+  return out;
+}
+
+// The kind of `name` in `rows`; InputError naming `key` with the allowed names otherwise.
+template <class Kind, std::size_t N>
+Kind kind_of(const std::array<NamedKind<Kind>, N>& rows, std::string_view name, const char* key,
+             bool quote) {
+  for (const NamedKind<Kind>& row : rows)
+    if (row.name == name) return row.kind;
+  throw InputError(key, "\"" + std::string(name) + "\"",
+                   "must be one of " + listed(names_of(rows), ", ", quote));
+}
+
+} // namespace
+
 std::string stepper_name(StepperKind kind) {
-  for (const StepperName& row : kStepperNames)
+  for (const NamedKind<StepperKind>& row : kStepperNames)
     if (row.kind == kind) return std::string(row.name);
   return "?"; // not reached: every kind has a row
 }
 
 const std::vector<std::string>& stepper_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> out;
-    for (const StepperName& row : kStepperNames)
-      out.emplace_back(row.name);
-    return out;
-  }();
+  static const std::vector<std::string> names = names_of(kStepperNames);
   return names;
 }
 
 const std::vector<std::string>& arkode_table_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> out;
-    for (const ErkTableName& row : kErkTableNames)
-      out.emplace_back(row.name);
-    return out;
-  }();
+  static const std::vector<std::string> names = names_of(kErkTableNames);
   return names;
 }
 
-std::string erk_table_name(ErkTableKind kind) {
-  for (const ErkTableName& row : kErkTableNames)
-    if (row.kind == kind) return std::string(row.name);
-  return "?"; // not reached: every kind has a row
-}
-
 ErkTableKind erk_table_kind(std::string_view name) {
-  for (const ErkTableName& row : kErkTableNames)
-    if (row.name == name) return row.kind;
-  throw InputError("integrator.table", "\"" + std::string(name) + "\"",
-                   "must be one of " + listed(arkode_table_names(), ", ", true));
+  return kind_of(kErkTableNames, name, "integrator.table", true);
 }
 
 StepperKind stepper_kind(std::string_view name) {
-  for (const StepperName& row : kStepperNames)
-    if (row.name == name) return row.kind;
-  throw InputError("integrator.stepper", "\"" + std::string(name) + "\"",
-                   "must be one of " + listed(stepper_names(), ", ", false));
+  return kind_of(kStepperNames, name, "integrator.stepper", false);
 }
 
 StepperOptions read_stepper_options(Reader& in) {

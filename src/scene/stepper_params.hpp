@@ -11,15 +11,18 @@ namespace granudiff {
 
 class Reader;
 
+// A name of a scene key's value and the kind it stands for: one row of a name table.
+template <class Kind> struct NamedKind {
+  Kind kind;
+  std::string_view name;
+};
+
 // Every stepper, in the order the name table and the registry (integrators/stepper_registry.cpp)
 // list them. A new value makes the compiler list each `switch` that chooses a stepper.
 enum class StepperKind { verlet, heun, euler, baoab, gjf, arkode };
 
-struct StepperName {
-  StepperKind kind;
-  std::string_view name; // integrator.stepper
-};
-inline constexpr std::array<StepperName, 6> kStepperNames{{
+// integrator.stepper
+inline constexpr std::array<NamedKind<StepperKind>, 6> kStepperNames{{
     {StepperKind::verlet, "verlet"},
     {StepperKind::heun, "heun"},
     {StepperKind::euler, "euler"},
@@ -31,11 +34,8 @@ inline constexpr std::array<StepperName, 6> kStepperNames{{
 // The ERK tables of integrator.table, in the order of their name table (the SUNDIALS tables
 // behind them: integrators/arkode/erk_tables.cpp, a `switch`).
 enum class ErkTableKind { heun_euler, bogacki_shampine, dormand_prince, verner, fehlberg };
-struct ErkTableName {
-  ErkTableKind kind;
-  std::string_view name; // integrator.table
-};
-inline constexpr std::array<ErkTableName, 5> kErkTableNames{{
+// integrator.table
+inline constexpr std::array<NamedKind<ErkTableKind>, 5> kErkTableNames{{
     {ErkTableKind::heun_euler, "heun-euler"},
     {ErkTableKind::bogacki_shampine, "bogacki-shampine"},
     {ErkTableKind::dormand_prince, "dormand-prince"},
@@ -51,7 +51,6 @@ std::string stepper_name(StepperKind kind);
 const std::vector<std::string>& stepper_names();
 // Names accepted by integrator.table, in table order.
 const std::vector<std::string>& arkode_table_names();
-std::string erk_table_name(ErkTableKind kind);
 // The table of a name (case-sensitive); InputError naming integrator.table, the value and the
 // valid names otherwise.
 ErkTableKind erk_table_kind(std::string_view name);

@@ -171,7 +171,7 @@ inline References references(StepperKind kind) {
 inline const std::vector<TestedStepper>& stepper_traits_table() {
   static const std::vector<TestedStepper> rows = [] {
     std::vector<TestedStepper> out;
-    for (const StepperName& row : kStepperNames) {
+    for (const NamedKind<StepperKind>& row : kStepperNames) {
       const StepperTraits& t = stepper_traits(row.kind);
       const References r = references(row.kind);
       out.push_back({std::string(row.name), t.order, t.symplectic, r.decay, r.kick_scale,
