@@ -32,9 +32,10 @@ if(GRANUDIFF_TARGET STREQUAL "native")
   add_compile_options(-march=native)
   if(GRANUDIFF_WERROR AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     # GCC 12's AVX-512 headers initialise a register by itself (`__m256d __Y = __Y;`, GCC bug
-    # 105593, fixed in 13), which -Wmaybe-uninitialized reports wherever Eigen inlines them on
-    # an AVX-512 machine: that one warning stays a warning there.
-    add_compile_options(-Wno-error=maybe-uninitialized)
+    # 105593, fixed in 13), which -Wmaybe-uninitialized (Release) and -Wuninitialized (the
+    # sanitizer build at -O1) report wherever Eigen inlines them on an AVX-512 machine: those
+    # two warnings stay warnings there.
+    add_compile_options(-Wno-error=maybe-uninitialized -Wno-error=uninitialized)
   endif()
 endif()
 if(GRANUDIFF_SANITIZE)
