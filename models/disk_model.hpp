@@ -4,14 +4,17 @@
 // scene turned off. Pair sources: a fixed single pair for two-disk scenes (no cell list), else a
 // Verlet list (models/neighbour_list.hpp).
 //
-// Threads (OpenMP) and determinism: the pair terms are computed in parallel into per-pair
-// arrays, then each disk sums its own pairs in list order (src/core/pair_index.hpp); the virial
-// is summed in fixed blocks of pairs, then over the blocks in order. No sum depends on the
-// thread count, so every count gives the same bits.
+// Threads (OpenMP) and determinism: each thread owns a range of disks (src/core/pair_index.hpp,
+// owned_ranges) and sums their forces in list order itself, computing a pair whose disks lie in
+// two ranges on both sides; the virial is summed per block of kDiskBlock disks, then over the
+// blocks in order. No sum depends on the thread count, so every count gives the same bits
+// (README "Threads").
 #include "models/contact_law.hpp"
 #include "models/model.hpp"
 #include "models/neighbour_list.hpp"
 #include "src/core/threads.hpp"
+
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -62,8 +65,7 @@ public:
       out.history.resize(np);
       out.slip_rate.resize(np);
     }
-    const std::size_t blocks = (np + kBlock - 1) / kBlock;
-    out.block_sums.resize(blocks);
+    out.block_sums.resize((n + kDiskBlock - 1) / kDiskBlock);
     // The state's index when built for its pairs (O(1) to check), else one of our own.
     const PairIndex* index = &state.pair_index;
     if (!index->matches(n, state.pairs)) {
@@ -72,15 +74,12 @@ public:
     }
     const bool images = Periodic && index->has_images(box_);
     // Few pairs: one thread (same bits, no wake-up cost; src/core/threads.hpp).
-    const bool serial = thread_count() == 1 || state.pairs.size() < kParallelMin;
-    if (serial && images)
-      evaluate_serial<Image::stored>(state, *index, h, out);
-    else if (serial)
-      evaluate_serial<Image::rounded>(state, *index, h, out);
-    else if (images)
-      evaluate_threaded<Image::stored>(state, *index, h, out);
+    const int threads = state.pairs.size() < kParallelMin ? 1 : thread_count();
+    owned_ranges(*index, n, threads, out.range_start);
+    if (images)
+      evaluate_owned<Image::stored>(state, *index, h, out);
     else
-      evaluate_threaded<Image::rounded>(state, *index, h, out);
+      evaluate_owned<Image::rounded>(state, *index, h, out);
 
     out.virial = 0;
     out.contacts = 0;
@@ -152,7 +151,7 @@ private:
 
   // The terms of listed pair k, or nothing when it does not touch (then its history and slip
   // rate are written 0, the erased history). Returns true when it touches.
-  template <Image How>
+  template <Image How, bool Own>
   bool pair_term(const State& state, const PairIndex& index, double h, std::size_t k, int i, int j,
                  Forces& out, PairTerms& t, BlockSums& sums) const {
     const double* x = state.position.data();
@@ -168,7 +167,7 @@ private:
     const double reach = radius[i] + radius[j];
     const double r2 = dx * dx + dy * dy;
     if (r2 >= reach * reach) {
-      if constexpr (Law::has_history) out.history[k] = 0, out.slip_rate[k] = 0;
+      if constexpr (Law::has_history && Own) out.history[k] = 0, out.slip_rate[k] = 0;
       return false;
     }
     const double* v = state.velocity.data();
@@ -187,110 +186,84 @@ private:
     t.fx = f.fn * g.nx - f.ft * g.ny;
     t.fy = f.fn * g.ny + f.ft * g.nx;
     if constexpr (Law::has_history) {
-      out.history[k] = f.history;
-      out.slip_rate[k] = g.vt;
+      if constexpr (Own) {
+        out.history[k] = f.history;
+        out.slip_rate[k] = g.vt;
+      }
       // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
       // give tau = -l F_t (same sign on the two disks).
       t.torque_i = -g.li * f.ft;
       t.torque_j = -g.lj * f.ft;
     }
-    sums.virial += g.r * f.fn;
-    ++sums.contacts;
-    if (const double overlap = g.delta / reach; overlap > sums.max_overlap) { // deepest so far
-      sums.max_overlap = overlap;
-      sums.max_i = i;
-      sums.max_j = j;
+    if constexpr (Own) {
+      sums.virial += g.r * f.fn;
+      ++sums.contacts;
+      if (const double overlap = g.delta / reach; overlap > sums.max_overlap) { // deepest so far
+        sums.max_overlap = overlap;
+        sums.max_i = i;
+        sums.max_j = j;
+      }
     }
     return true;
   }
 
-  // One thread: each pair's terms go straight into the per-disk sums, in pair order. Disk d
-  // then receives its terms in increasing pair order starting from 0, which is the order of the
-  // threaded path's per-disk sum (j entries before i entries, src/core/pair_index.hpp), so the
-  // bits are the same; no per-pair scratch and no summing pass.
+  // Each thread owns the disks [range_start[t], range_start[t + 1]) (owned_ranges: whole disk
+  // blocks, balanced by pair count) and sums their forces itself, in pair order, with no scratch:
+  // first the pairs whose i lies before its range and whose j is its own (recomputed here; their
+  // owner of i computes them too), then its own pairs (i in its range) in list order, adding to
+  // j as well when j is its own. Disk d thus receives its terms in increasing pair order, as on
+  // one thread (src/core/pair_index.hpp: every pair with j == d precedes those with i == d), so the
+  // bits do not depend on the thread count. The virial and overlap sums run over each disk
+  // block's own pairs, in list order.
   template <Image How>
-  void evaluate_serial(const State& state, const PairIndex& index, double h, Forces& out) const {
-    out.force.setZero();
-    out.torque.setZero();
+  void evaluate_owned(const State& state, const PairIndex& index, double h, Forces& out) const {
+    const int n = state.size();
+    const int threads = static_cast<int>(out.range_start.size()) - 1;
+    const Pair* pairs = state.pairs.data();
+    const std::int32_t* row = index.row_start.data();
+    const std::int32_t* col = index.column_start.data();
+    const std::int32_t* col_pair = index.column_pair.data();
     double* force = out.force.data();
     double* torque = out.torque.data();
-    const Pair* pairs = state.pairs.data();
-    const std::size_t np = state.pairs.size();
-    for (std::size_t b = 0; b < out.block_sums.size(); ++b) {
-      BlockSums sums;
-      const std::size_t end = std::min(np, (b + 1) * kBlock);
-      for (std::size_t k = b * kBlock; k < end; ++k) {
-        const int i = pairs[k].i, j = pairs[k].j;
-        PairTerms t;
-        if (!pair_term<How>(state, index, h, k, i, j, out, t, sums)) continue;
-        force[2 * i] += t.fx;
-        force[2 * i + 1] += t.fy;
-        force[2 * j] -= t.fx;
-        force[2 * j + 1] -= t.fy;
-        if constexpr (Law::has_history) {
-          torque[i] += t.torque_i;
-          torque[j] += t.torque_j;
-        }
-      }
-      out.block_sums[b] = sums;
-    }
-  }
-
-  // Several threads: the pair terms in parallel into per-pair scratch, then each disk sums its
-  // own pairs in list order through the per-disk index.
-  template <Image How>
-  void evaluate_threaded(const State& state, const PairIndex& index, double h, Forces& out) const {
-    const int n = state.size();
-    const std::size_t np = state.pairs.size();
-    const std::size_t blocks = out.block_sums.size();
-    out.pair_terms.resize(np);
-    const Pair* pairs = state.pairs.data();
-    PairTerms* terms = out.pair_terms.data();
-
-#pragma omp parallel
+#pragma omp parallel num_threads(threads) if (threads > 1)
     {
-#pragma omp for schedule(static)
-      for (std::size_t b = 0; b < blocks; ++b) {
-        BlockSums sums;
-        const std::size_t end = std::min(np, (b + 1) * kBlock);
-        for (std::size_t k = b * kBlock; k < end; ++k) {
-          const int i = pairs[k].i, j = pairs[k].j;
-          if (!pair_term<How>(state, index, h, k, i, j, out, terms[k], sums))
-            terms[k] = PairTerms{};
-        }
-        out.block_sums[b] = sums;
-      }
-
-      // Each disk sums its pairs in list order: as j (minus), then as i (plus).
-      const std::int32_t* row = index.row_start.data();
-      const std::int32_t* col = index.column_start.data();
-      const std::int32_t* col_pair = index.column_pair.data();
-      double* force = out.force.data();
-      double* torque = out.torque.data();
-#pragma omp for schedule(static)
-      for (int d = 0; d < n; ++d) {
-        double fx = 0, fy = 0, tz = 0;
+      const int t = threads > 1 ? omp_get_thread_num() : 0;
+      const int d0 = out.range_start[t], d1 = out.range_start[t + 1];
+      for (int d = d0; d < d1; ++d)
+        force[2 * d] = force[2 * d + 1] = torque[d] = 0;
+      BlockSums unused;
+      for (int d = d0; d < d1; ++d)
         for (int c = col[d]; c < col[d + 1]; ++c) {
-          const PairTerms& t = terms[col_pair[c]];
-          fx -= t.fx;
-          fy -= t.fy;
-          if constexpr (Law::has_history) tz += t.torque_j;
+          const std::size_t k = col_pair[c];
+          const int i = pairs[k].i;
+          if (i >= d0) break; // column entries increase in pair order, hence in i
+          PairTerms term;
+          if (!pair_term<How, false>(state, index, h, k, i, d, out, term, unused)) continue;
+          force[2 * d] -= term.fx;
+          force[2 * d + 1] -= term.fy;
+          if constexpr (Law::has_history) torque[d] += term.torque_j;
         }
-        for (int k = row[d]; k < row[d + 1]; ++k) {
-          const PairTerms& t = terms[k];
-          fx += t.fx;
-          fy += t.fy;
-          if constexpr (Law::has_history) tz += t.torque_i;
+      for (int b0 = d0; b0 < d1; b0 += kDiskBlock) {
+        BlockSums sums;
+        const int b1 = std::min(d1, b0 + kDiskBlock);
+        for (std::size_t k = row[b0]; k < std::size_t(row[b1]); ++k) {
+          const int i = pairs[k].i, j = pairs[k].j;
+          PairTerms term;
+          if (!pair_term<How, true>(state, index, h, k, i, j, out, term, sums)) continue;
+          force[2 * i] += term.fx;
+          force[2 * i + 1] += term.fy;
+          if constexpr (Law::has_history) torque[i] += term.torque_i;
+          if (j < d1) {
+            force[2 * j] -= term.fx;
+            force[2 * j + 1] -= term.fy;
+            if constexpr (Law::has_history) torque[j] += term.torque_j;
+          }
         }
-        force[2 * d] = fx;
-        force[2 * d + 1] = fy;
-        torque[d] = tz;
+        out.block_sums[b0 / kDiskBlock] = sums;
       }
     }
   }
 
-  // Pairs per block of the virial sum: fixed, so the sum's order is the same on any thread count.
-  static constexpr std::size_t kBlock = 512;
   Law law_;
   std::optional<NeighbourList> list_;
   double inv_lx_ = 1 / box_.lx, inv_ly_ = 1 / box_.ly;

@@ -9,6 +9,7 @@
 // that 16 bits hold.
 #include "models/model.hpp"
 #include "src/core/pair_index.hpp"
+#include "src/core/threads.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/kicked_packing.hpp"
@@ -159,4 +160,70 @@ TEST_CASE("pair index: replaced pairs are never summed with a stale index", "[pa
   CHECK(one.contacts == before.contacts - 1);
   // The dropped contact's force is missing on its disks: the pair list was really used.
   CHECK((one.force.col(dropped.j) != before.force.col(dropped.j)).any());
+}
+
+// Reference: the definition of owned_ranges (src/core/pair_index.hpp), by brute force over every
+// split: the boundaries are block multiples covering [0, n], and each range's pair entries are
+// within one block's entries of an equal share (no split at block granularity can do better). The
+// list is made uneven on purpose, as the large disks make it: disks 512 and above have four times
+// the pairs, so ranges of equal disk counts fail the balance check.
+TEST_CASE("owned ranges: block boundaries, balanced by pair entries, not by disks",
+          "[pairs][threads]") {
+  const int n = 1024;
+  std::vector<Pair> list;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j <= std::min(n - 1, i + (i >= 512 ? 8 : 2)); ++j)
+      list.push_back({i, j});
+  const PairList pairs(list);
+  PairIndex index;
+  build_pair_index(pairs, Eigen::Array2Xd::Zero(2, n), Box{1e3, 1e3, false}, false, index);
+  const auto entries = [&](int a, int b) {
+    return std::int64_t(index.row_start[b] - index.row_start[a]) + index.column_start[b] -
+           index.column_start[a];
+  };
+  std::int64_t block_max = 0;
+  for (int b = 0; b < n; b += kDiskBlock)
+    block_max = std::max(block_max, entries(b, std::min(n, b + kDiskBlock)));
+  for (int threads = 1; threads <= 4; ++threads) {
+    CAPTURE(threads);
+    std::vector<int> start;
+    owned_ranges(index, n, threads, start);
+    REQUIRE(start.size() == std::size_t(threads + 1));
+    CHECK(start.front() == 0);
+    CHECK(start.back() == n);
+    for (int t = 0; t < threads; ++t) {
+      CAPTURE(t);
+      CHECK(start[t] <= start[t + 1]);
+      CHECK(start[t] % kDiskBlock == 0);
+      const double share = double(entries(0, n)) / threads;
+      CHECK(std::abs(entries(start[t], start[t + 1]) - share) <= block_max);
+    }
+  }
+}
+
+// Reference: the one-thread evaluation (every pair in list order on one thread, no ranges), exact:
+// on 2 and 3 threads each disk receives the same terms in the same order (README "Threads").
+TEST_CASE("pair loop: forces, torques, histories and sums bit for bit on 1, 2 and 3 threads",
+          "[pairs][threads]") {
+  Simulation sim = build_simulation(parse_scene(kKickedPacking, {}));
+  for (int s = 0; s < 200; ++s)
+    sim.stepper->step(sim.state, *sim.model);
+  REQUIRE(sim.state.pairs.size() >= std::size_t(kParallelMin)); // the threaded path runs
+  Forces one;
+  omp_set_num_threads(1);
+  sim.model->evaluate(sim.state, 1e-3, one);
+  for (int threads : {2, 3}) {
+    CAPTURE(threads);
+    Forces many;
+    omp_set_num_threads(threads);
+    sim.model->evaluate(sim.state, 1e-3, many);
+    omp_set_num_threads(1);
+    CHECK((one.force == many.force).all());
+    CHECK((one.torque == many.torque).all());
+    CHECK(one.history == many.history);
+    CHECK(one.slip_rate == many.slip_rate);
+    CHECK(one.virial == many.virial);
+    CHECK(one.contacts == many.contacts);
+    CHECK(one.max_overlap == many.max_overlap);
+  }
 }

@@ -1,5 +1,6 @@
 #include "src/core/pair_index.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -41,6 +42,20 @@ void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, co
   index.image_lx = box.lx;
   index.image_ly = box.ly;
   index.pairs_id = pairs.id();
+}
+
+void owned_ranges(const PairIndex& index, int n, int threads, std::vector<int>& range_start) {
+  range_start.assign(threads + 1, n);
+  range_start[0] = 0;
+  if (threads == 1) return;
+  const auto entries = [&](int d) {
+    return std::int64_t(index.row_start[d]) + index.column_start[d];
+  };
+  const std::int64_t total = entries(n);
+  int t = 1;
+  for (int d = kDiskBlock; d < n && t < threads; d += kDiskBlock)
+    while (t < threads && entries(d) * threads >= total * t) // block boundary d ends range t - 1
+      range_start[t++] = d;
 }
 
 } // namespace granudiff

@@ -48,6 +48,17 @@ struct PairIndex {
   }
 };
 
+// Disks per block of the pair loop's virial sum and per unit of its thread ranges: the ranges
+// start at multiples of it, so the blocks and their sums are the same on any thread count.
+constexpr int kDiskBlock = 64;
+
+// The disks each of `threads` threads owns in the pair loop (models/disk_model.hpp):
+// range_start[0] = 0 <= range_start[1] <= ... <= range_start[threads] = n, every inner boundary a
+// multiple of kDiskBlock, chosen so that each range holds about the same number of pair entries
+// (its disks' pairs as i and as j): by pairs, not by disks, since the large disks, one block of
+// indices, have more. O(n / kDiskBlock).
+void owned_ranges(const PairIndex& index, int n, int threads, std::vector<int>& range_start);
+
 // Builds `index` for `pairs` (sorted by (i, j), i < j) over the disks at `position`.
 // `images_valid`: the box is periodic and large enough that the shifts hold until the next list
 // build (the caller knows the skin); then the shifts are stored, else `image` is left empty.
