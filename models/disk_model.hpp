@@ -65,7 +65,6 @@ public:
       out.history.resize(np);
       out.slip_rate.resize(np);
     }
-    out.block_sums.resize((n + kDiskBlock - 1) / kDiskBlock);
     // The state's index when built for its pairs (O(1) to check), else one of our own.
     const PairIndex* index = &state.pair_index;
     if (!index->matches(n, state.pairs)) {
@@ -75,7 +74,9 @@ public:
     const bool images = Periodic && index->has_images(box_);
     // Few pairs: one thread (same bits, no wake-up cost; src/core/threads.hpp).
     const int threads = state.pairs.size() < kParallelMin ? 1 : thread_count();
-    owned_ranges(*index, n, threads, out.range_start);
+    owned_ranges(*index, particles_.radius, threads, out.ranges);
+    out.owner.resize(n);
+    out.block_sums.resize(out.ranges.sum_slots());
     if (images)
       evaluate_owned<Image::stored>(state, *index, h, out);
     else
@@ -217,49 +218,66 @@ private:
   // block's own pairs, in list order.
   template <Image How>
   void evaluate_owned(const State& state, const PairIndex& index, double h, Forces& out) const {
-    const int n = state.size();
-    const int threads = static_cast<int>(out.range_start.size()) - 1;
+    const OwnedRanges& r = out.ranges;
+    const int threads = r.threads, blocks = static_cast<int>(r.block_start.size()) - 1;
     const Pair* pairs = state.pairs.data();
     const std::int32_t* row = index.row_start.data();
     const std::int32_t* col = index.column_start.data();
     const std::int32_t* col_pair = index.column_pair.data();
     double* force = out.force.data();
     double* torque = out.torque.data();
+    int* owner = out.owner.data();
 #pragma omp parallel num_threads(threads) if (threads > 1)
     {
       const int t = threads > 1 ? omp_get_thread_num() : 0;
-      const int d0 = out.range_start[t], d1 = out.range_start[t + 1];
-      for (int d = d0; d < d1; ++d)
-        force[2 * d] = force[2 * d + 1] = torque[d] = 0;
-      BlockSums unused;
-      for (int d = d0; d < d1; ++d)
-        for (int c = col[d]; c < col[d + 1]; ++c) {
-          const std::size_t k = col_pair[c];
-          const int i = pairs[k].i;
-          if (i >= d0) break; // column entries increase in pair order, hence in i
-          PairTerms term;
-          if (!pair_term<How, false>(state, index, h, k, i, d, out, term, unused)) continue;
-          force[2 * d] -= term.fx;
-          force[2 * d + 1] -= term.fy;
-          if constexpr (Law::has_history) torque[d] += term.torque_j;
+      for (int b = 0; b < blocks; ++b)
+        for (int d = r.start(b, t); d < r.start(b, t + 1); ++d) {
+          force[2 * d] = force[2 * d + 1] = torque[d] = 0;
+          owner[d] = t;
         }
-      for (int b0 = d0; b0 < d1; b0 += kDiskBlock) {
-        BlockSums sums;
-        const int b1 = std::min(d1, b0 + kDiskBlock);
-        for (std::size_t k = row[b0]; k < std::size_t(row[b1]); ++k) {
-          const int i = pairs[k].i, j = pairs[k].j;
-          PairTerms term;
-          if (!pair_term<How, true>(state, index, h, k, i, j, out, term, sums)) continue;
-          force[2 * i] += term.fx;
-          force[2 * i + 1] += term.fy;
-          if constexpr (Law::has_history) torque[i] += term.torque_i;
-          if (j < d1) {
-            force[2 * j] -= term.fx;
-            force[2 * j + 1] -= term.fy;
-            if constexpr (Law::has_history) torque[j] += term.torque_j;
+      if (threads > 1) {
+#pragma omp barrier
+      }
+      // The pairs (i, d) of every own disk d with i in [a, b), another thread's disks.
+      const auto incoming = [&](int a, int b) {
+        BlockSums unused;
+        for (int s = 0; s < blocks; ++s)
+          for (int d = std::max(a, r.start(s, t)); d < r.start(s, t + 1); ++d)
+            for (int c = col[d]; c < col[d + 1]; ++c) {
+              const std::size_t k = col_pair[c];
+              const int i = pairs[k].i;
+              if (i < a) continue;
+              if (i >= b) break; // column entries increase in pair order, hence in i
+              PairTerms term;
+              if (!pair_term<How, false>(state, index, h, k, i, d, out, term, unused)) continue;
+              force[2 * d] -= term.fx;
+              force[2 * d + 1] -= term.fy;
+              if constexpr (Law::has_history) torque[d] += term.torque_j;
+            }
+      };
+      int foreign = 0; // start of the disks since the last own segment
+      for (int s = 0; s < blocks; ++s) {
+        const int d0 = r.start(s, t), d1 = r.start(s, t + 1);
+        if (foreign < d0) incoming(foreign, d0);
+        for (int q0 = d0; q0 < d1; q0 += kDiskBlock) {
+          BlockSums sums;
+          const int q1 = std::min(d1, q0 + kDiskBlock);
+          for (std::size_t k = row[q0]; k < std::size_t(row[q1]); ++k) {
+            const int i = pairs[k].i, j = pairs[k].j;
+            PairTerms term;
+            if (!pair_term<How, true>(state, index, h, k, i, j, out, term, sums)) continue;
+            force[2 * i] += term.fx;
+            force[2 * i + 1] += term.fy;
+            if constexpr (Law::has_history) torque[i] += term.torque_i;
+            if (owner[j] == t) {
+              force[2 * j] -= term.fx;
+              force[2 * j + 1] -= term.fy;
+              if constexpr (Law::has_history) torque[j] += term.torque_j;
+            }
           }
+          out.block_sums[r.sum_slot(s, q0)] = sums;
         }
-        out.block_sums[b0 / kDiskBlock] = sums;
+        foreign = d1;
       }
     }
   }

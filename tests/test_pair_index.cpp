@@ -162,41 +162,49 @@ TEST_CASE("pair index: replaced pairs are never summed with a stale index", "[pa
   CHECK((one.force.col(dropped.j) != before.force.col(dropped.j)).any());
 }
 
-// Reference: the definition of owned_ranges (src/core/pair_index.hpp), by brute force over every
-// split: the boundaries are block multiples covering [0, n], and each range's pair entries are
-// within one block's entries of an equal share (no split at block granularity can do better). The
-// list is made uneven on purpose, as the large disks make it: disks 512 and above have four times
-// the pairs, so ranges of equal disk counts fail the balance check.
-TEST_CASE("owned ranges: block boundaries, balanced by pair entries, not by disks",
+// Reference: the definition of owned_ranges (src/core/pair_index.hpp), by brute force: two
+// species blocks (radii 0.5 for disks 0 to 499, 0.7 above), and in each block the boundaries are
+// whole kDiskBlock blocks from its start covering it, and each thread's segment holds its share
+// of the block's pair entries to within one disk block's entries (no split at that granularity
+// can do better). The list is uneven on purpose, as the large disks make it: those of the second
+// block have four times the pairs, so segments of equal disk counts fail the balance check, and
+// a single range over both blocks fails the per-block check.
+TEST_CASE("owned ranges: per species block, block boundaries, balanced by pair entries",
           "[pairs][threads]") {
-  const int n = 1024;
+  const int n = 1024, m = 500;
   std::vector<Pair> list;
   for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j <= std::min(n - 1, i + (i >= 512 ? 8 : 2)); ++j)
+    for (int j = i + 1; j <= std::min(n - 1, i + (i >= m ? 8 : 2)); ++j)
       list.push_back({i, j});
   const PairList pairs(list);
   PairIndex index;
   build_pair_index(pairs, Eigen::Array2Xd::Zero(2, n), Box{1e3, 1e3, false}, false, index);
+  Eigen::ArrayXd radius = Eigen::ArrayXd::Constant(n, 0.7);
+  radius.head(m) = 0.5;
   const auto entries = [&](int a, int b) {
     return std::int64_t(index.row_start[b] - index.row_start[a]) + index.column_start[b] -
            index.column_start[a];
   };
-  std::int64_t block_max = 0;
-  for (int b = 0; b < n; b += kDiskBlock)
-    block_max = std::max(block_max, entries(b, std::min(n, b + kDiskBlock)));
   for (int threads = 1; threads <= 4; ++threads) {
     CAPTURE(threads);
-    std::vector<int> start;
-    owned_ranges(index, n, threads, start);
-    REQUIRE(start.size() == std::size_t(threads + 1));
-    CHECK(start.front() == 0);
-    CHECK(start.back() == n);
-    for (int t = 0; t < threads; ++t) {
-      CAPTURE(t);
-      CHECK(start[t] <= start[t + 1]);
-      CHECK(start[t] % kDiskBlock == 0);
-      const double share = double(entries(0, n)) / threads;
-      CHECK(std::abs(entries(start[t], start[t + 1]) - share) <= block_max);
+    OwnedRanges r;
+    owned_ranges(index, radius, threads, r);
+    REQUIRE(r.block_start == std::vector<int>{0, m, n});
+    for (int b = 0; b < 2; ++b) {
+      CAPTURE(b);
+      const int m0 = r.block_start[b], m1 = r.block_start[b + 1];
+      std::int64_t block_max = 0;
+      for (int q = m0; q < m1; q += kDiskBlock)
+        block_max = std::max(block_max, entries(q, std::min(m1, q + kDiskBlock)));
+      CHECK(r.start(b, 0) == m0);
+      CHECK(r.start(b, threads) == m1);
+      for (int t = 0; t < threads; ++t) {
+        CAPTURE(t);
+        CHECK(r.start(b, t) <= r.start(b, t + 1));
+        CHECK((r.start(b, t) - m0) % kDiskBlock == 0);
+        const double share = double(entries(m0, m1)) / threads;
+        CHECK(std::abs(entries(r.start(b, t), r.start(b, t + 1)) - share) <= block_max);
+      }
     }
   }
 }

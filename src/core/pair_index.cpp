@@ -44,18 +44,31 @@ void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, co
   index.pairs_id = pairs.id();
 }
 
-void owned_ranges(const PairIndex& index, int n, int threads, std::vector<int>& range_start) {
-  range_start.assign(threads + 1, n);
-  range_start[0] = 0;
-  if (threads == 1) return;
+void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int threads,
+                  OwnedRanges& out) {
+  const int n = static_cast<int>(radius.size());
+  out.threads = threads;
+  out.block_start.assign(1, 0);
+  for (int d = 1; d < n; ++d)
+    if (radius[d] != radius[d - 1]) out.block_start.push_back(d);
+  if (static_cast<int>(out.block_start.size()) > kMaxSpeciesBlocks) out.block_start.assign(1, 0);
+  out.block_start.push_back(n);
+  const int blocks = static_cast<int>(out.block_start.size()) - 1;
   const auto entries = [&](int d) {
     return std::int64_t(index.row_start[d]) + index.column_start[d];
   };
-  const std::int64_t total = entries(n);
-  int t = 1;
-  for (int d = kDiskBlock; d < n && t < threads; d += kDiskBlock)
-    while (t < threads && entries(d) * threads >= total * t) // block boundary d ends range t - 1
-      range_start[t++] = d;
+  out.bounds.assign(blocks * (threads + 1), 0);
+  for (int b = 0; b < blocks; ++b) {
+    const int m0 = out.block_start[b], m1 = out.block_start[b + 1];
+    int* bound = out.bounds.data() + b * (threads + 1);
+    for (int t = 0; t <= threads; ++t)
+      bound[t] = t == 0 ? m0 : m1;
+    const std::int64_t first = entries(m0), total = entries(m1) - first;
+    int t = 1;
+    for (int d = m0 + kDiskBlock; d < m1 && t < threads; d += kDiskBlock)
+      while (t < threads && (entries(d) - first) * threads >= total * t) // d ends range t - 1
+        bound[t++] = d;
+  }
 }
 
 } // namespace granudiff

@@ -52,12 +52,36 @@ struct PairIndex {
 // start at multiples of it, so the blocks and their sums are the same on any thread count.
 constexpr int kDiskBlock = 64;
 
-// The disks each of `threads` threads owns in the pair loop (models/disk_model.hpp):
-// range_start[0] = 0 <= range_start[1] <= ... <= range_start[threads] = n, every inner boundary a
-// multiple of kDiskBlock, chosen so that each range holds about the same number of pair entries
-// (its disks' pairs as i and as j): by pairs, not by disks, since the large disks, one block of
-// indices, have more. O(n / kDiskBlock).
-void owned_ranges(const PairIndex& index, int n, int threads, std::vector<int>& range_start);
+// The disks each thread owns in the pair loop (models/disk_model.hpp). The disks form species
+// blocks, runs of equal radius in index order, each numbered along the same space-filling curve
+// (src/protocols/reorder.hpp); more than kMaxSpeciesBlocks runs count as one block. Thread t owns
+// the segment [start(b, t), start(b, t + 1)) of every block b: its share of the block's pair
+// entries (a disk's pairs as i and as j), so that the segments of one thread cover about the same
+// stretch of the curve, hence of the box, in every block, and few pairs join two threads. Inner
+// boundaries lie at whole blocks of kDiskBlock disks from the block's start, where the virial
+// sums are cut too (sum_slot), so the sums are the same on any thread count.
+inline constexpr int kMaxSpeciesBlocks = 4;
+struct OwnedRanges {
+  int threads = 1;
+  std::vector<int> block_start; // species blocks: [block_start[b], block_start[b + 1])
+  std::vector<int> bounds;      // (threads + 1) per block
+  int start(int b, int t) const { return bounds[b * (threads + 1) + t]; }
+  // The virial slot of the kDiskBlock disks from q0 in block b, and the number of slots.
+  int sum_slot(int b, int q0) const {
+    int slot = 0;
+    for (int c = 0; c < b; ++c)
+      slot += (block_start[c + 1] - block_start[c] + kDiskBlock - 1) / kDiskBlock;
+    return slot + (q0 - block_start[b]) / kDiskBlock;
+  }
+  int sum_slots() const {
+    return sum_slot(static_cast<int>(block_start.size()) - 1, block_start.back());
+  }
+};
+
+// The ranges of `threads` threads for the disks of radii `radius` and their pair index.
+// O(n) for the species runs, then O(n / kDiskBlock).
+void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int threads,
+                  OwnedRanges& out);
 
 // Builds `index` for `pairs` (sorted by (i, j), i < j) over the disks at `position`.
 // `images_valid`: the box is periodic and large enough that the shifts hold until the next list
