@@ -9,6 +9,7 @@
 // that 16 bits hold.
 #include "models/model.hpp"
 #include "src/core/pair_index.hpp"
+#include "src/core/threads.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/kicked_packing.hpp"
@@ -159,4 +160,78 @@ TEST_CASE("pair index: replaced pairs are never summed with a stale index", "[pa
   CHECK(one.contacts == before.contacts - 1);
   // The dropped contact's force is missing on its disks: the pair list was really used.
   CHECK((one.force.col(dropped.j) != before.force.col(dropped.j)).any());
+}
+
+// Reference: the definition of owned_ranges (src/core/pair_index.hpp), by brute force: two
+// species blocks (radii 0.5 for disks 0 to 499, 0.7 above), and in each block the boundaries are
+// whole kDiskBlock blocks from its start covering it, and each thread's segment holds its share
+// of the block's pair entries to within one disk block's entries (no split at that granularity
+// can do better). The list is uneven on purpose, as the large disks make it: those of the second
+// block have four times the pairs, so segments of equal disk counts fail the balance check, and
+// a single range over both blocks fails the per-block check.
+TEST_CASE("owned ranges: per species block, block boundaries, balanced by pair entries",
+          "[pairs][threads]") {
+  const int n = 1024, m = 500;
+  std::vector<Pair> list;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j <= std::min(n - 1, i + (i >= m ? 8 : 2)); ++j)
+      list.push_back({i, j});
+  const PairList pairs(list);
+  PairIndex index;
+  build_pair_index(pairs, Eigen::Array2Xd::Zero(2, n), Box{1e3, 1e3, false}, false, index);
+  Eigen::ArrayXd radius = Eigen::ArrayXd::Constant(n, 0.7);
+  radius.head(m) = 0.5;
+  const auto entries = [&](int a, int b) {
+    return std::int64_t(index.row_start[b] - index.row_start[a]) + index.column_start[b] -
+           index.column_start[a];
+  };
+  for (int threads = 1; threads <= 4; ++threads) {
+    CAPTURE(threads);
+    OwnedRanges r;
+    owned_ranges(index, radius, threads, r);
+    REQUIRE(r.block_start == std::vector<int>{0, m, n});
+    for (int b = 0; b < 2; ++b) {
+      CAPTURE(b);
+      const int m0 = r.block_start[b], m1 = r.block_start[b + 1];
+      std::int64_t block_max = 0;
+      for (int q = m0; q < m1; q += kDiskBlock)
+        block_max = std::max(block_max, entries(q, std::min(m1, q + kDiskBlock)));
+      CHECK(r.start(b, 0) == m0);
+      CHECK(r.start(b, threads) == m1);
+      for (int t = 0; t < threads; ++t) {
+        CAPTURE(t);
+        CHECK(r.start(b, t) <= r.start(b, t + 1));
+        CHECK((r.start(b, t) - m0) % kDiskBlock == 0);
+        const double share = double(entries(m0, m1)) / threads;
+        CHECK(std::abs(entries(r.start(b, t), r.start(b, t + 1)) - share) <= block_max);
+      }
+    }
+  }
+}
+
+// Reference: the one-thread evaluation (every pair in list order on one thread, no ranges), exact:
+// on 2 and 3 threads each disk receives the same terms in the same order (README "Threads").
+TEST_CASE("pair loop: forces, torques, histories and sums bit for bit on 1, 2 and 3 threads",
+          "[pairs][threads]") {
+  Simulation sim = build_simulation(parse_scene(kKickedPacking, {}));
+  for (int s = 0; s < 200; ++s)
+    sim.stepper->step(sim.state, *sim.model);
+  REQUIRE(sim.state.pairs.size() >= std::size_t(kParallelMin)); // the threaded path runs
+  Forces one;
+  omp_set_num_threads(1);
+  sim.model->evaluate(sim.state, 1e-3, one);
+  for (int threads : {2, 3}) {
+    CAPTURE(threads);
+    Forces many;
+    omp_set_num_threads(threads);
+    sim.model->evaluate(sim.state, 1e-3, many);
+    omp_set_num_threads(1);
+    CHECK((one.force == many.force).all());
+    CHECK((one.torque == many.torque).all());
+    CHECK(one.history == many.history);
+    CHECK(one.slip_rate == many.slip_rate);
+    CHECK(one.virial == many.virial);
+    CHECK(one.contacts == many.contacts);
+    CHECK(one.max_overlap == many.max_overlap);
+  }
 }
