@@ -4,11 +4,11 @@
 // scene turned off. Pair sources: a fixed single pair for two-disk scenes (no cell list), else a
 // Verlet list (models/neighbour_list.hpp).
 //
-// Threads (OpenMP) and determinism: each thread owns a range of disks (src/core/pair_index.hpp,
-// owned_ranges) and sums their forces in list order itself, computing a pair whose disks lie in
-// two ranges on both sides; the virial is summed per block of kDiskBlock disks, then over the
-// blocks in order. No sum depends on the thread count, so every count gives the same bits
-// (README "Threads").
+// Threads (OpenMP) and determinism: each thread owns a segment of every species block
+// (src/core/pair_index.hpp, owned_ranges) and sums its disks' forces in list order itself,
+// computing a pair whose disks have two owners on both sides; the virial is summed per block of
+// kDiskBlock disks, then over the blocks in order. No sum depends on the thread count, so every
+// count gives the same bits (README "Threads").
 #include "models/contact_law.hpp"
 #include "models/model.hpp"
 #include "models/neighbour_list.hpp"
@@ -208,14 +208,14 @@ private:
     return true;
   }
 
-  // Each thread owns the disks [range_start[t], range_start[t + 1]) (owned_ranges: whole disk
-  // blocks, balanced by pair count) and sums their forces itself, in pair order, with no scratch:
-  // first the pairs whose i lies before its range and whose j is its own (recomputed here; their
-  // owner of i computes them too), then its own pairs (i in its range) in list order, adding to
-  // j as well when j is its own. Disk d thus receives its terms in increasing pair order, as on
-  // one thread (src/core/pair_index.hpp: every pair with j == d precedes those with i == d), so the
-  // bits do not depend on the thread count. The virial and overlap sums run over each disk
-  // block's own pairs, in list order.
+  // Each thread t owns the segments [r.start(b, t), r.start(b, t + 1)) of the species blocks b
+  // (owned_ranges) and sums its disks' forces itself, with no scratch, going up the index range:
+  // for each block, the pairs (i, d) of its disks d whose i lies in the other threads' disks
+  // since its last segment (recomputed here, without history or sums: the owner of i computes
+  // them too), then its own segment's pairs in list order, adding to j as well when it owns j.
+  // Disk d thus receives its terms in increasing pair order, as on one thread (every pair with
+  // j == d precedes those with i == d, src/core/pair_index.hpp), so the bits do not depend on
+  // the thread count. The virial and overlap sums run over each disk block's own pairs.
   template <Image How>
   void evaluate_owned(const State& state, const PairIndex& index, double h, Forces& out) const {
     const OwnedRanges& r = out.ranges;

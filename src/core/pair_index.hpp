@@ -48,8 +48,9 @@ struct PairIndex {
   }
 };
 
-// Disks per block of the pair loop's virial sum and per unit of its thread ranges: the ranges
-// start at multiples of it, so the blocks and their sums are the same on any thread count.
+// Disks per block of the pair loop's virial sum and per unit of its thread segments: segments
+// start at whole blocks from their species block's start, so the blocks and their sums are the
+// same on any thread count.
 constexpr int kDiskBlock = 64;
 
 // The disks each thread owns in the pair loop (models/disk_model.hpp). The disks form species
