@@ -151,7 +151,9 @@ private:
   bool images_hold() const { return Periodic && list_ && list_->images_hold(); }
 
   // The terms of listed pair k, or nothing when it does not touch (then its history and slip
-  // rate are written 0, the erased history). Returns true when it touches.
+  // rate are written 0, the erased history). Returns true when it touches. Own: the call of the
+  // thread that owns i, the only one that writes the pair's history, slip rate and sums (the
+  // owner of j computes the same terms again for its own disk).
   template <Image How, bool Own>
   bool pair_term(const State& state, const PairIndex& index, double h, std::size_t k, int i, int j,
                  Forces& out, PairTerms& t, BlockSums& sums) const {
