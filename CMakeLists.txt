@@ -73,7 +73,9 @@ endif()
 file(GLOB_RECURSE granudiff_sources CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/models/*.cpp ${CMAKE_SOURCE_DIR}/integrators/*.cpp)
 list(FILTER granudiff_sources EXCLUDE REGEX "/src/cli/")
-add_library(granudiff_core STATIC ${granudiff_sources})
+# OBJECT: every object file is linked, so the keys, sections and file descriptions that the
+# observers register at static initialisation (src/scene/reader.hpp: Key) are always present.
+add_library(granudiff_core OBJECT ${granudiff_sources})
 if(GRANUDIFF_SANITIZE AND GRANUDIFF_WERROR)
   # GCC 12 at -O1 with ASan reports -Wmaybe-uninitialized inside libstdc++'s <regex>
   # (std::function in regex_automaton.h): in the system headers' inlined code, not ours, so in

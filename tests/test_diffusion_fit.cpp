@@ -5,7 +5,7 @@
 #include "src/core/block_stats.hpp"
 #include "src/core/errors.hpp"
 #include "src/observables/diffusion_fit.hpp"
-#include "src/scene/observer_params.hpp"
+#include "src/observables/displacement.hpp"
 #include "src/scene/reader.hpp"
 
 #include <catch2/catch.hpp>

@@ -233,7 +233,7 @@ TEST_CASE("displacement: free Langevin disks follow the exact mean-squared displ
   Simulation sim = build_simulation(scene);
   for (int k = 0; k < equilibrate; ++k)
     sim.stepper->step(sim.state, *sim.model);
-  DisplacementObserver ob(scene.displacement);
+  DisplacementObserver ob(scene.observer_params().section<DisplacementParams>("displacement"));
   const std::vector<ContactEvent> none;
   const std::int64_t first = sim.state.step;
   ob.begin({*sim.model, first, first + steps, scene.integrator.dt, scene.seed}, nullptr);

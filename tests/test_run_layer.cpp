@@ -324,7 +324,27 @@ TEST_CASE("run layer: run.equilibrate runs unmeasured steps before production, a
 
 TEST_CASE("run layer: run.observers accepts exactly the names of the registry's listed rows",
           "[run]") {
-  // Reference: the scene's observer_names() (what run.observers accepts) and the registry's rows
-  // chosen by the list must be one list, in one order.
-  CHECK(listable_observers() == observer_names());
+  // Reference: the registry's rows chosen by the list (listable_observers), which register what
+  // the scene accepts: each parses alone, all together in the registry's order, and a name of
+  // another row (trajectory, chosen by its own key) or of none is refused naming the key.
+  const std::vector<std::string> names = listable_observers();
+  REQUIRE(names == std::vector<std::string>{"thermo", "pdf", "traces", "fields", "displacement"});
+  const auto parse = [](const std::string& list) {
+    return parse_scene("[system]\nn = 4\nbox = [10, 10]\n[initial]\nplacement = \"random\"\n"
+                       "[run]\nsteps = 1\nseed = 1\nobservers = " +
+                           list + "\n",
+                       SceneEdits{});
+  };
+  std::string all;
+  for (const std::string& n : names) {
+    INFO(n);
+    CHECK(parse("[\"" + n + "\"]").observers == std::vector<std::string>{n});
+    all += (all.empty() ? "\"" : ", \"") + n + "\"";
+  }
+  CHECK(parse("[" + all + "]").observers == names);
+  for (const char* other : {"trajectory", "collision", "bogus"}) {
+    INFO(other);
+    CHECK_THROWS_WITH(parse(std::string("[\"") + other + "\"]"),
+                      Catch::Matchers::StartsWith("run.observers = "));
+  }
 }

@@ -8,13 +8,7 @@ namespace granudiff {
 
 namespace {
 
-// Units of recurring quantities (README "The model"; 2D: pressure is force per length).
-constexpr const char* kEnergy = "mass length^2/time^2";
-constexpr const char* kPressure = "mass/time^2";
-constexpr const char* kForce = "mass length/time^2";
-constexpr const char* kReducedPressure = "length^(1/2)"; // P / Kn, Kn in force/length^(3/2)
-constexpr const char* kKick = "mass^2 length^2/time^3";  // Gamma: impulse sqrt(Gamma dt) per step
-constexpr const char* kGroup = "n/a (no attributes with a unit; units on each dataset)";
+using namespace schema_units;
 
 constexpr const char* kUnitSystem =
     "the scene's units (length = small-disk diameter, mass = disk mass m, time = the unit of "
@@ -28,9 +22,15 @@ constexpr const char* kPackingAttributes =
     "max_overlap: length; seed: 1; compression_steps: steps; relaxation_steps: count (FIRE); "
     "preparation_key: text";
 
+std::vector<FileSchemaEntries::Describe>& registered() {
+  static std::vector<FileSchemaEntries::Describe> all;
+  return all;
+}
+
 std::vector<ObjectSchema> build_table() {
   std::vector<ObjectSchema> t;
-  const auto add = [&](std::string path, std::string units, std::string description) {
+  const FileSchemaEntries::Add add = [&](std::string path, std::string units,
+                                         std::string description) {
     t.push_back({std::move(path), std::move(units), std::move(description)});
   };
 
@@ -44,114 +44,9 @@ std::vector<ObjectSchema> build_table() {
   add("/parameters/initial.velocity", "length/time",
       "scene key initial.velocity: [N, 2] velocities");
   add("/parameters/initial.omega", "1/time", "scene key initial.omega: [N] spins");
-  add("/parameters/pdf.lags", "steps", "scene key pdf.lags: the PDF lags");
-  add("/parameters/fields.intervals", "steps", "scene key fields.intervals: the field intervals");
 
-  // Run file: the observers' groups.
-  add("/thermo", kGroup,
-      "thermo series, one sample every run.check_every absolute steps of production");
-  add("/thermo/step", "steps", "absolute step of each sample");
-  add("/thermo/time", "time", "simulated time of each sample");
-  add("/thermo/temperature", kEnergy, "T = sum m v^2 / (2 N), translation");
-  add("/thermo/pressure", kPressure, "pressure: kinetic + contact virial, per unit area");
-  add("/thermo/pressure_over_kn", kReducedPressure, "pressure / Kn");
-  add("/thermo/pressure_contact", kPressure, "contact (virial) part of the pressure");
-  add("/thermo/contact_number", "1", "contacts per disk, 2 x touching pairs / N");
-  add("/thermo/kinetic_energy", kEnergy, "kinetic energy per disk, translation and spin");
-  add("/thermo/elastic_energy", kEnergy, "elastic energy per disk, Hertz + Mindlin");
-
-  add("/trajectory", kGroup,
-      "frames at production start and every run.trajectory_every absolute steps");
-  add("/trajectory/time", "time", "[F] simulated time of each frame");
-  add("/trajectory/step", "steps", "[F] absolute step of each frame");
-  add("/trajectory/position", "length", "[F, N, 2] positions, unwrapped");
-  add("/trajectory/velocity", "length/time", "[F, N, 2] velocities");
-  add("/trajectory/omega", "1/time", "[F, N] spins, counter-clockwise positive");
-
-  add("/pdf", "every: steps; origins_per_window: count; isotropy_max: 1; moments_definition: text",
-      "single-disk displacement PDFs P(d_x, t), P(d_y, t), centre of mass removed, time-origin "
-      "averaged, at the lags the run reached (README \"/pdf in detail\")");
-  add("/pdf/lag_steps", "steps", "[L] lag of each PDF");
-  add("/pdf/lag_time", "time", "[L] lag_steps x integrator.dt");
-  add("/pdf/origins", "count", "[L] time origins of each lag");
-  add("/pdf/samples", "count", "[L] displacements per component: origins x N");
-  add("/pdf/scale", "length", "[L] sigma_L, rms component of the first origin: the bins' unit");
-  add("/pdf/bin_edges", "length", "[L, 121] bin edges, +-sigma_L u_k");
-  add("/pdf/x", "1/length", "[L, 120] density of d_x (unit area when nothing is outside)");
-  add("/pdf/y", "1/length", "[L, 120] density of d_y (unit area when nothing is outside)");
-  add("/pdf/counts_x", "count", "[L, 120] raw counts of d_x");
-  add("/pdf/counts_y", "count", "[L, 120] raw counts of d_y");
-  add("/pdf/outside_x", "count", "[L] d_x beyond the last edge");
-  add("/pdf/outside_y", "count", "[L] d_y beyond the last edge");
-  add("/pdf/isotropy", "1", "[L] largest |c_x - c_y| / sqrt(c_x + c_y) over the bins");
-  add("/pdf/d2x", "length^2", "[L] <d_x^2> of the same displacements, exact");
-  add("/pdf/d2y", "length^2", "[L] <d_y^2> of the same displacements, exact");
-  add("/pdf/d4x", "length^4", "[L] <d_x^4> of the same displacements, exact");
-  add("/pdf/d4y", "length^4", "[L] <d_y^4> of the same displacements, exact");
-  add("/pdf/lags_not_reached", "steps", "lags of pdf.lags longer than the run");
-
-  add("/traces", "every: steps",
-      "squared displacements of K = min(50, N) disks chosen by run.seed, every traces.every "
-      "steps from production start t0");
-  add("/traces/disk", "index", "[K] the disks traced");
-  add("/traces/time", "time", "[F] simulated time of each record");
-  add("/traces/step", "steps", "[F] absolute step of each record");
-  add("/traces/d2", "length^2", "[F, K] |r_i(t) - r_i(t0) - (R(t) - R(t0))|^2, R centre of mass");
-  add("/traces/d2_raw", "length^2", "[F, K] |r_i(t) - r_i(t0)|^2");
-
-  add("/fields", kGroup,
-      "displacement fields over each interval of fields.intervals from production start that "
-      "the run reached, and interval_end when an interval is longer than the run");
-  add("/fields/interval_steps", "steps", "[K] length of each field's interval");
-  add("/fields/interval_time", "time", "[K] interval_steps x integrator.dt");
-  add("/fields/interval_end", "interval_steps: steps; interval_time: time; capped: 0 or 1",
-      "the field from production start to the run's end (capped = 1): some interval is longer "
-      "than the run");
-  add("/fields/interval_<k>", "interval_steps: steps; interval_time: time; capped: 0 or 1",
-      "the field over interval k of fields.intervals from production start");
-  add("/fields/interval_<k>/position", "length",
-      "[N, 2] positions at the start, folded into the box");
-  add("/fields/interval_<k>/displacement", "length",
-      "[N, 2] displacements over the interval, unwrapped, centre of mass removed");
-  add("/fields/interval_<k>/species", "1", "[N] 0 small, 1 large");
-  add("/fields/interval_<k>/radius", "length", "[N] radii");
-
-  // /displacement: all disks, and small/ (the first N/2) and large/ (the rest).
-  add("/displacement",
-      "lag_time in time units (lag_steps x integrator.dt); d2 in length^2, d4 length^4, d6 "
-      "length^6; every: steps; points_per_decade, samples: count; D, D_error, D_seed, "
-      "D_seed_error: length^2/time; D_fit_range, eta2_fit_range, t_cross: time; slope, "
-      "slope_error, x, x_error, eta2, eta2_error: 1; A, A_error: length^2/time^eta2; "
-      "D_upper_bound: 0 or 1; *definition, species: text",
-      "displacement moments over a logarithmic grid of lags (centre of mass removed) and the "
-      "diffusion numbers fitted to them (README \"Output\", /displacement)");
-  add("/displacement/lag_time", "time", "[lag] lag_steps x integrator.dt");
-  add("/displacement/lag_steps", "steps", "[lag] lag of each point");
-  add("/displacement/origins", "count", "[lag] time origins averaged at each lag");
-  for (const std::string species : {"", "/small", "/large"}) {
-    const std::string p = "/displacement" + species;
-    const std::string of = species.empty()       ? "all disks"
-                           : species == "/small" ? "the small disks (first N/2)"
-                                                 : "the large disks (the rest)";
-    if (!species.empty()) add(p, kGroup, "the moments of " + of + ", on the lags of /displacement");
-    add(p + "/d2", "length^2", "[lag] <d^2>, " + of);
-    add(p + "/d2_error", "length^2", "[lag] error of d2 from the time blocks of origins");
-    add(p + "/d2x", "length^2", "[lag] <d_x^2>, " + of);
-    add(p + "/d2y", "length^2", "[lag] <d_y^2>, " + of);
-    add(p + "/d4", "length^4", "[lag] <d^4>, " + of);
-    add(p + "/d4_error", "length^4", "[lag] error of d4 from the time blocks of origins");
-    add(p + "/d6", "length^6", "[lag] <d^6>, " + of);
-    add(p + "/alpha2", "1", "[lag] non-Gaussian parameter <d^4> / (2 <d^2>^2) - 1 (2D), " + of);
-    add(p + "/d2_raw", "length^2", "[lag] <d^2> without the centre of mass removed, " + of);
-    add(p + "/d4_raw", "length^4", "[lag] <d^4> without the centre of mass removed, " + of);
-  }
-  add("/displacement/blocks",
-      "block_samples: count (samples of displacement.every); definition: text",
-      "means over the origins of each time block, all disks, for refits with the same errors");
-  add("/displacement/blocks/d2", "length^2", "[block, lag] block means of <d^2>");
-  add("/displacement/blocks/d4", "length^4", "[block, lag] block means of <d^4>");
-  add("/displacement/blocks/origins", "count", "[block, lag] origins of each block and lag");
-
+  // Run file: the observers' groups are described in their own files (FileSchemaEntries),
+  // appended below.
   // Run file: the run layer's groups.
   add("/final",
       "n: count; box: length; phi: 1; energy: mass length^2/time^2 (elastic, per disk); seed: 1; "
@@ -186,9 +81,6 @@ std::vector<ObjectSchema> build_table() {
       "error_test_failures are ERKStep's statistics (ERKStepGetTimestepperStats), projections, "
       "resets, root_returns the adapter's; rhs_evaluations is ARKODE's statistic, not the run's "
       "cost (/summary force_evaluations: every right-hand-side call and projection)");
-  add("/collision", "count: count; t_start, t_end: time",
-      "contact events located by the stepper (two disks): onsets, the first onset, the first "
-      "release after it");
   add("/calibration",
       std::string("temperature_target, equilibration_temperature, "
                   "equilibration_temperature_error: ") +
@@ -246,6 +138,10 @@ std::vector<ObjectSchema> build_table() {
   add("/jam/seed", "1", "[k] run.seed of each packing");
   add("/jam/seed_<s>", kGroup, "the compression curve of the packing of seed s");
   log("/jam/seed_<s>", kReducedPressure, "P / Kn (contact virial) after each relaxation");
+
+  // The observers' groups, in the order their files were linked.
+  for (FileSchemaEntries::Describe describe : registered())
+    describe(add);
   return t;
 }
 
@@ -295,6 +191,10 @@ void describe_members(hid_t group, const std::string& path, std::vector<std::str
 }
 
 } // namespace
+
+FileSchemaEntries::FileSchemaEntries(Describe describe) {
+  registered().push_back(describe);
+}
 
 const std::vector<ObjectSchema>& file_schema() {
   static const std::vector<ObjectSchema> table = build_table();

@@ -17,6 +17,7 @@
 // has none with a unit).
 #include <hdf5.h>
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,6 +28,26 @@ struct ObjectSchema {
   std::string path;
   std::string units;
   std::string description;
+};
+
+// Units of recurring quantities (README "The model"; 2D: pressure is force per length).
+namespace schema_units {
+inline constexpr const char* kEnergy = "mass length^2/time^2";
+inline constexpr const char* kPressure = "mass/time^2";
+inline constexpr const char* kForce = "mass length/time^2";
+inline constexpr const char* kReducedPressure = "length^(1/2)"; // P / Kn, Kn in force/length^(3/2)
+inline constexpr const char* kKick = "mass^2 length^2/time^3";  // Gamma: impulse sqrt(Gamma dt)
+inline constexpr const char* kGroup = "n/a (no attributes with a unit; units on each dataset)";
+} // namespace schema_units
+
+// Entries described beside the code that writes their objects (an observer's group, in the
+// observer's .cpp), declared at namespace scope: `describe` adds them when the table is first
+// built, after the table's own entries (so they come after its patterns).
+class FileSchemaEntries {
+public:
+  using Add = std::function<void(std::string path, std::string units, std::string description)>;
+  using Describe = void (*)(const Add& add);
+  explicit FileSchemaEntries(Describe describe);
 };
 
 // The table, in the order of README "Output".

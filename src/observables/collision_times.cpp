@@ -1,6 +1,20 @@
 #include "src/observables/collision_times.hpp"
 
+#include "src/io/file_schema.hpp"
+
 namespace granudiff {
+
+namespace {
+
+// The description of /collision (src/io/file_schema.hpp).
+const FileSchemaEntries kSchema{[](const FileSchemaEntries::Add& add) {
+  using namespace schema_units;
+  add("/collision", "count: count; t_start, t_end: time",
+      "contact events located by the stepper (two disks): onsets, the first onset, the first "
+      "release after it");
+}};
+
+} // namespace
 
 void CollisionObserver::observe(const Sample& s) {
   for (const ContactEvent& e : s.events) {

@@ -2,11 +2,10 @@
 
 #include "src/core/block_stats.hpp"
 
+#include <algorithm>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_fit.h>
 #include <gsl/gsl_multifit_nlinear.h>
-
-#include <algorithm>
 
 namespace granudiff {
 

@@ -38,13 +38,18 @@
 // has all the lags of its range (same weights); the error is sd(block results) / sqrt(K), K >= 2
 // (NaN otherwise). This takes the correlations between lags into account, which the fits' own
 // covariance would not.
-#include "src/scene/observer_params.hpp"
-
 #include <cmath>
 #include <string>
 #include <vector>
 
 namespace granudiff {
+
+// The fit keys of [displacement] (src/observables/displacement.cpp): the window of the D line
+// and the diffusive tolerance.
+struct DiffusionFitParams {
+  double window_t0 = NAN, window_t1 = NAN; // the D window; NaN: the default decade
+  double tolerance = 0.05;                 // on |slope - 1| for not_diffusive
+};
 
 struct DiffusionCurves {
   std::vector<double> t; // lag times

@@ -3,12 +3,101 @@
 #include "src/core/block_stats.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/lag_grid.hpp"
+#include "src/io/file_schema.hpp"
+#include "src/scene/observer_params.hpp"
+#include "src/scene/reader.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace granudiff {
+
+namespace {
+
+const Key kEvery{"displacement.every", derived("run.check_every"),
+                 "sample positions for the displacement moments every k steps, >= 0 (0: none)"};
+const Key kPointsPerDecade{"displacement.points_per_decade", 8,
+                           "lags per decade of the displacement moments, 1 to 20"};
+const Key kFitWindow{"displacement.fit_window",
+                     derived("[] (the decade of lags ending at the longest lag <= run / 16)"),
+                     "[t0, t1]: the lags of the D line fit, 0 < t0 < t1 in time units; t1 also "
+                     "ends the crossover fit"};
+const Key kDiffusiveTolerance{"displacement.diffusive_tolerance", 0.05,
+                              "not_diffusive when the log slope of <d^2> over the fit window "
+                              "differs from 1 by more than max(this, 2 errors); 0 to 1"};
+
+const ObserverSection kSection{"displacement",
+                               "displacement moments and diffusion (group /displacement)",
+                               [](Reader& in, const ObserverContext& c) -> std::any {
+                                 return read_displacement(in, c.check_every);
+                               },
+                               ObserverSection::Commands::every};
+
+// The description of /displacement (src/io/file_schema.hpp).
+const FileSchemaEntries kSchema{[](const FileSchemaEntries::Add& add) {
+  using namespace schema_units;
+  // /displacement: all disks, and small/ (the first N/2) and large/ (the rest).
+  add("/displacement",
+      "lag_time in time units (lag_steps x integrator.dt); d2 in length^2, d4 length^4, d6 "
+      "length^6; every: steps; points_per_decade, samples: count; D, D_error, D_seed, "
+      "D_seed_error: length^2/time; D_fit_range, eta2_fit_range, t_cross: time; slope, "
+      "slope_error, x, x_error, eta2, eta2_error: 1; A, A_error: length^2/time^eta2; "
+      "D_upper_bound: 0 or 1; *definition, species: text",
+      "displacement moments over a logarithmic grid of lags (centre of mass removed) and the "
+      "diffusion numbers fitted to them (README \"Output\", /displacement)");
+  add("/displacement/lag_time", "time", "[lag] lag_steps x integrator.dt");
+  add("/displacement/lag_steps", "steps", "[lag] lag of each point");
+  add("/displacement/origins", "count", "[lag] time origins averaged at each lag");
+  for (const std::string species : {"", "/small", "/large"}) {
+    const std::string p = "/displacement" + species;
+    const std::string of = species.empty()       ? "all disks"
+                           : species == "/small" ? "the small disks (first N/2)"
+                                                 : "the large disks (the rest)";
+    if (!species.empty()) add(p, kGroup, "the moments of " + of + ", on the lags of /displacement");
+    add(p + "/d2", "length^2", "[lag] <d^2>, " + of);
+    add(p + "/d2_error", "length^2", "[lag] error of d2 from the time blocks of origins");
+    add(p + "/d2x", "length^2", "[lag] <d_x^2>, " + of);
+    add(p + "/d2y", "length^2", "[lag] <d_y^2>, " + of);
+    add(p + "/d4", "length^4", "[lag] <d^4>, " + of);
+    add(p + "/d4_error", "length^4", "[lag] error of d4 from the time blocks of origins");
+    add(p + "/d6", "length^6", "[lag] <d^6>, " + of);
+    add(p + "/alpha2", "1", "[lag] non-Gaussian parameter <d^4> / (2 <d^2>^2) - 1 (2D), " + of);
+    add(p + "/d2_raw", "length^2", "[lag] <d^2> without the centre of mass removed, " + of);
+    add(p + "/d4_raw", "length^4", "[lag] <d^4> without the centre of mass removed, " + of);
+  }
+  add("/displacement/blocks",
+      "block_samples: count (samples of displacement.every); definition: text",
+      "means over the origins of each time block, all disks, for refits with the same errors");
+  add("/displacement/blocks/d2", "length^2", "[block, lag] block means of <d^2>");
+  add("/displacement/blocks/d4", "length^4", "[block, lag] block means of <d^4>");
+  add("/displacement/blocks/origins", "count", "[block, lag] origins of each block and lag");
+}};
+
+} // namespace
+
+DisplacementParams read_displacement(Reader& in, std::int64_t check_every) {
+  DisplacementParams p;
+  p.every = in.integer(kEvery, check_every);
+  in.require(p.every >= 0, kEvery, double(p.every), "must be >= 0 steps (0: no observer)");
+  p.points_per_decade = static_cast<int>(in.integer(kPointsPerDecade));
+  in.require(p.points_per_decade >= 1 && p.points_per_decade <= 20, kPointsPerDecade,
+             p.points_per_decade, "must be 1 to 20");
+  const std::vector<double> window = in.array(kFitWindow, std::vector<double>{});
+  if (!window.empty()) {
+    const bool ok =
+        window.size() == 2 && window[0] > 0 && window[1] > window[0] && std::isfinite(window[1]);
+    if (!ok)
+      throw InputError(kFitWindow.name(), in.shown(kFitWindow),
+                       "must be [] or [t0, t1] with 0 < t0 < t1 (time units)");
+    p.fit.window_t0 = window[0];
+    p.fit.window_t1 = window[1];
+  }
+  p.fit.tolerance = in.number(kDiffusiveTolerance);
+  in.require(p.fit.tolerance >= 0 && p.fit.tolerance < 1, kDiffusiveTolerance, p.fit.tolerance,
+             "must be >= 0 and < 1");
+  return p;
+}
 
 // ---- the correlator ----------------------------------------------------------------------------
 

@@ -40,7 +40,6 @@
 // seed's (<d^2> ~ D t, its Eq. x2t).
 #include "src/observables/diffusion_fit.hpp"
 #include "src/observables/observer.hpp"
-#include "src/scene/observer_params.hpp"
 
 #include <array>
 
@@ -91,10 +90,26 @@ private:
   std::vector<std::int64_t> counts_;                 // origins per lag and block
 };
 
+class Reader;
+
+// [displacement]: how often positions are sampled, how dense the lag grid is, and the D fit.
+struct DisplacementParams {
+  std::int64_t every = 100;  // displacement.every: sampling interval in steps (0: no observer)
+  int points_per_decade = 8; // displacement.points_per_decade: lags per decade, 1 to 20
+  // displacement.fit_window = [t0, t1] (0 < t0 < t1, time units; [] or absent: the decade
+  // ending at the longest lag <= run / 16) and displacement.diffusive_tolerance (0 to 1).
+  DiffusionFitParams fit;
+};
+
+// Reads [displacement] (its keys are declared in displacement.cpp; read for every command, so
+// packing and jam files record them too); displacement.every defaults to run.check_every.
+DisplacementParams read_displacement(Reader& in, std::int64_t check_every);
+
 class DisplacementObserver final : public Observer {
 public:
   explicit DisplacementObserver(DisplacementParams p) : params_(p) {}
   std::string name() const override { return "displacement"; }
+  bool lags_in_time() const override { return true; }
   bool wants(std::int64_t step) const override;
   void begin(const ObserverInfo& info, const io::Group* group) override;
   void observe(const Sample& sample) override;

@@ -2,11 +2,60 @@
 
 #include "src/core/box.hpp"
 #include "src/core/errors.hpp"
+#include "src/io/file_schema.hpp"
+#include "src/scene/observer_params.hpp"
+#include "src/scene/reader.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace granudiff {
+
+namespace {
+
+const Key kFieldsIntervals{"fields.intervals",
+                           {540000.0, 2000000.0},
+                           "lengths in steps of the displacement fields from production start; "
+                           "those longer than the run give one field at its end ([]: no /fields)"};
+
+const ObserverSection kSection{
+    "fields", "displacement fields from production start (run only)",
+    [](Reader& in, const ObserverContext&) -> std::any { return read_fields(in); }};
+
+// The description of /fields (src/io/file_schema.hpp).
+const FileSchemaEntries kSchema{[](const FileSchemaEntries::Add& add) {
+  using namespace schema_units;
+  add("/parameters/fields.intervals", "steps", "scene key fields.intervals: the field intervals");
+  add("/fields", kGroup,
+      "displacement fields over each interval of fields.intervals from production start that "
+      "the run reached, and interval_end when an interval is longer than the run");
+  add("/fields/interval_steps", "steps", "[K] length of each field's interval");
+  add("/fields/interval_time", "time", "[K] interval_steps x integrator.dt");
+  add("/fields/interval_end", "interval_steps: steps; interval_time: time; capped: 0 or 1",
+      "the field from production start to the run's end (capped = 1): some interval is longer "
+      "than the run");
+  add("/fields/interval_<k>", "interval_steps: steps; interval_time: time; capped: 0 or 1",
+      "the field over interval k of fields.intervals from production start");
+  add("/fields/interval_<k>/position", "length",
+      "[N, 2] positions at the start, folded into the box");
+  add("/fields/interval_<k>/displacement", "length",
+      "[N, 2] displacements over the interval, unwrapped, centre of mass removed");
+  add("/fields/interval_<k>/species", "1", "[N] 0 small, 1 large");
+  add("/fields/interval_<k>/radius", "length", "[N] radii");
+}};
+
+} // namespace
+
+FieldsParams read_fields(Reader& in) {
+  FieldsParams p;
+  for (double l : in.array(kFieldsIntervals)) {
+    if (!(l > 0 && l == std::floor(l) && l < 9e18))
+      throw InputError(kFieldsIntervals.name(), in.shown(kFieldsIntervals),
+                       "must be positive integers (steps)");
+    p.intervals.push_back(std::int64_t(l));
+  }
+  return p;
+}
 
 bool FieldsObserver::wants(std::int64_t step) const {
   if (step == first_ || (step == last_ && beyond_run())) return true;

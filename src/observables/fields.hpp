@@ -12,9 +12,18 @@
 //   [K], interval_time [K].
 // The checkpoint holds the positions at t0 and the fields already complete.
 #include "src/observables/observer.hpp"
-#include "src/scene/observer_params.hpp"
 
 namespace granudiff {
+
+class Reader;
+
+// [fields]: the displacement field of every disk over intervals from production start.
+struct FieldsParams {
+  std::vector<std::int64_t> intervals; // steps, each capped at run.steps (empty: no /fields)
+};
+
+// Reads [fields] (keys declared in fields.cpp).
+FieldsParams read_fields(Reader& in);
 
 class FieldsObserver final : public Observer {
 public:

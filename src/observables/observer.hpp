@@ -15,8 +15,9 @@
 //    written its data).
 //  - summary(into): once at the end of production, after write: the observer's own part of the
 //    run's summary (src/observables/observer_summary.hpp), if it has one.
-// Adding an observable: one file pair here, one row in src/observables/registry.cpp, and its
-// name and keys in src/scene/observer_params.cpp (README "How the code is organised").
+// Adding an observable: one file pair here (the class; its keys, its ObserverSection and the
+// description of its group, FileSchemaEntries, in its .cpp) and one row in
+// src/observables/registry.cpp (README "How the code is organised").
 #include "models/model.hpp"
 #include "src/core/archive.hpp"
 #include "src/core/contact_event.hpp"
@@ -52,6 +53,8 @@ public:
   virtual std::string name() const = 0; // also its output group
   virtual bool wants(std::int64_t step) const = 0;
   virtual bool needs_forces() const { return false; }
+  // Whether its output holds lag times, lag steps x dt: a production then needs one dt.
+  virtual bool lags_in_time() const { return false; }
   virtual void begin(const ObserverInfo& info, const io::Group* group) { (void)info, (void)group; }
   virtual void observe(const Sample& sample) = 0;
   virtual void save(Archive& out) const = 0;

@@ -1,12 +1,94 @@
 #include "src/observables/pdf.hpp"
 
 #include "src/core/errors.hpp"
-#include "src/observables/displacement.hpp"
+#include "src/core/lag_grid.hpp"
+#include "src/io/file_schema.hpp"
+#include "src/scene/observer_params.hpp"
+#include "src/scene/reader.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace granudiff {
+
+namespace {
+
+const Key kPdfEvery{"pdf.every", derived("run.check_every"),
+                    "sampling interval of the displacement PDFs in steps, >= 0 (0: no /pdf)"};
+const Key kPdfLags{"pdf.lags",
+                   derived("the half-decade points of the /displacement lag grid from 10 "
+                           "samples on, multiples of pdf.every"),
+                   "lags in steps: increasing positive multiples of pdf.every (a lag longer than "
+                   "the run is written once a run reaches it)"};
+
+// The default lags: the points 0, ppd / 2, ppd, 3 ppd / 2, ... of the /displacement lag grid
+// (DisplacementCorrelator::lag_grid) from 10 samples of displacement.every on, in steps, that
+// are multiples of pdf.every, up to 1e10 steps: independent of run.steps, so that a run extended
+// to a longer length has the lags of the longer run (README "Extending a run").
+std::vector<double> default_lags(const DisplacementParams& d, std::int64_t every) {
+  const std::int64_t unit = d.every > 0 ? d.every : every;
+  std::vector<double> out;
+  for (int m = 2;; ++m) {
+    const int i = int(std::lround(m * d.points_per_decade / 2.0));
+    const std::int64_t samples = lag_grid_point(i, d.points_per_decade);
+    const double lag = double(samples) * double(unit);
+    if (lag > 1e10) return out;
+    if (samples >= 10 && std::int64_t(lag) % every == 0 && (out.empty() || lag > out.back()))
+      out.push_back(lag);
+  }
+}
+
+const ObserverSection kSection{"pdf", "displacement distributions P(d_x, t), P(d_y, t) (run only)",
+                               [](Reader& in, const ObserverContext& c) -> std::any {
+                                 return read_pdf(in, read_displacement(in, c.check_every),
+                                                 c.check_every);
+                               }};
+
+// The description of /pdf (src/io/file_schema.hpp).
+const FileSchemaEntries kSchema{[](const FileSchemaEntries::Add& add) {
+  using namespace schema_units;
+  add("/parameters/pdf.lags", "steps", "scene key pdf.lags: the PDF lags");
+  add("/pdf", "every: steps; origins_per_window: count; isotropy_max: 1; moments_definition: text",
+      "single-disk displacement PDFs P(d_x, t), P(d_y, t), centre of mass removed, time-origin "
+      "averaged, at the lags the run reached (README \"/pdf in detail\")");
+  add("/pdf/lag_steps", "steps", "[L] lag of each PDF");
+  add("/pdf/lag_time", "time", "[L] lag_steps x integrator.dt");
+  add("/pdf/origins", "count", "[L] time origins of each lag");
+  add("/pdf/samples", "count", "[L] displacements per component: origins x N");
+  add("/pdf/scale", "length", "[L] sigma_L, rms component of the first origin: the bins' unit");
+  add("/pdf/bin_edges", "length", "[L, 121] bin edges, +-sigma_L u_k");
+  add("/pdf/x", "1/length", "[L, 120] density of d_x (unit area when nothing is outside)");
+  add("/pdf/y", "1/length", "[L, 120] density of d_y (unit area when nothing is outside)");
+  add("/pdf/counts_x", "count", "[L, 120] raw counts of d_x");
+  add("/pdf/counts_y", "count", "[L, 120] raw counts of d_y");
+  add("/pdf/outside_x", "count", "[L] d_x beyond the last edge");
+  add("/pdf/outside_y", "count", "[L] d_y beyond the last edge");
+  add("/pdf/isotropy", "1", "[L] largest |c_x - c_y| / sqrt(c_x + c_y) over the bins");
+  add("/pdf/d2x", "length^2", "[L] <d_x^2> of the same displacements, exact");
+  add("/pdf/d2y", "length^2", "[L] <d_y^2> of the same displacements, exact");
+  add("/pdf/d4x", "length^4", "[L] <d_x^4> of the same displacements, exact");
+  add("/pdf/d4y", "length^4", "[L] <d_y^4> of the same displacements, exact");
+  add("/pdf/lags_not_reached", "steps", "lags of pdf.lags longer than the run");
+}};
+
+} // namespace
+
+PdfParams read_pdf(Reader& in, const DisplacementParams& displacement, std::int64_t check_every) {
+  PdfParams p;
+  p.every = in.integer(kPdfEvery, check_every);
+  in.require(p.every >= 0, kPdfEvery, double(p.every), "must be >= 0 (0: no /pdf)");
+  if (p.every == 0) return p;
+  const std::vector<double> lags = in.array(kPdfLags, default_lags(displacement, p.every));
+  for (double l : lags) {
+    const std::string allowed =
+        "must be increasing multiples of pdf.every = " + std::to_string(p.every);
+    if (!(l > 0 && l == std::floor(l) && l < 9e18) || std::int64_t(l) % p.every != 0 ||
+        (!p.lags.empty() && std::int64_t(l) <= p.lags.back()))
+      throw InputError(kPdfLags.name(), in.shown(kPdfLags), allowed);
+    p.lags.push_back(std::int64_t(l));
+  }
+  return p;
+}
 
 std::vector<double> PdfObserver::unit_edges() {
   const double h = 0.075, a = 0.05 / h;

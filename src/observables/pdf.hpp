@@ -33,17 +33,28 @@
 // bin_edges [L, 121], x, y [L, 120], counts_x, counts_y [L, 120], outside_x, outside_y [L],
 // isotropy [L], d2x, d2y, d4x, d4y [L], lags_not_reached; attributes every, origins_per_window (K),
 // isotropy_max (over lags).
+#include "src/observables/displacement.hpp"
 #include "src/observables/observer.hpp"
-#include "src/scene/observer_params.hpp"
 
 #include <deque>
 
 namespace granudiff {
 
+// [pdf]: P(d_x, t), P(d_y, t) of single-disk displacements relative to the centre of mass.
+struct PdfParams {
+  std::int64_t every = 0;         // sampling interval in steps (0: no /pdf)
+  std::vector<std::int64_t> lags; // lag steps, increasing positive multiples of every
+};
+
+// Reads [pdf] (keys declared in pdf.cpp): its defaults depend on [displacement] and
+// run.check_every; defaults are recorded. InputError naming the key otherwise.
+PdfParams read_pdf(Reader& in, const DisplacementParams& displacement, std::int64_t check_every);
+
 class PdfObserver final : public Observer {
 public:
   explicit PdfObserver(const PdfParams& params);
   std::string name() const override { return "pdf"; }
+  bool lags_in_time() const override { return true; }
   bool wants(std::int64_t step) const override;
   void begin(const ObserverInfo& info, const io::Group* group) override;
   void observe(const Sample& sample) override;

@@ -15,8 +15,9 @@ namespace {
 using Made = std::unique_ptr<Observer>;
 
 // One row per observer, in the order they see each step and write their groups: its name (in
-// run.observers, src/scene/observer_params.cpp, and its output group), and how it is made from
-// its parameters (null where its own keys switch it off).
+// run.observers and its output group), and how it is made from its parameters (null where its
+// own keys switch it off); an observer with keys reads them itself (its ObserverSection), and
+// its row takes them from ObserverParams::section.
 struct Row {
   const char* name;
   bool chosen_by_list; // run.observers lists it; else its own keys alone decide
@@ -35,18 +36,21 @@ const Row kRows[] = {
      }},
     {"pdf", true,
      [](const ObserverParams& s) -> Made {
-       if (s.pdf.every == 0 || s.pdf.lags.empty()) return nullptr;
-       return std::make_unique<PdfObserver>(s.pdf);
+       const auto& p = s.section<PdfParams>("pdf");
+       if (p.every == 0 || p.lags.empty()) return nullptr;
+       return std::make_unique<PdfObserver>(p);
      }},
     {"traces", true,
      [](const ObserverParams& s) -> Made {
-       if (s.traces.every == 0) return nullptr;
-       return std::make_unique<TracesObserver>(s.traces);
+       const auto& p = s.section<TracesParams>("traces");
+       if (p.every == 0) return nullptr;
+       return std::make_unique<TracesObserver>(p);
      }},
     {"fields", true,
      [](const ObserverParams& s) -> Made {
-       if (s.fields.intervals.empty()) return nullptr;
-       return std::make_unique<FieldsObserver>(s.fields);
+       const auto& p = s.section<FieldsParams>("fields");
+       if (p.intervals.empty()) return nullptr;
+       return std::make_unique<FieldsObserver>(p);
      }},
     {"collision", false,
      [](const ObserverParams& s) -> Made {
@@ -55,8 +59,9 @@ const Row kRows[] = {
      }},
     {"displacement", true,
      [](const ObserverParams& s) -> Made {
-       if (s.displacement.every == 0) return nullptr;
-       return std::make_unique<DisplacementObserver>(s.displacement);
+       const auto& p = s.section<DisplacementParams>("displacement");
+       if (p.every == 0) return nullptr;
+       return std::make_unique<DisplacementObserver>(p);
      }},
 };
 
@@ -77,5 +82,10 @@ std::vector<std::string> listable_observers() {
     if (row.chosen_by_list) out.push_back(row.name);
   return out;
 }
+
+namespace {
+// What run.observers accepts (src/scene/observer_params.hpp): the rows above.
+const ListableObservers kListable{listable_observers()};
+} // namespace
 
 } // namespace granudiff

@@ -14,8 +14,8 @@ namespace granudiff {
 // interval key is 0 is left out.
 std::vector<std::unique_ptr<Observer>> make_observers(const ObserverParams& params);
 
-// The names of the registry's rows that run.observers chooses, in its order (a test checks that
-// they are the scene's observer_names()).
+// The names of the registry's rows that run.observers chooses, in its order: what run.observers
+// accepts (the registry registers them, src/scene/observer_params.hpp: ListableObservers).
 std::vector<std::string> listable_observers();
 
 } // namespace granudiff

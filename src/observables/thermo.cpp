@@ -1,6 +1,28 @@
 #include "src/observables/thermo.hpp"
 
+#include "src/io/file_schema.hpp"
+
 namespace granudiff {
+
+namespace {
+
+// The description of /thermo (src/io/file_schema.hpp).
+const FileSchemaEntries kSchema{[](const FileSchemaEntries::Add& add) {
+  using namespace schema_units;
+  add("/thermo", kGroup,
+      "thermo series, one sample every run.check_every absolute steps of production");
+  add("/thermo/step", "steps", "absolute step of each sample");
+  add("/thermo/time", "time", "simulated time of each sample");
+  add("/thermo/temperature", kEnergy, "T = sum m v^2 / (2 N), translation");
+  add("/thermo/pressure", kPressure, "pressure: kinetic + contact virial, per unit area");
+  add("/thermo/pressure_over_kn", kReducedPressure, "pressure / Kn");
+  add("/thermo/pressure_contact", kPressure, "contact (virial) part of the pressure");
+  add("/thermo/contact_number", "1", "contacts per disk, 2 x touching pairs / N");
+  add("/thermo/kinetic_energy", kEnergy, "kinetic energy per disk, translation and spin");
+  add("/thermo/elastic_energy", kEnergy, "elastic energy per disk, Hertz + Mindlin");
+}};
+
+} // namespace
 
 ThermoSample measure_thermo(const State& state, const Model& model, const Forces& forces) {
   const Particles& p = model.particles();

@@ -1,11 +1,47 @@
 #include "src/observables/traces.hpp"
 
 #include "src/core/rng.hpp"
+#include "src/io/file_schema.hpp"
+#include "src/scene/observer_params.hpp"
+#include "src/scene/reader.hpp"
 
 #include <algorithm>
 #include <numeric>
 
 namespace granudiff {
+
+namespace {
+
+const Key kTracesEvery{"traces.every", derived("run.check_every"),
+                       "sampling interval of the 50 single-disk traces in steps, >= 0 (0: no "
+                       "/traces)"};
+
+const ObserverSection kSection{"traces", "squared displacements of 50 single disks (run only)",
+                               [](Reader& in, const ObserverContext& c) -> std::any {
+                                 return read_traces(in, c.check_every);
+                               }};
+
+// The description of /traces (src/io/file_schema.hpp).
+const FileSchemaEntries kSchema{[](const FileSchemaEntries::Add& add) {
+  using namespace schema_units;
+  add("/traces", "every: steps",
+      "squared displacements of K = min(50, N) disks chosen by run.seed, every traces.every "
+      "steps from production start t0");
+  add("/traces/disk", "index", "[K] the disks traced");
+  add("/traces/time", "time", "[F] simulated time of each record");
+  add("/traces/step", "steps", "[F] absolute step of each record");
+  add("/traces/d2", "length^2", "[F, K] |r_i(t) - r_i(t0) - (R(t) - R(t0))|^2, R centre of mass");
+  add("/traces/d2_raw", "length^2", "[F, K] |r_i(t) - r_i(t0)|^2");
+}};
+
+} // namespace
+
+TracesParams read_traces(Reader& in, std::int64_t check_every) {
+  TracesParams p;
+  p.every = in.integer(kTracesEvery, check_every);
+  in.require(p.every >= 0, kTracesEvery, double(p.every), "must be >= 0 (0: no /traces)");
+  return p;
+}
 
 std::vector<int> choose_trace_disks(std::uint64_t seed, int n, int count) {
   const CounterRng rng(seed, Stream::traces);

@@ -10,7 +10,6 @@
 // in the checkpoint's copy of the output), so a resumed run appends exactly what the
 // uninterrupted one would. Without a file it keeps nothing.
 #include "src/observables/observer.hpp"
-#include "src/scene/observer_params.hpp"
 
 #include <optional>
 
@@ -18,6 +17,16 @@ namespace granudiff {
 
 // The K = min(count, n) disks of the traces, from (seed, Stream::traces), increasing.
 std::vector<int> choose_trace_disks(std::uint64_t seed, int n, int count = 50);
+
+class Reader;
+
+// [traces]: squared displacements of 50 disks (fewer if N < 50) chosen by run.seed.
+struct TracesParams {
+  std::int64_t every = 0; // sampling interval in steps (0: no /traces)
+};
+
+// Reads [traces] (keys declared in traces.cpp); traces.every defaults to run.check_every.
+TracesParams read_traces(Reader& in, std::int64_t check_every);
 
 class TracesObserver final : public Observer {
 public:

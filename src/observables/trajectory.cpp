@@ -1,6 +1,24 @@
 #include "src/observables/trajectory.hpp"
 
+#include "src/io/file_schema.hpp"
+
 namespace granudiff {
+
+namespace {
+
+// The description of /trajectory (src/io/file_schema.hpp).
+const FileSchemaEntries kSchema{[](const FileSchemaEntries::Add& add) {
+  using namespace schema_units;
+  add("/trajectory", kGroup,
+      "frames at production start and every run.trajectory_every absolute steps");
+  add("/trajectory/time", "time", "[F] simulated time of each frame");
+  add("/trajectory/step", "steps", "[F] absolute step of each frame");
+  add("/trajectory/position", "length", "[F, N, 2] positions, unwrapped");
+  add("/trajectory/velocity", "length/time", "[F, N, 2] velocities");
+  add("/trajectory/omega", "1/time", "[F, N] spins, counter-clockwise positive");
+}};
+
+} // namespace
 
 void TrajectoryObserver::begin(const ObserverInfo& info, const io::Group* group) {
   first_ = info.first_step;

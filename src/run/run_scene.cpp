@@ -59,11 +59,16 @@ private:
   void step_once();
   void check_stability(std::int64_t step);
   std::string continue_advice(double dt) const;
-  // Whether production has /displacement or /pdf, whose lag times are lag steps x dt.
-  bool lag_observers() const {
-    const ObserverParams p = scene_.observer_params();
-    return (p.listed("displacement") && p.displacement.every > 0) ||
-           (p.listed("pdf") && p.pdf.every > 0);
+  // The groups of production whose lag times are lag steps x dt ("/displacement and /pdf"; ""
+  // if none): they need one dt per production.
+  std::string lag_observers() const {
+    std::vector<std::string> names;
+    for (const auto& ob : make_observers(scene_.observer_params()))
+      if (ob->lags_in_time()) names.push_back("/" + ob->name());
+    std::string out;
+    for (std::size_t k = 0; k < names.size(); ++k)
+      out += (k == 0 ? "" : k + 1 == names.size() ? " and " : ", ") + names[k];
+    return out;
   }
   void observe();
   void save_checkpoint();
@@ -189,12 +194,11 @@ void Runner::resume(const CheckpointContent& c) {
   const double dt_before = checkpoint_dt(c.scene);
   if (dt_before != scene_.integrator.dt) {
     // Lag times of /displacement and /pdf are lag steps x dt: one dt per production.
-    if (stage_ == production && lag_observers())
+    if (const std::string lags = lag_observers(); stage_ == production && !lags.empty())
       throw InputError("integrator.dt", fmt("%.10g", scene_.integrator.dt),
                        "may differ from the checkpoint's " + fmt("%.10g", dt_before) +
-                           " only before production or without /displacement and /pdf (their "
-                           "lag times are steps x dt); the checkpoint " +
-                           checkpoint_ +
+                           " only before production or without " + lags +
+                           " (their lag times are steps x dt); the checkpoint " + checkpoint_ +
                            " is in production: start a new run from it with initial.from");
     dt_changes_.insert(dt_changes_.end(), {double(resumed_at_), dt_before, scene_.integrator.dt});
     log(fmt("granudiff: integrator.dt changed from %.10g to %.10g at step %.0f", dt_before,
@@ -341,11 +345,11 @@ std::string Runner::continue_advice(double dt) const {
   if (o_.out.empty() || checkpoint_step_ < 0)
     return "run again with " + set + " (no checkpoint to continue from)";
   const std::string at = " (step " + std::to_string(checkpoint_step_) + ")";
-  if (checkpoint_stage_ == production && lag_observers() && !scene_.periodic)
-    return "run again with " + set +
-           " (the checkpoint is in production with /displacement or "
-           "/pdf, whose lag times need one dt, and a start file must be periodic)";
-  if (checkpoint_stage_ == production && lag_observers()) {
+  const std::string lags = checkpoint_stage_ == production ? lag_observers() : "";
+  if (!lags.empty() && !scene_.periodic)
+    return "run again with " + set + " (the checkpoint is in production with " + lags +
+           ", whose lag times need one dt, and a start file must be periodic)";
+  if (!lags.empty()) {
     // The keys of a start that exclude initial.from (the checkpoint gives box and state).
     std::string unset;
     for (const char* key : {"system.box", "initial.position", "initial.placement",

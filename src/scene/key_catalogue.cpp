@@ -6,32 +6,35 @@
 #include <algorithm>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 namespace granudiff {
 
 namespace {
 
-const std::vector<std::pair<std::string, std::string>> kSections = {
-    {"system", "the disks and their box"},
-    {"contact", "the contact law"},
-    {"agitation", "background damping and random kicks (section absent: neither)"},
-    {"initial", "where the disks start"},
-    {"integrator", "the stepper"},
-    {"neighbours", "the Verlet list"},
-    {"run", "steps, seed, output"},
-    {"pdf", "displacement distributions P(d_x, t), P(d_y, t) (run only)"},
-    {"traces", "squared displacements of 50 single disks (run only)"},
-    {"fields", "displacement fields from production start (run only)"},
-    {"prepare", "quasistatic compression to system.phi"},
-    {"jam", "the jamming point (granudiff jam)"},
-    {"displacement", "displacement moments and diffusion (group /displacement)"},
-};
+// The scene's own sections, in listing order; the sections of other modules (the observers')
+// follow in declaration order (SceneSection).
+std::vector<std::pair<std::string, std::string>>& sections() {
+  static std::vector<std::pair<std::string, std::string>> all = {
+      {"system", "the disks and their box"},
+      {"contact", "the contact law"},
+      {"agitation", "background damping and random kicks (section absent: neither)"},
+      {"initial", "where the disks start"},
+      {"integrator", "the stepper"},
+      {"neighbours", "the Verlet list"},
+      {"run", "steps, seed, output"},
+      {"prepare", "quasistatic compression to system.phi"},
+      {"jam", "the jamming point (granudiff jam)"},
+  };
+  return all;
+}
 
 std::size_t section_rank(const std::string& section) {
-  for (std::size_t k = 0; k < kSections.size(); ++k)
-    if (kSections[k].first == section) return k;
-  return kSections.size();
+  const auto& all = sections();
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (all[k].first == section) return k;
+  return all.size();
 }
 
 // The declared keys in listing order: by section; in a section the keys that always apply
@@ -53,7 +56,7 @@ std::vector<const KeyInfo*> ordered_keys() {
 } // namespace
 
 bool is_scene_section(const std::string& section) {
-  return section_rank(section) != kSections.size();
+  return section_rank(section) != sections().size();
 }
 
 std::string allowed_in(const std::string& section) {
@@ -65,7 +68,7 @@ std::string allowed_in(const std::string& section) {
 
 std::string section_names() {
   std::string out;
-  for (const auto& [name, what] : kSections)
+  for (const auto& [name, what] : sections())
     out += (out.empty() ? "" : ", ") + name;
   return out;
 }
@@ -95,7 +98,12 @@ std::vector<std::string> scene_keys() {
 }
 
 const std::vector<std::pair<std::string, std::string>>& scene_sections() {
-  return kSections;
+  return sections();
+}
+
+SceneSection::SceneSection(std::string name, std::string description) {
+  if (is_scene_section(name)) throw std::logic_error("scene section declared twice: " + name);
+  sections().emplace_back(std::move(name), std::move(description));
 }
 
 std::string describe_scene_keys() {
@@ -108,7 +116,7 @@ std::string describe_scene_keys() {
   default_width = std::min<std::size_t>(default_width, 24);
   std::ostringstream out;
   out << "Scene keys (section.key, default, meaning); README \"Scene keys\" explains them.\n";
-  for (const auto& [section, what] : kSections) {
+  for (const auto& [section, what] : sections()) {
     std::vector<std::string> files;
     for (const KeyInfo* k : keys)
       if (k->section() == section && std::find(files.begin(), files.end(), k->file) == files.end())

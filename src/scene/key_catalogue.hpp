@@ -10,6 +10,14 @@
 
 namespace granudiff {
 
+// A section of another module (an observer's, src/observables/), declared at namespace scope in
+// the file that declares its keys: constructing it registers the section, listed after the
+// scene's own in declaration order.
+class SceneSection {
+public:
+  SceneSection(std::string name, std::string description);
+};
+
 // All keys a scene may contain, as "section.key" (the declared keys, in listing order).
 std::vector<std::string> scene_keys();
 // The sections of a scene, in order, with one line on each.

@@ -1,10 +1,13 @@
 #pragma once
-// The scene's choice of observers, run.observers, and the sections of the observers: [displacement]
-// (src/observables/displacement.hpp and its D fit, diffusion_fit.hpp), [pdf] (pdf.hpp), [traces]
-// (traces.hpp) and [fields] (fields.hpp): their parameters and readers. The keys are declared in
-// observer_params.cpp.
-#include <cmath>
+// What the scene holds of the observers: run.observers, and the observers' own sections
+// ([displacement], [pdf], ...). Each observer's file (src/observables/) declares its keys and
+// registers its section's reader (ObserverSection); the scene calls every registered reader
+// while it is parsed, so a bad key stops a run before anything is written, and keeps what each
+// returns for the observer's factory (src/observables/registry.cpp). The names run.observers may
+// list are the registry's (ListableObservers). README "Observers".
+#include <any>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -12,52 +15,32 @@ namespace granudiff {
 
 class Reader;
 
-// The fit keys of [displacement]: the window of the D line and the diffusive tolerance.
-struct DiffusionFitParams {
-  double window_t0 = NAN, window_t1 = NAN; // the D window; NaN: the default decade
-  double tolerance = 0.05;                 // on |slope - 1| for not_diffusive
+// What a section reader may know besides its own keys.
+struct ObserverContext {
+  std::int64_t check_every = 100; // run.check_every: the default sampling interval
 };
 
-// [displacement]: how often positions are sampled, how dense the lag grid is, and the D fit.
-struct DisplacementParams {
-  std::int64_t every = 100;  // displacement.every: sampling interval in steps (0: no observer)
-  int points_per_decade = 8; // displacement.points_per_decade: lags per decade, 1 to 20
-  // displacement.fit_window = [t0, t1] (0 < t0 < t1, time units; [] or absent: the decade
-  // ending at the longest lag <= run / 16) and displacement.diffusive_tolerance (0 to 1).
-  DiffusionFitParams fit;
+// An observer's section, declared at namespace scope in the observer's .cpp beside its keys:
+// its name, one line for `granudiff keys`, and its reader, which validates the keys (InputError
+// naming the key otherwise) and returns the observer's parameters. Read for `granudiff run`
+// only, or for every command (its keys are then also recorded in packing and jam files).
+class ObserverSection {
+public:
+  using Read = std::any (*)(Reader& in, const ObserverContext& context);
+  enum class Commands { run, every };
+  ObserverSection(std::string name, std::string description, Read read,
+                  Commands commands = Commands::run);
 };
 
-// Reads [displacement]; displacement.every defaults to run.check_every.
-DisplacementParams read_displacement(Reader& in, std::int64_t check_every);
-
-// [pdf]: P(d_x, t), P(d_y, t) of single-disk displacements relative to the centre of mass.
-struct PdfParams {
-  std::int64_t every = 0;         // sampling interval in steps (0: no /pdf)
-  std::vector<std::int64_t> lags; // lag steps, increasing positive multiples of every
+// The names run.observers may list, in the registry's order; registered once, by the registry.
+class ListableObservers {
+public:
+  explicit ListableObservers(std::vector<std::string> names);
 };
-
-// [traces]: squared displacements of 50 disks (fewer if N < 50) chosen by run.seed.
-struct TracesParams {
-  std::int64_t every = 0; // sampling interval in steps (0: no /traces)
-};
-
-// [fields]: the displacement field of every disk over intervals from production start.
-struct FieldsParams {
-  std::vector<std::int64_t> intervals; // steps, each capped at run.steps (empty: no /fields)
-};
-
-// The observers run.observers may list, in the order of the registry: thermo, pdf, traces,
-// fields, displacement (README "Observers"). The trajectory (run.trajectory_every) and the
-// two-disk contact record (/collision) are not chosen there.
 const std::vector<std::string>& observer_names();
 
-// run.observers: the observers of production, each name at most once ([] none; absent:
-// ["thermo"]). InputError naming the key, the value and the allowed names otherwise.
-std::vector<std::string> read_observers(Reader& in);
-
-// Which observers a run's production stage has, and their parameters (the registry's input,
-// src/observables/registry.hpp). A listed observer whose own interval key is 0 (pdf.every = 0,
-// ...) is still off, as before run.observers existed.
+// Which observers a run's production stage has, and their parameters (the registry's input).
+// A listed observer whose own interval key is 0 (pdf.every = 0, ...) is still off.
 struct ObserverParams {
   std::vector<std::string> observers; // run.observers
   bool listed(const std::string& name) const {
@@ -68,16 +51,20 @@ struct ObserverParams {
   std::int64_t check_every = 100;    // /thermo: every run.check_every steps
   std::int64_t trajectory_every = 0; // /trajectory: every run.trajectory_every steps (0: none)
   bool collisions = false;           // /collisions: the two-disk scenes' contact events
-  DisplacementParams displacement;
-  PdfParams pdf;
-  TracesParams traces;
-  FieldsParams fields;
+  std::map<std::string, std::any> sections; // by section: what its reader returned
+  // The parameters of section `name`, of the type its reader returns.
+  template <class Params> const Params& section(const std::string& name) const {
+    return std::any_cast<const Params&>(sections.at(name));
+  }
 };
 
-// Read and validate with the run's length and check interval (the defaults depend on them);
-// defaults are recorded. InputError naming the key otherwise.
-PdfParams read_pdf(Reader& in, const DisplacementParams& displacement, std::int64_t check_every);
-TracesParams read_traces(Reader& in, std::int64_t check_every);
-FieldsParams read_fields(Reader& in);
+// run.observers: the observers of production, each name at most once ([] none; absent:
+// ["thermo"]). InputError naming the key, the value and the allowed names otherwise.
+std::vector<std::string> read_observers(Reader& in);
+
+// Every registered section's parameters: the sections of every command, and with `run` those of
+// the run too; defaults are recorded.
+std::map<std::string, std::any> read_observer_sections(Reader& in, const ObserverContext& context,
+                                                       bool run);
 
 } // namespace granudiff

@@ -261,15 +261,10 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
   s.checkpoint_every = in.integer(kCheckpointEvery);
   in.require(s.checkpoint_every >= 0, kCheckpointEvery, double(s.checkpoint_every),
              "must be >= 0 (0: no checkpoints)");
-  s.displacement = read_displacement(in, s.check_every);
   s.equilibrate = in.integer(kEquilibrate);
   in.require(s.equilibrate >= 0, kEquilibrate, double(s.equilibrate), "must be >= 0 steps");
-  if (run) {
-    s.observers = read_observers(in);
-    s.pdf = read_pdf(in, s.displacement, s.check_every);
-    s.traces = read_traces(in, s.check_every);
-    s.fields = read_fields(in);
-  }
+  if (run) s.observers = read_observers(in);
+  s.observer_sections = read_observer_sections(in, ObserverContext{s.check_every}, run);
   // The calibration record compares the production temperature (/thermo) with its target.
   if (run && s.agitation && s.agitation->calibration &&
       std::find(s.observers.begin(), s.observers.end(), "thermo") == s.observers.end())

@@ -3,15 +3,18 @@
 // section's parameters and reader live in src/scene/ (README "How the code is organised"):
 // scene.cpp ([system], [contact], [agitation], [initial], [neighbours], [run]),
 // stepper_params ([integrator]), prepare_params ([prepare], [jam]), calibration_params (the
-// calibration keys of [agitation]), observer_params ([displacement], [pdf], [traces],
-// [fields]); each key is declared once (src/scene/reader.hpp: Key) with its default and meaning.
+// calibration keys of [agitation]), observer_params (run.observers; the observers' own sections,
+// [displacement], [pdf], ..., are read by the readers their files register); each key is
+// declared once (src/scene/reader.hpp: Key) with its default and meaning.
 // key_catalogue lists them (`granudiff keys`) and refuses unknown ones; scene_edits applies
 // --set and --unset; README "Scene keys" explains the keys. Errors throw InputError naming the
 // key, the value and what is allowed. Only the run layer (src/run/run_scene.hpp) and the
 // command line read a Scene: every other part gets its own parameters, built from it there
 // (model_params(), observer_params(), and the run layer's simulation_params and packing_params).
 #include <Eigen/Core>
+#include <any>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -61,13 +64,9 @@ struct Scene {
   std::int64_t trajectory_every = 0;
   std::int64_t check_every = 100;
   std::int64_t checkpoint_every = 0, equilibrate = 0; // run.checkpoint_every, run.equilibrate
-  // [displacement] (src/observables/displacement.cpp)
-  DisplacementParams displacement;
-  // run.observers, [pdf], [traces], [fields] (run only; src/scene/observer_params.hpp)
+  // run.observers (run only) and the observers' sections, by name (src/scene/observer_params.hpp)
   std::vector<std::string> observers;
-  PdfParams pdf;
-  TracesParams traces;
-  FieldsParams fields;
+  std::map<std::string, std::any> observer_sections;
   // [prepare], [jam]
   PrepareParams prepare;
   JamParams jam;
@@ -82,7 +81,7 @@ struct Scene {
   }
   // The observers' parameters (two-disk scenes record their contact events).
   ObserverParams observer_params() const {
-    return {observers, check_every, trajectory_every, n == 2, displacement, pdf, traces, fields};
+    return {observers, check_every, trajectory_every, n == 2, observer_sections};
   }
   // Total area of the disks (N/2 small, N - N/2 large).
   double disk_area() const;
