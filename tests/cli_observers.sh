@@ -80,7 +80,8 @@ refused_resume() {
   echo "ran: $name -> $status: $(cat "$name.err")"
 }
 refused_resume resume-other --set 'run.observers=["thermo", "pdf"]'
-# The same checkpoint as if written before run.observers existed: the key taken out of its scene.
+# The same checkpoint as if written before run.observers and contact.normal existed: the keys
+# taken out of its scene (it resumes as the Hertz law it was).
 /usr/bin/python3 - <<'PY' || fail "could not edit the checkpoint's scene"
 import h5py, re
 path = "ext.checkpoint.h5"
@@ -92,6 +93,9 @@ with h5py.File(path, "r+") as f:
     text = text.decode() if isinstance(text, bytes) else text
     kept = re.sub(r'^observers = .*\n', "", text, flags=re.M)
     assert kept != text
+    without_law = re.sub(r'^normal = ["\x27]hertz["\x27]\n', "", kept, flags=re.M)
+    assert without_law != kept
+    kept = without_law
     f["checkpoint"].attrs["scene"] = kept
 h = 1469598103934665603
 for b in open(path, "rb").read():

@@ -153,3 +153,18 @@ TEST_CASE("packing file: a run starts from the packing's box, positions and hist
              Contains("initial.from") && Contains("no such file"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("preparation key: the Hertz law keeps the keys of packings from before contact.normal",
+          "[prepare]") {
+  // Reference: the key of the same resolved scene with contact.normal taken out, as a packing
+  // written before the key existed computed it; another law must change the key.
+  const std::string text = "[system]\nn = 10\nphi = 0.5\n[run]\nseed = 3\n";
+  const Scene hertz = parse_scene(text, {}, "test", ScenePurpose::prepare);
+  toml::table before = hertz.resolved;
+  before["contact"].as_table()->erase("normal");
+  CHECK(preparation_key(hertz.resolved) == preparation_key(before));
+  const Scene hooke =
+      parse_scene(text + "[contact]\nnormal = \"hooke\"\n", {}, "test", ScenePurpose::prepare);
+  CHECK(preparation_key(hooke.resolved) != preparation_key(before));
+  CHECK(preparation_key(hooke.resolved).find("contact.normal=") != std::string::npos);
+}

@@ -217,6 +217,44 @@ TEST_CASE("Elastic head-on Hertz impact: delta_max and t_c against the closed fo
   }
 }
 
+// contact.normal = "hooke": m_eff delta'' = -Kn delta is a half period of the oscillator of
+// omega = sqrt(Kn / m_eff), so delta_max = v0 / omega and t_c = pi / omega at every v0 (exact).
+TEST_CASE("Elastic head-on Hooke impact: delta_max = v0 / omega and t_c = pi / omega (0.5%), "
+          "restitution 1 (1e-4), energy (1/2) Kn delta^2, at 2000 steps per contact (verlet)",
+          "[two_disk][normal][hooke]") {
+  const double omega = std::sqrt(kKn / kMeff);
+  for (const double v0 : {0.5, 2.0, 10.0}) {
+    DYNAMIC_SECTION("v0 = " << v0) {
+      const double tc = M_PI / omega, dmax = v0 / omega, dt = tc / 2000;
+      for (const double phase : kPhases) {
+        TwoDisk p = head_on(v0, 0.0, dt, "verlet", phase);
+        p.normal = "hooke";
+        const Outcome o = simulate(p, 100000);
+        CAPTURE(phase);
+        REQUIRE(o.c.separated);
+        CHECK(o.c.max_overlap == Approx(dmax).epsilon(5e-3));
+        CHECK(o.c.t_end - o.c.t_start == Approx(tc).epsilon(5e-3));
+        CHECK(std::abs(o.e - 1) < 1e-4);
+      }
+      // The law's energy through the model: kinetic + (1/2) Kn delta^2 is conserved through the
+      // contact to 1e-5 (verlet's energy error at 2000 steps per contact; a wrong potential,
+      // (2/5) Kn delta^2, would change it by 10% of the impact energy at the deepest point).
+      TwoDisk p = head_on(v0, 0.0, dt, "verlet", 0.5);
+      p.normal = "hooke";
+      Simulation sim = granudiff::build_simulation(p.scene());
+      const auto energy = [](const Simulation& s) {
+        return 0.5 * s.state.velocity.matrix().squaredNorm() + s.model->elastic_energy(s.state);
+      };
+      const double e0 = energy(sim);
+      double worst = 0;
+      granudiff::test::collide(sim, 100000, [&](const Simulation& s) {
+        worst = std::max(worst, std::abs(energy(s) / e0 - 1));
+      });
+      CHECK(worst < 1e-5);
+    }
+  }
+}
+
 TEST_CASE("Elastic head-on Hertz impact with non-symplectic steppers: |e - 1| falls at least as "
           "dt^(collision order) over 2000 to 16000 steps per contact (fitted slope >= order - 0.3)",
           "[two_disk][normal][elastic]") {

@@ -61,7 +61,8 @@ std::vector<ObjectSchema> build_table() {
   add("/final/history", "length", "[P] tangential contact histories s (zeros without friction)");
   add("/summary",
       "temperature, temperature_error: mass length^2/time^2; pressure, pressure_error, "
-      "pressure_contact: mass/time^2; pressure_over_kn: length^(1/2); contact_number: 1; "
+      "pressure_contact: mass/time^2; pressure_over_kn: length^(1/2) (hertz; 1 with hooke); "
+      "contact_number: 1; "
       "neighbour_builds, force_evaluations: count",
       "production averages over its second half, with block-average errors, and the run's "
       "counters: force_evaluations, every force evaluation of the run, is its cost");

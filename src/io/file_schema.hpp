@@ -35,8 +35,10 @@ namespace schema_units {
 inline constexpr const char* kEnergy = "mass length^2/time^2";
 inline constexpr const char* kPressure = "mass/time^2";
 inline constexpr const char* kForce = "mass length/time^2";
-inline constexpr const char* kReducedPressure = "length^(1/2)"; // P / Kn, Kn in force/length^(3/2)
-inline constexpr const char* kKick = "mass^2 length^2/time^3";  // Gamma: impulse sqrt(Gamma dt)
+// P / Kn: Kn in force/length^(3/2) for the Hertz law, force/length for Hooke (contact.normal).
+inline constexpr const char* kReducedPressure =
+    "length^(1/2) (hertz; 1 with contact.normal = hooke)";
+inline constexpr const char* kKick = "mass^2 length^2/time^3"; // Gamma: impulse sqrt(Gamma dt)
 inline constexpr const char* kGroup = "n/a (no attributes with a unit; units on each dataset)";
 } // namespace schema_units
 

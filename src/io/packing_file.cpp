@@ -55,6 +55,8 @@ std::string preparation_key(const toml::table& resolved) {
       const std::string s(section);
       if (s == "initial" && key != "placement" && key != "position") continue;
       if (s == "run" && key != "seed") continue;
+      // Hertz, the law of every packing from before contact.normal existed, keeps their keys.
+      if (s == "contact" && key == "normal" && value.value_or(std::string()) == "hertz") continue;
       add(s, key, value);
     }
   }

@@ -418,6 +418,9 @@ RunResult Runner::run() {
     // A checkpoint written before run.observers existed: its observers are its parts
     // (require_checkpoint_observers).
     if (!scene_has_key(c.scene, "run.observers")) may_differ.insert("run.observers");
+    // A checkpoint from before contact.normal existed is of the Hertz law.
+    if (!scene_has_key(c.scene, "contact.normal") && scene_.normal == "hertz")
+      may_differ.insert("contact.normal");
     require_same_scene(c.scene, scene_.resolved, checkpoint_, may_differ);
     if (has_output && finished_at_length(c, scene_.steps)) {
       log("granudiff: " + o_.out + " has finished its " + std::to_string(scene_.steps) +

@@ -3,9 +3,26 @@
 #include "src/core/errors.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 namespace granudiff {
+
+namespace {
+std::vector<std::string>& laws() {
+  static std::vector<std::string> names;
+  return names;
+}
+} // namespace
+
+NormalLaws::NormalLaws(std::vector<std::string> names) {
+  if (!laws().empty()) throw std::logic_error("the normal laws are registered twice");
+  laws() = std::move(names);
+}
+
+const std::vector<std::string>& normal_law_names() {
+  return laws();
+}
 
 void validate_box(const ModelParams& s, double lx, double ly, bool periodic) {
   if (s.disk_area() >= kClosePacking * lx * ly)

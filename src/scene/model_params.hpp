@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace granudiff {
 
@@ -35,10 +36,19 @@ struct ModelParams {
   std::optional<AgitationParams> agitation; // absent: no damping and no kicks
   double skin = 0.3;
   std::uint64_t seed = 0;
+  std::string normal = "hertz"; // contact.normal: one of normal_law_names()
   bool frictional() const { return mu > 0 && kt > 0; }
   // Total area of the disks (N/2 small, N - N/2 large).
   double disk_area() const { return area_of_disks(n, r_small, r_large); }
 };
+
+// The normal laws contact.normal may name, in the order of their rows; registered once, by the
+// model's factory (models/make_model.cpp).
+class NormalLaws {
+public:
+  explicit NormalLaws(std::vector<std::string> names);
+};
+const std::vector<std::string>& normal_law_names();
 
 // The close-packing fraction of disks, pi / (2 sqrt 3), an upper bound for every area fraction.
 inline constexpr double kClosePacking = 0.9069;

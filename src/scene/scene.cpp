@@ -33,7 +33,11 @@ const Key kPeriodic{"system.periodic", true,
                     "periodic box with minimum image; false: open space (the box only bounds "
                     "the initial positions)"};
 
-const Key kKn{"contact.kn", 2e5, "Hertz constant Kn, > 0"};
+const Key kNormal{"contact.normal", "hertz",
+                  "the normal force law: hertz, F = Kn delta^(3/2), or another of README "
+                  "\"Normal laws\""};
+const Key kKn{"contact.kn", 2e5,
+              "normal stiffness Kn, > 0 (hertz: force/length^(3/2); hooke: force/length)"};
 const Key kKt{"contact.kt", 2e5, "Mindlin constant Kt, >= 0 (0: frictionless, no history)"};
 const Key kMu{"contact.mu", 0.1, "friction coefficient, >= 0 (0: frictionless, no history)"};
 const Key kGammaN{"contact.gamma_n", 5.0, "normal damping, >= 0"};
@@ -167,6 +171,14 @@ Scene read_scene(toml::table table, ScenePurpose purpose) {
   if (compressed || in.has_section("prepare")) s.prepare = read_prepare(in);
   if (purpose == ScenePurpose::jam || in.has_section("jam")) s.jam = read_jam(in);
 
+  s.normal = in.string(kNormal);
+  if (const auto& laws = normal_law_names();
+      std::find(laws.begin(), laws.end(), s.normal) == laws.end()) {
+    std::string allowed;
+    for (const std::string& law : laws)
+      allowed += (allowed.empty() ? "" : ", ") + law;
+    throw InputError(kNormal.name(), in.shown(kNormal), "must be one of " + allowed);
+  }
   s.kn = in.number(kKn);
   in.require(s.kn > 0 && std::isfinite(s.kn), kKn, s.kn, "must be > 0");
   s.kt = in.number(kKt);

@@ -43,6 +43,7 @@ struct Scene {
   bool periodic = true;
   std::optional<double> phi; // system.phi: target area fraction of prepare (and of a packing)
   // [contact]
+  std::string normal = "hertz"; // contact.normal
   double kn = 2e5, kt = 2e5, mu = 0.1, gamma_n = 5.0;
   // [agitation]: absent means no damping and no kicks
   std::optional<AgitationParams> agitation;
@@ -77,7 +78,7 @@ struct Scene {
   bool frictional() const { return mu > 0 && kt > 0; }
   // The model's parameters (make_model) and the observers' (make_observers).
   ModelParams model_params() const {
-    return {n, r_small, r_large, mass, kn, kt, mu, gamma_n, agitation, skin, seed};
+    return {n, r_small, r_large, mass, kn, kt, mu, gamma_n, agitation, skin, seed, normal};
   }
   // The observers' parameters (two-disk scenes record their contact events).
   ObserverParams observer_params() const {

@@ -14,6 +14,7 @@
 namespace granudiff::test {
 
 struct TwoDisk {
+  std::string normal = "hertz"; // contact.normal
   double kn = 2e5, kt = 2e5, mu = 0.1, gamma_n = 0.0;
   double r_small = 0.5, r_large = 0.7;
   std::array<double, 2> box{20.0, 20.0};
@@ -29,10 +30,10 @@ struct TwoDisk {
     t.precision(17);
     t << "[system]\nn = 2\nradii = [" << r_small << ", " << r_large << "]\nbox = [" << box[0]
       << ", " << box[1] << "]\nperiodic = " << (periodic ? "true" : "false") << "\n"
-      << "[contact]\nkn = " << kn << "\nkt = " << kt << "\nmu = " << mu << "\ngamma_n = " << gamma_n
-      << "\n[initial]\nposition = [[" << x0[0] << ", " << x0[1] << "], [" << x1[0] << ", " << x1[1]
-      << "]]\nvelocity = [[" << v0[0] << ", " << v0[1] << "], [" << v1[0] << ", " << v1[1]
-      << "]]\nomega = [" << w0 << ", " << w1 << "]\n"
+      << "[contact]\nnormal = \"" << normal << "\"\nkn = " << kn << "\nkt = " << kt
+      << "\nmu = " << mu << "\ngamma_n = " << gamma_n << "\n[initial]\nposition = [[" << x0[0]
+      << ", " << x0[1] << "], [" << x1[0] << ", " << x1[1] << "]]\nvelocity = [[" << v0[0] << ", "
+      << v0[1] << "], [" << v1[0] << ", " << v1[1] << "]]\nomega = [" << w0 << ", " << w1 << "]\n"
       << "[integrator]\nstepper = \"" << stepper << "\"\ndt = " << dt << "\n[run]\nsteps = 0\n";
     return parse_scene(t.str(), {}, "two-disk test");
   }
