@@ -5,6 +5,22 @@
 
 namespace granudiff {
 
+namespace {
+
+// Its registry row (integrators/stepper.hpp: StepperRow): traits (stepper_traits.hpp; the reasons
+// in README "Steppers") and factory. O is the exact OU step: D (gamma h / 2) coth(gamma h / 2);
+// trap <x^2> exact, <v^2> (1 - (omega h)^2 / 4). Without agitation velocity Verlet.
+const StepperRow kRow{StepperKind::baoab,
+                      {.stability_limit = 0.384,
+                       .order = 2,
+                       .symplectic = true,
+                       .collision = {2.5, 1.0, 1.0},
+                       .tangential = kHalfStepTangential,
+                       .weak = {0, 0, 2, 0, 2}},
+                      make_fixed_step<Baoab>};
+
+} // namespace
+
 void Baoab::advance(State& state, Model& model) {
   const Particles& p = model.particles();
   const auto& agitation = model.agitation();

@@ -3,6 +3,21 @@
 
 namespace granudiff {
 
+namespace {
+
+// Its registry row (integrators/stepper.hpp: StepperRow): traits (stepper_traits.hpp; the reasons
+// in README "Steppers") and factory.
+const StepperRow kRow{StepperKind::euler,
+                      {.stability_limit = 0.00546,
+                       .order = 1,
+                       .symplectic = false,
+                       .collision = {1.0, 1.0, 1.0},
+                       .tangential = {1, false},
+                       .weak = {1, 1, 0, 1, 1}},
+                      make_fixed_step<EulerMaruyama>};
+
+} // namespace
+
 void EulerMaruyama::advance(State& state, Model& model) {
   const Particles& p = model.particles();
   const auto& agitation = model.agitation();

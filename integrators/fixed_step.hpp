@@ -53,4 +53,9 @@ private:
   long evaluations_ = 0;
 };
 
+// The factory of a fixed-step stepper's registry row (StepperRow): the scheme at options.dt.
+template <class FixedStep> std::unique_ptr<Stepper> make_fixed_step(const StepperOptions& o) {
+  return std::make_unique<FixedStep>(o.dt);
+}
+
 } // namespace granudiff

@@ -3,6 +3,21 @@
 
 namespace granudiff {
 
+namespace {
+
+// Its registry row (integrators/stepper.hpp: StepperRow): traits (stepper_traits.hpp; the reasons
+// in README "Steppers") and factory. D and trap <x^2> exact. Without agitation Stoermer-Verlet.
+const StepperRow kRow{StepperKind::gjf,
+                      {.stability_limit = 0.384,
+                       .order = 2,
+                       .symplectic = true,
+                       .collision = {2.5, 1.0, 1.0},
+                       .tangential = kHalfStepTangential,
+                       .weak = {0, 2, 0, 0, 2}},
+                      make_fixed_step<GronbechJensenFarago>};
+
+} // namespace
+
 void GronbechJensenFarago::advance(State& state, Model& model) {
   const Particles& p = model.particles();
   const auto& agitation = model.agitation();

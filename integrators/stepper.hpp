@@ -62,7 +62,16 @@ private:
   Forces end_forces_;
 };
 
-// The registry (integrators/stepper_registry.cpp), one row per StepperKind.
+// A stepper's registry row, declared at namespace scope in the stepper's own .cpp: its kind (a
+// StepperKind value with its name, src/scene/stepper_params.hpp), its traits and its factory.
+// Constructing it registers it (integrators/stepper_registry.cpp); a kind without a row, or
+// with two, is a logic error (tests/test_stepper_selection.cpp makes every kind).
+class StepperRow {
+public:
+  using Factory = std::unique_ptr<Stepper> (*)(const StepperOptions& options);
+  StepperRow(StepperKind kind, StepperTraits traits, Factory make);
+};
+
 // A stepper from options (their names were checked by the reader: the kinds are enums).
 std::unique_ptr<Stepper> make_stepper(const StepperOptions& options);
 // What the stepper claims of itself (integrators/stepper_traits.hpp).

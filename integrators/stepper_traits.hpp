@@ -1,6 +1,6 @@
 #pragma once
-// What each stepper claims of itself, one row per stepper in the registry
-// (integrators/stepper_registry.cpp): where it breaks (read by the run layer's stability check)
+// What each stepper claims of itself, in its registry row (StepperRow, in the stepper's own
+// .cpp): where it breaks (read by the run layer's stability check)
 // and the orders and invariants the verification tests assert (tests/problems/steppers.hpp reads
 // them, and states the independent references they are checked against). README "Steppers",
 // "Stability".
@@ -52,5 +52,17 @@ struct StepperTraits {
   TangentialOrder tangential;
   WeakOrders weak;
 };
+
+// The tangential order of the half-step-velocity schemes, shared by their rows:
+// verlet, baoab and gjf (Verlet bit for bit without agitation): the slip rate from half-step
+// velocities makes them first order asymptotically. Measured (test_stepper_deterministic):
+// sticking local slopes 1.9 over dt = 2.56e-4 .. 3.2e-5, falling to 0.96 .. 1.00 over
+// dt = 2e-6 .. 2.5e-7 (asserted there); sliding slopes erratic (6.8 .. 0.9) down to the
+// reference's floor (~1e-9) at dt ~ 4e-6.
+inline constexpr TangentialOrder kHalfStepTangential{
+    1, false,
+    "sliding: errors erratic (pre-asymptotic slopes 6.8 .. 0.9) down to the reference's floor: "
+    "only convergence is asserted",
+    true};
 
 } // namespace granudiff

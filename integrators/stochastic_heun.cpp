@@ -3,6 +3,23 @@
 
 namespace granudiff {
 
+namespace {
+
+// Its registry row (integrators/stepper.hpp: StepperRow): traits (stepper_traits.hpp; the reasons
+// in README "Steppers") and factory. On the elastic restitution its leading terms partly cancel and
+// the local slopes rise from 3.1 to 4.4 over t_c/32 .. t_c/512: only its order 2 is asserted, as a
+// lower bound.
+const StepperRow kRow{StepperKind::heun,
+                      {.stability_limit = 0.123,
+                       .order = 2,
+                       .symplectic = false,
+                       .collision = {2.0, 1.0, 2.0, true},
+                       .tangential = {1.7, true},
+                       .weak = {2, 2, 0, 2, 2}},
+                      make_fixed_step<StochasticHeun>};
+
+} // namespace
+
 void StochasticHeun::advance(State& state, Model& model) {
   const Particles& p = model.particles();
   const auto& agitation = model.agitation();

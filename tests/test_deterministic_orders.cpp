@@ -29,7 +29,7 @@
 //    bound, the scheme's order on smooth stretches capped at 5/2, since the error there need not
 //    be in its asymptotic regime.
 // The expected orders are each stepper's registry row (CollisionOrders, the reasons beside it in
-// integrators/stepper_registry.cpp).
+// the stepper's own .cpp: StepperRow).
 #include "integrators/arkode/arkode_erk.hpp"
 #include "tests/problems/steppers.hpp"
 #include "tests/problems/two_disk.hpp"

@@ -5,6 +5,7 @@
 #include "integrators/arkode/erk_tables.hpp"
 #include "integrators/arkode/resume.hpp"
 #include "integrators/arkode/state_vector.hpp"
+#include "integrators/arkode_stepper.hpp"
 
 #include <algorithm>
 #include <array>
@@ -12,6 +13,26 @@
 #include <optional>
 
 namespace granudiff {
+
+namespace {
+
+// Its registry row (integrators/stepper.hpp: StepperRow): traits (stepper_traits.hpp; the reasons
+// in README "Steppers") and factory. Fixed step, the default table (dormand-prince, 5). Root
+// restarts in two-disk scenes, so collisions converge as dt^{5/2} (the Hertz tau^{3/2}; tangential
+// measured 2.1 sticking, 3.0 sliding). Weak order 1 with the default lie splitting; D exact; the
+// trap <x^2> error is O(h^4), below the test's standard errors.
+const StepperRow kRow{
+    StepperKind::arkode,
+    {.stability_limit = 0.901,
+     .order = static_cast<double>(arkode_table_order(StepperOptions{}.table)),
+     .symplectic = false,
+     .collision = {2.5, 2.5, 2.5},
+     .tangential = {1.7, true},
+     .weak = {1, 1, 0, kWeakUnresolved, 1,
+              "trap <x^2> error O(h^4), at most 2.7e-5, below the standard errors (1e-4)"}},
+    make_arkode_stepper};
+
+} // namespace
 
 using namespace arkode;
 

@@ -17,8 +17,9 @@ template <class Kind> struct NamedKind {
   std::string_view name;
 };
 
-// Every stepper, in the order the name table and the registry (integrators/stepper_registry.cpp)
-// list them. A new value makes the compiler list each `switch` that chooses a stepper.
+// Every stepper, in the order of the name table: the registry's rows (each stepper's own .cpp
+// registers its row, integrators/stepper.hpp: StepperRow). A new value makes the compiler list
+// each `switch` on the kind.
 enum class StepperKind { verlet, heun, euler, baoab, gjf, arkode };
 
 // integrator.stepper
