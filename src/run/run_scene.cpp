@@ -143,7 +143,7 @@ void Runner::start_fresh() {
   }
   if (ag && ag->calibration) {
     const CalibrationParams& c = *ag->calibration;
-    cal_.emplace(c, ag->gamma, scene_.mass, scene_.integrator.dt, scene_.check_every);
+    cal_.emplace(c, ag->gamma, scene_.mass, sim_.integrator.dt, scene_.check_every);
     sim_.model->set_kick_strength(cal_->Gamma());
     Gamma_source_ = "calibrated";
     log(fmt("granudiff: calibrating Gamma to T = %g (tolerance %g)", c.temperature, c.tolerance));
@@ -186,7 +186,7 @@ void Runner::resume(const CheckpointContent& c) {
                       : "scene";
   if (scene_.agitation && scene_.agitation->calibration) {
     const auto& ag = *scene_.agitation;
-    cal_.emplace(*ag.calibration, ag.gamma, scene_.mass, scene_.integrator.dt, scene_.check_every);
+    cal_.emplace(*ag.calibration, ag.gamma, scene_.mass, sim_.integrator.dt, scene_.check_every);
     cal_->load(c.parts.at("calibration"));
   }
   resumed_at_ = checkpoint_step_ = sim_.state.step;
@@ -275,7 +275,8 @@ void Runner::enter(Stage stage) {
 }
 
 void Runner::begin_observers(bool fresh) {
-  const ObserverInfo info{*sim_.model, first_, last_, scene_.integrator.dt, scene_.seed};
+  // The time per step is the simulation's own (the stepper's options), the one holder of dt.
+  const ObserverInfo info{*sim_.model, first_, last_, sim_.integrator.dt, scene_.seed};
   for (auto& ob : observers_) {
     if (!out_) {
       ob->begin(info, nullptr);
@@ -557,7 +558,7 @@ CalibrationResult Runner::calibrate_only(Simulation& sim) {
   const auto& ag = *sc.agitation;
   for (int i = 0; i < sc.n; ++i)
     mass_.push_back(sc.mass);
-  Calibration cal(*ag.calibration, ag.gamma, sc.mass, sc.integrator.dt, sc.check_every);
+  Calibration cal(*ag.calibration, ag.gamma, sc.mass, sim.integrator.dt, sc.check_every);
   sim.model->set_kick_strength(cal.Gamma());
   StabilityGuard guard(sim);
   while (true) {
