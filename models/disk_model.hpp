@@ -150,64 +150,111 @@ private:
   // never for a fixed pair (no list, no rebuild bound on how far the disks go).
   bool images_hold() const { return Periodic && list_ && list_->images_hold(); }
 
-  // The terms of listed pair k, or nothing when it does not touch (then its history and slip
-  // rate are written 0, the erased history). Returns true when it touches. Own: the call of the
-  // thread that owns i, the only one that writes the pair's history, slip rate and sums (the
-  // owner of j computes the same terms again for its own disk).
-  template <Image How, bool Own>
-  bool pair_term(const State& state, const PairIndex& index, double h, std::size_t k, int i, int j,
-                 Forces& out, PairTerms& t, BlockSums& sums) const {
-    const double* x = state.position.data();
-    const double* radius = particles_.radius.data();
-    double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
-    if constexpr (Periodic && How == Image::stored) {
-      dx -= index.shift_x(k);
-      dy -= index.shift_y(k);
-    } else if constexpr (Periodic) {
-      dx -= box_.lx * round_to_integer(dx * inv_lx_);
-      dy -= box_.ly * round_to_integer(dy * inv_ly_);
+  // The staged pair loop (README "Performance"): the listed pairs go through it in chunks of at
+  // most kPairChunk, each in three loops.
+  //  1. contact test, vectorised over all pairs of the chunk (`omp simd`: the disks' coordinates
+  //     and radii are gathered): the separation with its minimum image, the contact sum of radii
+  //     and the stored history into the chunk's arrays, the mask `near` = touching; the owner's
+  //     history and slip rate of every pair written 0 (the erased history of a separated pair;
+  //     step 3 overwrites the touching ones). Then the touching pairs' chunk positions compacted
+  //     into `touch` (branch-free).
+  //  2. the terms of the touching pairs only, vectorised over `touch` (gathers from the chunk and
+  //     from the disks' velocities, spins and radii): geometry, law, forces, torques, history.
+  //  3. serial, in pair order: the histories stored, the terms summed into the disks' forces and
+  //     the block sums, so every sum keeps the order (and the bits) of a pair-by-pair loop.
+  // Each pair's terms are the expressions of one scalar pair evaluation (pair_geometry, the
+  // law's evaluate), lane by lane, so they do not depend on the chunking or the thread count.
+  static constexpr int kPairChunk = 128;
+  struct alignas(64) Chunk {
+    alignas(64) double dx[kPairChunk], dy[kPairChunk], r2[kPairChunk], reach[kPairChunk];
+    alignas(64) double s_old[kPairChunk];
+    alignas(64) std::int32_t i[kPairChunk], j[kPairChunk], near[kPairChunk], touch[kPairChunk];
+    // Per touching pair (index into `touch`):
+    alignas(64) double fx[kPairChunk], fy[kPairChunk], torque_i[kPairChunk], torque_j[kPairChunk];
+    alignas(64) double history[kPairChunk], slip_rate[kPairChunk], virial[kPairChunk];
+    alignas(64) double overlap[kPairChunk];
+  };
+
+  // Steps 1 and 2 for the `count` <= kPairChunk pairs pair_of(0), ..., pair_of(count - 1);
+  // returns the number of touching ones, c.touch[0 .. n). Own: the call of the thread that owns
+  // the pairs' i, the only one that writes their histories and slip rates (zeros here, the
+  // touching ones' in step 3).
+  template <Image How, bool Own, class PairOf>
+  int chunk_terms(const State& state, const PairIndex& index, double h, PairOf pair_of, int count,
+                  Forces& out, Chunk& c) const {
+    const double* __restrict x = state.position.data();
+    const double* __restrict radius = particles_.radius.data();
+    const Pair* __restrict pairs = state.pairs.data();
+    const double* __restrict s_in = Law::has_history ? state.history.data() : nullptr;
+    double* __restrict s_out = Law::has_history ? out.history.data() : nullptr;
+    double* __restrict vt_out = Law::has_history ? out.slip_rate.data() : nullptr;
+    const double lx = box_.lx, ly = box_.ly, inv_lx = inv_lx_, inv_ly = inv_ly_;
+#pragma omp simd
+    for (int m = 0; m < count; ++m) {
+      const std::size_t k = pair_of(m);
+      const int i = pairs[k].i, j = pairs[k].j;
+      double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+      if constexpr (Periodic && How == Image::stored) {
+        dx -= index.shift_x(k);
+        dy -= index.shift_y(k);
+      } else if constexpr (Periodic) {
+        dx -= lx * round_to_integer(dx * inv_lx);
+        dy -= ly * round_to_integer(dy * inv_ly);
+      }
+      const double reach = radius[i] + radius[j];
+      const double r2 = dx * dx + dy * dy;
+      c.dx[m] = dx, c.dy[m] = dy, c.r2[m] = r2, c.reach[m] = reach;
+      c.i[m] = i, c.j[m] = j;
+      c.near[m] = r2 < reach * reach;
+      if constexpr (Law::has_history) {
+        c.s_old[m] = s_in[k];
+        if constexpr (Own) s_out[k] = 0, vt_out[k] = 0;
+      }
     }
-    const double reach = radius[i] + radius[j];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 >= reach * reach) {
-      if constexpr (Law::has_history && Own) out.history[k] = 0, out.slip_rate[k] = 0;
-      return false;
+    int n = 0;
+    for (int m = 0; m < count; ++m) {
+      c.touch[n] = m;
+      n += c.near[m];
     }
-    const double* v = state.velocity.data();
-    const double* w = state.omega.data();
-    ContactGeometry g = pair_geometry(dx, dy, r2, reach);
-    g.sqrt_delta = std::sqrt(g.delta);
-    const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
-    set_normal_rate(g, dvx, dvy);
-    double s_trial = 0;
-    if constexpr (Law::has_history) {
-      set_slip(g, radius[i], radius[j], dvx, dvy, w[i], w[j]);
-      s_trial = state.history[k] + h * g.vt;
-    }
-    const PairForce f = law_.evaluate(g, s_trial);
-    // F on i = fn n + ft t with t = (-n_y, n_x); the opposite on j.
-    t.fx = f.fn * g.nx - f.ft * g.ny;
-    t.fy = f.fn * g.ny + f.ft * g.nx;
-    if constexpr (Law::has_history) {
+    const double* __restrict v = state.velocity.data();
+    const double* __restrict w = state.omega.data();
+#pragma omp simd
+    for (int q = 0; q < n; ++q) {
+      const int m = c.touch[q];
+      const int i = c.i[m], j = c.j[m];
+      ContactGeometry g = pair_geometry(c.dx[m], c.dy[m], c.r2[m], c.reach[m]);
+      g.sqrt_delta = std::sqrt(g.delta);
+      const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
+      set_normal_rate(g, dvx, dvy);
+      double s_trial = 0;
+      if constexpr (Law::has_history) {
+        set_slip(g, radius[i], radius[j], dvx, dvy, w[i], w[j]);
+        s_trial = c.s_old[m] + h * g.vt;
+      }
+      const PairForce f = law_.evaluate(g, s_trial);
+      // F on i = fn n + ft t with t = (-n_y, n_x); the opposite on j.
+      c.fx[q] = f.fn * g.nx - f.ft * g.ny;
+      c.fy[q] = f.fn * g.ny + f.ft * g.nx;
+      if constexpr (Law::has_history) {
+        c.history[q] = f.history;
+        c.slip_rate[q] = g.vt;
+        // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
+        // give tau = -l F_t (same sign on the two disks).
+        c.torque_i[q] = -g.li * f.ft;
+        c.torque_j[q] = -g.lj * f.ft;
+      }
       if constexpr (Own) {
-        out.history[k] = f.history;
-        out.slip_rate[k] = g.vt;
-      }
-      // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
-      // give tau = -l F_t (same sign on the two disks).
-      t.torque_i = -g.li * f.ft;
-      t.torque_j = -g.lj * f.ft;
-    }
-    if constexpr (Own) {
-      sums.virial += g.r * f.fn;
-      ++sums.contacts;
-      if (const double overlap = g.delta / reach; overlap > sums.max_overlap) { // deepest so far
-        sums.max_overlap = overlap;
-        sums.max_i = i;
-        sums.max_j = j;
+        c.virial[q] = g.r * f.fn;
+        c.overlap[q] = g.delta / c.reach[m];
       }
     }
-    return true;
+    if constexpr (Law::has_history && Own)
+      for (int q = 0; q < n; ++q) {
+        const std::size_t k = pair_of(c.touch[q]);
+        s_out[k] = c.history[q];
+        vt_out[k] = c.slip_rate[q];
+      }
+    return n;
   }
 
   // Each thread t owns the segments [r.start(b, t), r.start(b, t + 1)) of the species blocks b
@@ -232,6 +279,7 @@ private:
 #pragma omp parallel num_threads(threads) if (threads > 1)
     {
       const int t = threads > 1 ? omp_get_thread_num() : 0;
+      Chunk c;
       for (int b = 0; b < blocks; ++b)
         for (int d = r.start(b, t); d < r.start(b, t + 1); ++d) {
           force[2 * d] = force[2 * d + 1] = torque[d] = 0;
@@ -240,22 +288,32 @@ private:
       if (threads > 1) {
 #pragma omp barrier
       }
-      // The pairs (i, d) of every own disk d with i in [a, b), another thread's disks.
+      // The pairs (i, d) of every own disk d with i in [a, b), another thread's disks, gathered
+      // into chunks of pair ids (in increasing pair order per disk d).
+      std::int32_t ks[kPairChunk];
+      const auto incoming_chunk = [&](int count) {
+        const int n = chunk_terms<How, false>(
+            state, index, h, [&](int m) { return std::size_t(ks[m]); }, count, out, c);
+        for (int q = 0; q < n; ++q) {
+          const int d = c.j[c.touch[q]];
+          force[2 * d] -= c.fx[q];
+          force[2 * d + 1] -= c.fy[q];
+          if constexpr (Law::has_history) torque[d] += c.torque_j[q];
+        }
+      };
       const auto incoming = [&](int a, int b) {
-        BlockSums unused;
+        int count = 0;
         for (int s = 0; s < blocks; ++s)
           for (int d = std::max(a, r.start(s, t)); d < r.start(s, t + 1); ++d)
-            for (int c = col[d]; c < col[d + 1]; ++c) {
-              const std::size_t k = col_pair[c];
+            for (int e = col[d]; e < col[d + 1]; ++e) {
+              const std::int32_t k = col_pair[e];
               const int i = pairs[k].i;
               if (i < a) continue;
               if (i >= b) break; // column entries increase in pair order, hence in i
-              PairTerms term;
-              if (!pair_term<How, false>(state, index, h, k, i, d, out, term, unused)) continue;
-              force[2 * d] -= term.fx;
-              force[2 * d + 1] -= term.fy;
-              if constexpr (Law::has_history) torque[d] += term.torque_j;
+              ks[count++] = k;
+              if (count == kPairChunk) incoming_chunk(count), count = 0;
             }
+        if (count > 0) incoming_chunk(count);
       };
       int foreign = 0; // start of the disks since the last own segment
       for (int s = 0; s < blocks; ++s) {
@@ -264,17 +322,28 @@ private:
         for (int q0 = d0; q0 < d1; q0 += kDiskBlock) {
           BlockSums sums;
           const int q1 = std::min(d1, q0 + kDiskBlock);
-          for (std::size_t k = row[q0]; k < std::size_t(row[q1]); ++k) {
-            const int i = pairs[k].i, j = pairs[k].j;
-            PairTerms term;
-            if (!pair_term<How, true>(state, index, h, k, i, j, out, term, sums)) continue;
-            force[2 * i] += term.fx;
-            force[2 * i + 1] += term.fy;
-            if constexpr (Law::has_history) torque[i] += term.torque_i;
-            if (owner[j] == t) {
-              force[2 * j] -= term.fx;
-              force[2 * j + 1] -= term.fy;
-              if constexpr (Law::has_history) torque[j] += term.torque_j;
+          for (std::size_t k0 = row[q0]; k0 < std::size_t(row[q1]); k0 += kPairChunk) {
+            const int count = static_cast<int>(std::min<std::size_t>(kPairChunk, row[q1] - k0));
+            const int n = chunk_terms<How, true>(
+                state, index, h, [k0](int m) { return k0 + m; }, count, out, c);
+            for (int q = 0; q < n; ++q) {
+              const int m = c.touch[q];
+              const int i = c.i[m], j = c.j[m];
+              force[2 * i] += c.fx[q];
+              force[2 * i + 1] += c.fy[q];
+              if constexpr (Law::has_history) torque[i] += c.torque_i[q];
+              if (owner[j] == t) {
+                force[2 * j] -= c.fx[q];
+                force[2 * j + 1] -= c.fy[q];
+                if constexpr (Law::has_history) torque[j] += c.torque_j[q];
+              }
+              sums.virial += c.virial[q];
+              ++sums.contacts;
+              if (c.overlap[q] > sums.max_overlap) { // deepest so far
+                sums.max_overlap = c.overlap[q];
+                sums.max_i = i;
+                sums.max_j = j;
+              }
             }
           }
           out.block_sums[r.sum_slot(s, q0)] = sums;
