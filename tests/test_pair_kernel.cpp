@@ -1,0 +1,162 @@
+// The staged, vectorised pair loop (models/disk_model.hpp, chunk_terms) against an independent
+// reference: a brute-force O(N^2) loop over every pair i < j, pair by pair in scalar code, with
+// the minimum image by division (not the stored image shifts), the contact law built here from
+// the scene's constants (not by make_model), the stored history looked up by (i, j) (0 for a
+// pair the list does not hold), and the
+// terms summed per disk in pair order, so it shares with the kernel only the one-pair
+// expressions (pair_geometry, set_normal_rate, set_slip, the law's evaluate).
+//
+// Tolerance: the same expressions may be contracted into fused multiply-adds differently in
+// vector and scalar code (a few ulps per term), so a disk's force and torque may differ from
+// the reference by 8 eps times the sum of the magnitudes of its pair terms (each term a few ulps
+// off, summed over the disk's contacts); the per-pair history and slip rate by 8 eps of their
+// inputs' magnitudes (|s| + h |v_t|, |v_t|); contact count exact, virial 1e-13 relative.
+#include "models/contact_law.hpp"
+#include "models/damping_linear.hpp"
+#include "models/normal_hertz.hpp"
+#include "models/tangential_mindlin.hpp"
+#include "src/core/threads.hpp"
+#include "src/protocols/tile.hpp"
+#include "src/run/run_scene.hpp"
+#include "tests/packing_forces.hpp"
+
+#include <catch2/catch.hpp>
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+using namespace granudiff;
+using namespace granudiff::testing;
+
+namespace {
+
+using Law = ContactLaw<HertzNormal, LinearDamping, MindlinCoulomb>;
+
+struct Reference {
+  Eigen::Array2Xd force, force_scale; // per disk: the sum of the terms and of their magnitudes
+  Eigen::ArrayXd torque, torque_scale;
+  std::map<std::pair<int, int>, std::pair<double, double>> history; // (i, j): history, slip rate
+  std::map<std::pair<int, int>, double> history_scale;
+  double virial = 0;
+  int contacts = 0;
+};
+
+Reference brute_force(const State& s, const Particles& p, const Box& box, const Law& law,
+                      double h) {
+  const int n = s.size();
+  std::map<std::pair<int, int>, double> stored;
+  for (std::size_t k = 0; k < s.pairs.size(); ++k)
+    stored[{s.pairs[k].i, s.pairs[k].j}] = s.history[k];
+  Reference r;
+  r.force = r.force_scale = Eigen::Array2Xd::Zero(2, n);
+  r.torque = r.torque_scale = Eigen::ArrayXd::Zero(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      double dx = s.position(0, i) - s.position(0, j), dy = s.position(1, i) - s.position(1, j);
+      if (box.periodic) {
+        dx -= box.lx * std::nearbyint(dx / box.lx);
+        dy -= box.ly * std::nearbyint(dy / box.ly);
+      }
+      const double reach = p.radius[i] + p.radius[j];
+      if (dx * dx + dy * dy >= reach * reach) continue;
+      ContactGeometry g = pair_geometry(dx, dy, dx * dx + dy * dy, reach);
+      g.sqrt_delta = std::sqrt(g.delta);
+      const double dvx = s.velocity(0, i) - s.velocity(0, j);
+      const double dvy = s.velocity(1, i) - s.velocity(1, j);
+      set_normal_rate(g, dvx, dvy);
+      set_slip(g, p.radius[i], p.radius[j], dvx, dvy, s.omega[i], s.omega[j]);
+      const auto it = stored.find({i, j});
+      const double s0 = it == stored.end() ? 0.0 : it->second;
+      const PairForce f = law.evaluate(g, s0 + h * g.vt);
+      const double fx = f.fn * g.nx - f.ft * g.ny, fy = f.fn * g.ny + f.ft * g.nx;
+      r.force(0, i) += fx, r.force(1, i) += fy, r.force(0, j) -= fx, r.force(1, j) -= fy;
+      r.force_scale.col(i) += std::abs(fx) + std::abs(fy);
+      r.force_scale.col(j) += std::abs(fx) + std::abs(fy);
+      r.torque[i] += -g.li * f.ft, r.torque[j] += -g.lj * f.ft;
+      r.torque_scale[i] += std::abs(g.li * f.ft), r.torque_scale[j] += std::abs(g.lj * f.ft);
+      r.history[{i, j}] = {f.history, g.vt};
+      r.history_scale[{i, j}] = std::abs(s0) + h * std::abs(g.vt);
+      r.virial += g.r * f.fn;
+      ++r.contacts;
+    }
+  return r;
+}
+
+void check_against_reference(const Simulation& sim, const Law& law, double h) {
+  const Reference ref = brute_force(sim.state, sim.model->particles(), sim.model->box(), law, h);
+  REQUIRE(ref.contacts >= 500); // many chunks of the kernel hold touching pairs
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  for (int threads : {1, 2, 3}) {
+    CAPTURE(threads);
+    Forces out;
+    omp_set_num_threads(threads);
+    sim.model->evaluate(sim.state, h, out);
+    omp_set_num_threads(1);
+    int bad_force = 0, bad_torque = 0, bad_history = 0, bad_zero = 0;
+    for (int d = 0; d < sim.state.size(); ++d) {
+      for (int a = 0; a < 2; ++a)
+        if (std::abs(out.force(a, d) - ref.force(a, d)) > 8 * eps * ref.force_scale(a, d)) {
+          if (bad_force++ == 0)
+            UNSCOPED_INFO("disk " << d << " force " << out.force(a, d) << " reference "
+                                  << ref.force(a, d));
+        }
+      if (std::abs(out.torque[d] - ref.torque[d]) > 8 * eps * ref.torque_scale[d]) {
+        if (bad_torque++ == 0)
+          UNSCOPED_INFO("disk " << d << " torque " << out.torque[d] << " reference "
+                                << ref.torque[d]);
+      }
+    }
+    for (std::size_t k = 0; k < sim.state.pairs.size(); ++k) {
+      const std::pair<int, int> key{sim.state.pairs[k].i, sim.state.pairs[k].j};
+      const auto it = ref.history.find(key);
+      if (it == ref.history.end()) { // not touching: the erased history
+        bad_zero += out.history[k] != 0 || out.slip_rate[k] != 0;
+        continue;
+      }
+      const double scale = ref.history_scale.at(key);
+      if (std::abs(out.history[k] - it->second.first) > 8 * eps * scale ||
+          std::abs(out.slip_rate[k] - it->second.second) > 8 * eps * std::abs(it->second.second))
+        ++bad_history;
+    }
+    CHECK(bad_force == 0);
+    CHECK(bad_torque == 0);
+    CHECK(bad_history == 0);
+    CHECK(bad_zero == 0);
+    CHECK(out.contacts == ref.contacts);
+    CHECK(std::abs(out.virial - ref.virial) <= 1e-13 * std::abs(ref.virial));
+  }
+}
+
+} // namespace
+
+TEST_CASE("pair kernel: forces, torques, histories and sums of a packing equal a brute-force "
+          "scalar O(N^2) evaluation within a few ulps per pair (8 eps of the terms' magnitudes), "
+          "periodic and open, on 1, 2 and 3 threads",
+          "[pairs][threads]") {
+  // A jammed packing of 64 disks, 3 x 3 copies (576 disks, 1000 and more listed pairs: many
+  // chunks of the kernel, and the threaded path), moving (damping and slip take part), with
+  // stored histories of both signs (some trial histories reach the Coulomb cap, some do not).
+  const Scene scene = jammed_scene(64, 0.84, 3);
+  const PackingRecord base = prepare_packing(packing_params(scene), *scene.phi, {}).record;
+  PackingRecord p = tile_packing(base, 3, 3);
+  const Scene tiled = jammed_scene(64 * 9, 0.84, 3); // the model of the tiled packing's disks
+  set_motion(p);
+  const ContactLaw<HertzNormal, LinearDamping, MindlinCoulomb> law{
+      {scene.kn}, {scene.gamma_n}, {scene.kt, scene.mu}};
+  for (const bool periodic : {true, false}) {
+    CAPTURE(periodic);
+    Simulation sim;
+    sim.model = make_model(tiled.model_params(), Box{p.lx, p.ly, periodic}, false);
+    sim.state = state_of(p);
+    sim.model->refresh_pairs(sim.state);
+    for (std::size_t k = 0; k < sim.state.history.size(); ++k)
+      sim.state.history[k] = 5e-4 * std::sin(0.9 * k);
+    REQUIRE(sim.state.pairs.size() >= std::size_t(kParallelMin)); // the threaded path runs
+    check_against_reference(sim, law, 5e-4);
+  }
+}
