@@ -49,13 +49,16 @@ struct ContactGeometry {
 // the energy, the event functions and the stability check: the geometry of disks of radii
 // summing to `reach` at separation (dx, dy), r2 = dx^2 + dy^2 > 0: r, n and delta = reach - r
 // (negative: the gap). sqrt_delta, the velocities and the lever arms are left unset.
+// Every field is set one by one (the unset ones to 0), with no block initialisation of the
+// struct, so that the vectorised pair loop keeps the fields in registers.
 inline ContactGeometry pair_geometry(double dx, double dy, double r2, double reach) {
-  ContactGeometry g{};
+  ContactGeometry g;
   g.r = std::sqrt(r2);
   const double inv_r = 1 / g.r;
   g.nx = dx * inv_r;
   g.ny = dy * inv_r;
   g.delta = reach - g.r;
+  g.sqrt_delta = g.li = g.lj = g.vn = g.vt = 0;
   return g;
 }
 

@@ -180,8 +180,8 @@ private:
   // the pairs' i, the only one that writes their histories and slip rates (zeros here, the
   // touching ones' in step 3).
   template <Image How, bool Own, class PairOf>
-  int chunk_terms(const State& state, const PairIndex& index, double h, PairOf pair_of, int count,
-                  Forces& out, Chunk& c) const {
+  [[gnu::noinline]] int chunk_terms(const State& state, const PairIndex& index, double h,
+                                    PairOf pair_of, int count, Forces& out, Chunk& c) const {
     const double* __restrict x = state.position.data();
     const double* __restrict radius = particles_.radius.data();
     const Pair* __restrict pairs = state.pairs.data();
@@ -218,34 +218,46 @@ private:
     }
     const double* __restrict v = state.velocity.data();
     const double* __restrict w = state.omega.data();
-#pragma omp simd
+    // The chunk's arrays through restrict pointers. GCC 12 gathers from a pointer but not from
+    // an array of a local object ("no vectype" for c.reach[m]), hence also the noinline: inlined
+    // into the caller, whose local `c` is, these pointers would fold back to that object.
+    const std::int32_t* __restrict touch = c.touch, * __restrict ci = c.i, * __restrict cj = c.j;
+    const double* __restrict cdx = c.dx, * __restrict cdy = c.dy, * __restrict cr2 = c.r2;
+    const double* __restrict creach = c.reach, * __restrict cs = c.s_old;
+    double* __restrict fx = c.fx, * __restrict fy = c.fy, * __restrict ti = c.torque_i;
+    double* __restrict tj = c.torque_j, * __restrict hist = c.history, * __restrict vt = c.slip_rate;
+    double* __restrict vir = c.virial, * __restrict ov = c.overlap;
+    // ivdep, not `omp simd`: omp simd gives the ContactGeometry (whose address the inlined
+    // helpers take) one copy per lane in memory, and GCC 12 then leaves the loop scalar for the
+    // Mindlin law; here every lane is independent (outputs indexed by q alone).
+#pragma GCC ivdep
     for (int q = 0; q < n; ++q) {
-      const int m = c.touch[q];
-      const int i = c.i[m], j = c.j[m];
-      ContactGeometry g = pair_geometry(c.dx[m], c.dy[m], c.r2[m], c.reach[m]);
+      const int m = touch[q];
+      const int i = ci[m], j = cj[m];
+      ContactGeometry g = pair_geometry(cdx[m], cdy[m], cr2[m], creach[m]);
       g.sqrt_delta = std::sqrt(g.delta);
       const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
       set_normal_rate(g, dvx, dvy);
       double s_trial = 0;
       if constexpr (Law::has_history) {
         set_slip(g, radius[i], radius[j], dvx, dvy, w[i], w[j]);
-        s_trial = c.s_old[m] + h * g.vt;
+        s_trial = cs[m] + h * g.vt;
       }
       const PairForce f = law_.evaluate(g, s_trial);
       // F on i = fn n + ft t with t = (-n_y, n_x); the opposite on j.
-      c.fx[q] = f.fn * g.nx - f.ft * g.ny;
-      c.fy[q] = f.fn * g.ny + f.ft * g.nx;
+      fx[q] = f.fn * g.nx - f.ft * g.ny;
+      fy[q] = f.fn * g.ny + f.ft * g.nx;
       if constexpr (Law::has_history) {
-        c.history[q] = f.history;
-        c.slip_rate[q] = g.vt;
+        hist[q] = f.history;
+        vt[q] = g.vt;
         // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
         // give tau = -l F_t (same sign on the two disks).
-        c.torque_i[q] = -g.li * f.ft;
-        c.torque_j[q] = -g.lj * f.ft;
+        ti[q] = -g.li * f.ft;
+        tj[q] = -g.lj * f.ft;
       }
       if constexpr (Own) {
-        c.virial[q] = g.r * f.fn;
-        c.overlap[q] = g.delta / c.reach[m];
+        vir[q] = g.r * f.fn;
+        ov[q] = g.delta / creach[m];
       }
     }
     if constexpr (Law::has_history && Own)
