@@ -164,7 +164,14 @@ private:
   //     the block sums, so every sum keeps the order (and the bits) of a pair-by-pair loop.
   // Each pair's terms are the expressions of one scalar pair evaluation (pair_geometry, the
   // law's evaluate), lane by lane, so they do not depend on the chunking or the thread count.
-  static constexpr int kPairChunk = 128;
+  // The terms' loop runs over whole vectors of kLanes pairs (8 doubles: AVX-512; a multiple of
+  // the SSE2 and AVX2 widths), the last one padded with copies of the last touching pair whose
+  // results are not used, so that no scalar remainder loop runs. (The contact test is not
+  // padded: a clamped pair index there keeps GCC 12 from vectorising it; its chunks are mostly
+  // whole, kPairChunk pairs.)
+  static constexpr int kPairChunk = 128, kLanes = 8;
+  static_assert(kPairChunk % kLanes == 0);
+  static int padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
   struct alignas(64) Chunk {
     alignas(64) double dx[kPairChunk], dy[kPairChunk], r2[kPairChunk], reach[kPairChunk];
     alignas(64) double s_old[kPairChunk];
@@ -216,6 +223,9 @@ private:
       c.touch[n] = m;
       n += c.near[m];
     }
+    const int n_padded = padded(n);
+    for (int q = n; q < n_padded; ++q) // padding: the last touching pair again
+      c.touch[q] = c.touch[n - 1];
     const double* __restrict v = state.velocity.data();
     const double* __restrict w = state.omega.data();
     // The chunk's arrays through restrict pointers. GCC 12 gathers from a pointer but not from
@@ -231,7 +241,7 @@ private:
     // helpers take) one copy per lane in memory, and GCC 12 then leaves the loop scalar for the
     // Mindlin law; here every lane is independent (outputs indexed by q alone).
 #pragma GCC ivdep
-    for (int q = 0; q < n; ++q) {
+    for (int q = 0; q < n_padded; ++q) {
       const int m = touch[q];
       const int i = ci[m], j = cj[m];
       ContactGeometry g = pair_geometry(cdx[m], cdy[m], cr2[m], creach[m]);
