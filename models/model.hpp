@@ -25,12 +25,6 @@
 
 namespace granudiff {
 
-// One listed pair's contribution, written by the pair loop and summed per disk afterwards:
-// the force on i (its opposite on j) and the torques on i and j.
-struct PairTerms {
-  double fx = 0, fy = 0, torque_i = 0, torque_j = 0;
-};
-
 // A head-on impact of the contact law at relative normal speed v0 (README "Stability"): its
 // deepest overlap, its duration, and the factor (<= 1) by which the law's damping lowers a
 // stepper's undamped stability limit.
