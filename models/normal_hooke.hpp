@@ -20,9 +20,7 @@ struct HookeNormal {
 
   // The impact at relative normal speed v0 > 0 of reduced mass m_eff: deepest overlap, duration
   // and the angular frequency at its stiffest point (every point: the spring is linear).
-  double impact_overlap(double m_eff, double v0) const {
-    return v0 / impact_frequency(m_eff, v0);
-  }
+  double impact_overlap(double m_eff, double v0) const { return v0 / impact_frequency(m_eff, v0); }
   double collision_time(double m_eff, double v0) const {
     return M_PI / impact_frequency(m_eff, v0);
   }
