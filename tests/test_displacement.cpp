@@ -9,9 +9,12 @@
 //      the AR(1) velocity within 4 standard errors at lags from ballistic to diffusive, alpha_2
 //      within 4 standard errors of 0 at long lags, the fitted D within 4 standard errors of
 //      (1 - 1/N) T / (m gamma), x within 4 standard errors of 2, no subdiffusive stretch;
-//  (d) the fits on a synthetic curve with a subdiffusive stretch: eta2, D, t_cross.
+//  (d) the fits on a synthetic curve with a subdiffusive stretch: eta2, D, t_cross;
+//  (e) the correlator's per-origin sums bit for bit those of its first implementation (the plain
+//      loop over d = r - r0, kept here verbatim as the reference), on 1 and 2 threads.
 #include "src/core/block_stats.hpp"
 #include "src/core/lag_grid.hpp"
+#include "src/core/threads.hpp"
 #include "src/io/group.hpp"
 #include "src/io/hdf5_file.hpp"
 #include "src/observables/displacement.hpp"
@@ -124,6 +127,75 @@ TEST_CASE("displacement: the correlator equals brute force at every lag", "[disp
   }
   // Memory is bounded by the levels: 3 levels (strides 1, 10, 100) for lags up to 2999.
   CHECK(lag_level(lags.back()) == 2);
+}
+
+namespace {
+
+// The first correlator's arithmetic for one origin, verbatim (src/observables/displacement.cpp
+// before its loop was rewritten without temporaries and threaded over lags): the per-origin
+// disk means it added to its sums.
+void first_sums(const Eigen::Array2Xd& r, const Eigen::Array2Xd& r0,
+                double out[C::groups][C::moments]) {
+  const int n_ = int(r.cols()), half = n_ / 2;
+  const double size[C::groups] = {double(n_), double(half), double(n_ - half)};
+  const Eigen::Array2Xd d = r - r0;
+  const double cx = d.row(0).mean(), cy = d.row(1).mean();
+  double m[C::groups][C::moments] = {};
+  for (int i = 0; i < n_; ++i) {
+    const double x = d(0, i) - cx, y = d(1, i) - cy;
+    const double x2 = x * x, y2 = y * y, s2 = x2 + y2;
+    const double raw2 = d(0, i) * d(0, i) + d(1, i) * d(1, i);
+    const double v[C::moments] = {x2, y2, s2, s2 * s2, s2 * s2 * s2, raw2, raw2 * raw2};
+    double* g = m[i < half ? C::small : C::large];
+    for (int q = 0; q < C::moments; ++q)
+      g[q] += v[q];
+  }
+  for (int q = 0; q < C::moments; ++q) {
+    const double total = m[C::small][q] + m[C::large][q];
+    out[C::all][q] = total / size[C::all];
+    out[C::small][q] = half > 0 ? m[C::small][q] / size[C::small] : 0.0;
+    out[C::large][q] = m[C::large][q] / size[C::large];
+  }
+}
+
+} // namespace
+
+TEST_CASE("displacement: the correlator's sums are bit for bit its first implementation's",
+          "[displacement]") {
+  // Reference: first_sums above, the loop the observer's output files were written with. With
+  // 33 samples the blocks are single origins (B = 1), so block_mean(l, b) is the sum of origin b
+  // alone: every lag, origin, group and moment must equal the reference exactly (==), on 1 and 2
+  // threads (the lags of a sample are shared out over the threads; 1000 disks are enough for
+  // the threaded loop). A product fused into its sum where the first loop did not fuse it, or a
+  // sum in another order, changes the last bits of most of them.
+  for (int n : {7, 1000}) {
+    const int J = 33;
+    const auto r = random_walk(n, J, 5);
+    for (int threads : {1, 2}) {
+      use_threads(ThreadChoice{threads, "test"});
+      C c(n, 8);
+      for (const auto& frame : r)
+        c.add(frame);
+      use_threads(ThreadChoice{1, "test"});
+      REQUIRE(c.block_samples() == 1);
+      long compared = 0, differ = 0;
+      for (std::size_t l = 0; l < c.lags().size(); ++l)
+        for (int o = 0; o + c.lags()[l] < J; ++o) {
+          double want[C::groups][C::moments];
+          first_sums(r[o + c.lags()[l]], r[o], want);
+          REQUIRE(c.origins(l, o) == 1);
+          for (int g = 0; g < C::groups; ++g)
+            for (int q = 0; q < C::moments; ++q) {
+              ++compared;
+              if (!(c.block_mean(l, o, g, q) == want[g][q])) ++differ;
+            }
+        }
+      INFO(n << " disks, " << threads << " threads: " << differ << " of " << compared
+             << " sums differ from the first implementation's");
+      CHECK(compared > 1000);
+      CHECK(differ == 0);
+    }
+  }
 }
 
 TEST_CASE("displacement: a correlator saved and continued equals one run straight through",

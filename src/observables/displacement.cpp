@@ -3,6 +3,7 @@
 #include "src/core/block_stats.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/lag_grid.hpp"
+#include "src/core/threads.hpp"
 #include "src/io/file_schema.hpp"
 #include "src/scene/observer_params.hpp"
 #include "src/scene/reader.hpp"
@@ -160,43 +161,104 @@ void DisplacementCorrelator::grow(std::int64_t j) {
   }
 }
 
+namespace {
+
+// a * b + c rounded as the correlator has always rounded it: fused where the target has FMA (the
+// compiler contracted these products into their sums), two roundings where it has not.
+inline double mul_add(double a, double b, double c) {
+#if defined(__FMA__)
+  return std::fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+
+// The moment sums of one lag at one sample, per species (m[0]: disks [0, half), m[1]: the rest):
+// r the sample, r0 its origin, both 2 x n column-major. No temporaries; every sum runs over the
+// disks in increasing order, the centre of mass as Eigen's row mean (sum from disk 0, then / n),
+// and each product is fused into its sum exactly where the first correlator's compiled loop
+// fused it (mul_add), with contraction off here so that no other product is: the bits are those
+// of the plain loop over d = r - r0 (tests/test_displacement.cpp) whatever the compiler makes
+// of the loop (it may vectorise the sums in order, never reassociate them).
+#if defined(__clang__)
+#define GRANUDIFF_NO_CONTRACT
+#elif defined(__GNUC__)
+#define GRANUDIFF_NO_CONTRACT __attribute__((optimize("fp-contract=off")))
+#else
+#define GRANUDIFF_NO_CONTRACT
+#endif
+GRANUDIFF_NO_CONTRACT void lag_sums(const double* __restrict r, const double* __restrict r0, int n,
+                                    int half, double (&m)[2][DisplacementCorrelator::moments]) {
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#endif
+  double sx = r[0] - r0[0], sy = r[1] - r0[1];
+  for (int i = 1; i < n; ++i) {
+    sx += r[2 * i] - r0[2 * i];
+    sy += r[2 * i + 1] - r0[2 * i + 1];
+  }
+  const double cx = sx / double(n), cy = sy / double(n);
+  for (int s = 0; s < 2; ++s) {
+    const int lo = s == 0 ? 0 : half, hi = s == 0 ? half : n;
+    double g0 = 0, g1 = 0, g2 = 0, g3 = 0, g4 = 0, g5 = 0, g6 = 0;
+    for (int i = lo; i < hi; ++i) {
+      const double d0 = r[2 * i] - r0[2 * i], d1 = r[2 * i + 1] - r0[2 * i + 1];
+      const double x = d0 - cx, y = d1 - cy;
+      const double y2 = y * y, s2 = mul_add(x, x, y2), s4 = s2 * s2;
+      const double raw2 = mul_add(d0, d0, d1 * d1);
+      g0 = mul_add(x, x, g0);       // <d_x^2>
+      g1 += y2;                     // <d_y^2>
+      g2 += s2;                     // <d^2>
+      g3 += s4;                     // <d^4>
+      g4 = mul_add(s4, s2, g4);     // <d^6>
+      g5 += raw2;                   // <d^2>_raw
+      g6 = mul_add(raw2, raw2, g6); // <d^4>_raw
+    }
+    const double v[DisplacementCorrelator::moments] = {g0, g1, g2, g3, g4, g5, g6};
+    for (int q = 0; q < DisplacementCorrelator::moments; ++q)
+      m[s][q] = v[q];
+  }
+}
+#undef GRANUDIFF_NO_CONTRACT
+
+} // namespace
+
 void DisplacementCorrelator::add(const Eigen::Array2Xd& r) {
   if (r.cols() != n_) throw std::logic_error("displacement correlator: wrong number of disks");
   const std::int64_t j = samples_++;
   grow(j);
-  const int half = n_ / 2;
-  const double size[groups] = {double(n_), double(half), double(n_ - half)};
+  // The rings first (a level's slot of this sample), then the lags that are due: each lag's sums
+  // are its own, so the lags run on the threads in any order with the bits of one thread.
+  due_.clear();
   for (std::size_t k = 0; k < ring_.size(); ++k) {
     const std::int64_t stride = power10(int(k));
     if (j % stride != 0) break; // a sample of level k + 1 is one of level k
     const std::int64_t slot = j / stride;
     ring_[k].middleCols(Eigen::Index(slot % kCapacity) * n_, n_) = r;
     if (k >= level_lags_.size()) continue;
-    for (std::size_t l : level_lags_[k]) {
-      const std::int64_t lag = lags_[l];
-      const std::int64_t origin_slot = slot - lag / stride;
-      const auto r0 = ring_[k].middleCols(Eigen::Index(origin_slot % kCapacity) * n_, n_);
-      const Eigen::Array2Xd d = r - r0;
-      const double cx = d.row(0).mean(), cy = d.row(1).mean();
-      double m[groups][moments] = {};
-      for (int i = 0; i < n_; ++i) {
-        const double x = d(0, i) - cx, y = d(1, i) - cy;
-        const double x2 = x * x, y2 = y * y, s2 = x2 + y2;
-        const double raw2 = d(0, i) * d(0, i) + d(1, i) * d(1, i);
-        const double v[moments] = {x2, y2, s2, s2 * s2, s2 * s2 * s2, raw2, raw2 * raw2};
-        double* g = m[i < half ? small : large];
-        for (int q = 0; q < moments; ++q)
-          g[q] += v[q];
-      }
-      const int b = int((j - lag) / block_);
-      for (int q = 0; q < moments; ++q) {
-        const double total = m[small][q] + m[large][q];
-        sums_[at(l, b, all, q)] += total / size[all];
-        if (half > 0) sums_[at(l, b, small, q)] += m[small][q] / size[small];
-        sums_[at(l, b, large, q)] += m[large][q] / size[large];
-      }
-      ++counts_[l * kBlocks + b];
+    for (std::size_t l : level_lags_[k])
+      due_.push_back({k, l});
+  }
+  const int half = n_ / 2;
+  const double size[groups] = {double(n_), double(half), double(n_ - half)};
+  const long tasks = long(due_.size());
+#pragma omp parallel for schedule(dynamic, 1) if (tasks > 1 && n_ >= kParallelMin)
+  for (long t = 0; t < tasks; ++t) {
+    const auto [k, l] = due_[std::size_t(t)];
+    const std::int64_t stride = power10(int(k));
+    const std::int64_t lag = lags_[l];
+    const std::int64_t origin_slot = j / stride - lag / stride;
+    const double* r0 = ring_[k].data() + 2 * (origin_slot % kCapacity) * n_;
+    double m[2][moments];
+    lag_sums(r.data(), r0, n_, half, m);
+    const int b = int((j - lag) / block_);
+    for (int q = 0; q < moments; ++q) {
+      const double total = m[0][q] + m[1][q];
+      sums_[at(l, b, all, q)] += total / size[all];
+      if (half > 0) sums_[at(l, b, small, q)] += m[0][q] / size[small];
+      sums_[at(l, b, large, q)] += m[1][q] / size[large];
     }
+    ++counts_[l * kBlocks + b];
   }
 }
 

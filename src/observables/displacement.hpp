@@ -88,6 +88,10 @@ private:
   std::vector<Eigen::ArrayXXd> ring_;                // per level: 2 x (n * kCapacity)
   std::vector<double> sums_;                         // of per-origin disk means
   std::vector<std::int64_t> counts_;                 // origins per lag and block
+  struct Due {
+    std::size_t level, lag;
+  };
+  std::vector<Due> due_; // add()'s lags of the sample (scratch, kept to avoid reallocating)
 };
 
 class Reader;

@@ -2,12 +2,15 @@
 
 #include "src/core/errors.hpp"
 #include "src/core/lag_grid.hpp"
+#include "src/core/threads.hpp"
 #include "src/io/file_schema.hpp"
 #include "src/scene/observer_params.hpp"
 #include "src/scene/reader.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <omp.h>
 
 namespace granudiff {
 
@@ -123,16 +126,54 @@ void PdfObserver::begin(const ObserverInfo& info, const io::Group*) {
   n_ = info.model.particles().size();
 }
 
+namespace {
+
+// The bin of u among the unit edges (PdfObserver::unit_edges): b with e[b] <= u < e[b + 1], as
+// std::upper_bound would give it, found from a table of the bin at the start of each cell of a
+// uniform grid finer than the narrowest bin (one edge at most per cell) and corrected by the
+// edges themselves: the comparisons decide, so the bin is exact. u must lie in [e[0], e[2M]).
+class BinTable {
+public:
+  BinTable() : edges_(PdfObserver::unit_edges()) {
+    lo_ = edges_.front();
+    const int cells = int(std::ceil((edges_.back() - lo_) / kCell)) + 1;
+    table_.resize(cells);
+    for (int c = 0; c < cells; ++c) {
+      const double u = std::min(lo_ + c * kCell, edges_[edges_.size() - 2]);
+      table_[c] =
+          std::uint8_t(std::upper_bound(edges_.begin(), edges_.end(), u) - edges_.begin() - 1);
+    }
+  }
+  int operator()(double u) const {
+    const int c = std::clamp(int((u - lo_) * (1 / kCell)), 0, int(table_.size()) - 1);
+    int b = table_[c];
+    while (u >= edges_[b + 1])
+      ++b;
+    while (u < edges_[b])
+      --b;
+    return b;
+  }
+
+private:
+  static constexpr double kCell = 0.01; // the narrowest bin, at the centre: 0.05
+  std::vector<double> edges_;
+  double lo_ = 0;
+  std::vector<std::uint8_t> table_;
+};
+
+} // namespace
+
 void PdfObserver::accumulate(Lag& lag, const Eigen::Array2Xd& d) {
   if (lag.scale == 0) {
     const double rms = std::sqrt(d.square().sum() / double(d.size()));
     lag.scale = rms > 0 && std::isfinite(rms) ? rms : 1.0;
   }
   static const std::vector<double> unit = unit_edges();
+  static const BinTable table;
   auto bin = [&](double v) -> int { // -1: outside
     const double u = v / lag.scale;
     if (!(u >= unit.front() && u < unit.back())) return -1;
-    return int(std::upper_bound(unit.begin(), unit.end(), u) - unit.begin()) - 1;
+    return table(u);
   };
   double m[kMoments] = {};
   for (Eigen::Index i = 0; i < d.cols(); ++i) {
@@ -151,15 +192,38 @@ void PdfObserver::accumulate(Lag& lag, const Eigen::Array2Xd& d) {
 void PdfObserver::observe(const Sample& s) {
   const std::int64_t t = s.state.step;
   const Eigen::Array2Xd& r = s.state.position;
+  // The lags whose oldest origin closes now, each on its own (lags share nothing): on the
+  // threads in any order, each with a scratch displacement of its thread (no allocation).
+  closing_.clear();
+  for (std::size_t k = 0; k < lags_.size(); ++k)
+    if (!lags_[k].ring.empty() && lags_[k].ring.front().first + lags_[k].steps == t)
+      closing_.push_back(k);
+  const long count = long(closing_.size());
+  const bool threaded = count > 1 && r.cols() >= kParallelMin;
+  scratch_.resize(threaded ? std::max(1, omp_get_max_threads()) : 1);
+#pragma omp parallel for schedule(dynamic, 1) if (threaded)
+  for (long c = 0; c < count; ++c) {
+    Lag& lag = lags_[closing_[std::size_t(c)]];
+    Eigen::Array2Xd& d = scratch_[std::size_t(threaded ? omp_get_thread_num() : 0)];
+    d = r - lag.ring.front().second;
+    const Eigen::Array2d com = d.rowwise().mean();
+    d.colwise() -= com;
+    accumulate(lag, d);
+  }
+  // Then the rings: a closed origin's snapshot is reused for the next one opened.
+  for (std::size_t k : closing_) {
+    spare_.push_back(std::move(lags_[k].ring.front().second));
+    lags_[k].ring.pop_front();
+  }
   for (Lag& lag : lags_) {
-    if (!lag.ring.empty() && lag.ring.front().first + lag.steps == t) {
-      Eigen::Array2Xd d = r - lag.ring.front().second;
-      const Eigen::Array2d com = d.rowwise().mean();
-      d.colwise() -= com;
-      accumulate(lag, d);
-      lag.ring.pop_front();
+    if ((t - first_) % lag.spacing != 0) continue;
+    if (spare_.empty()) {
+      lag.ring.emplace_back(t, r);
+    } else {
+      lag.ring.emplace_back(t, std::move(spare_.back()));
+      spare_.pop_back();
+      lag.ring.back().second = r;
     }
-    if ((t - first_) % lag.spacing == 0) lag.ring.emplace_back(t, r);
   }
 }
 

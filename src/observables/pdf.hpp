@@ -83,6 +83,11 @@ private:
   std::int64_t first_ = 0, last_ = 0;
   double dt_ = 0;
   int n_ = 0;
+  // observe()'s scratch, kept so that a sample allocates nothing: the lags closing an origin,
+  // a displacement per thread, the snapshots of closed origins for the next ones opened.
+  std::vector<std::size_t> closing_;
+  std::vector<Eigen::Array2Xd> scratch_;
+  std::vector<Eigen::Array2Xd> spare_;
 };
 
 } // namespace granudiff
