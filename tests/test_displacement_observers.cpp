@@ -22,6 +22,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <random>
 #include <set>
 
 using namespace granudiff;
@@ -270,6 +271,36 @@ TEST_CASE("pdf: default lags on the /displacement grid, moments and counts per b
     CHECK(binned > count * n / 2); // most displacements fall in a bin
   }
   fs::remove_all(dir);
+}
+
+TEST_CASE("pdf: the bin table finds the bin of std::upper_bound, at and beside every edge",
+          "[observables]") {
+  // Reference: std::upper_bound over PdfObserver::unit_edges() (the bin b with e[b] <= u <
+  // e[b + 1]), for every edge, its neighbours one ulp either side, the midpoints, and 1e5 values
+  // spread over [e[0], e[2M]) at random: equal bin for bin.
+  const std::vector<double> e = PdfObserver::unit_edges();
+  const auto reference = [&](double u) {
+    return int(std::upper_bound(e.begin(), e.end(), u) - e.begin()) - 1;
+  };
+  std::vector<double> u;
+  for (std::size_t k = 0; k + 1 < e.size(); ++k) {
+    u.push_back(e[k]);
+    u.push_back(std::nextafter(e[k], e[k + 1]));
+    u.push_back(std::nextafter(e[k + 1], e[k]));
+    u.push_back(0.5 * (e[k] + e[k + 1]));
+    if (k > 0) u.push_back(std::nextafter(e[k], e[k - 1]));
+  }
+  u.push_back(0.0);
+  u.push_back(-0.0);
+  std::mt19937_64 gen(9);
+  std::uniform_real_distribution<double> flat(e.front(), e.back());
+  for (int i = 0; i < 100000; ++i)
+    u.push_back(flat(gen));
+  long differ = 0;
+  for (double v : u)
+    if (v >= e.front() && v < e.back() && PdfObserver::unit_bin(v) != reference(v)) ++differ;
+  INFO(differ << " of " << u.size() << " values in another bin than std::upper_bound's");
+  CHECK(differ == 0);
 }
 
 TEST_CASE("trace disks: min(50, N) distinct disks fixed by the seed", "[observables]") {

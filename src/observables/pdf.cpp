@@ -163,17 +163,21 @@ private:
 
 } // namespace
 
+int PdfObserver::unit_bin(double u) {
+  static const BinTable table;
+  return table(u);
+}
+
 void PdfObserver::accumulate(Lag& lag, const Eigen::Array2Xd& d) {
   if (lag.scale == 0) {
     const double rms = std::sqrt(d.square().sum() / double(d.size()));
     lag.scale = rms > 0 && std::isfinite(rms) ? rms : 1.0;
   }
   static const std::vector<double> unit = unit_edges();
-  static const BinTable table;
   auto bin = [&](double v) -> int { // -1: outside
     const double u = v / lag.scale;
     if (!(u >= unit.front() && u < unit.back())) return -1;
-    return table(u);
+    return unit_bin(u);
   };
   double m[kMoments] = {};
   for (Eigen::Index i = 0; i < d.cols(); ++i) {

@@ -66,6 +66,9 @@ public:
   static constexpr int kHalfBins = 60;
   static constexpr int kMoments = 4;       // <d_x^2>, <d_y^2>, <d_x^4>, <d_y^4>
   static std::vector<double> unit_edges(); // the 2M + 1 edges for sigma = 1
+  // The bin b of u in [e[0], e[2M]) among unit_edges() e: e[b] <= u < e[b + 1], exactly as
+  // std::upper_bound finds it (a table of the bins of a uniform grid, corrected by the edges).
+  static int unit_bin(double u);
 
 private:
   struct Lag {
