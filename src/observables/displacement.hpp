@@ -13,7 +13,9 @@
 // multiple of 10^k (at most 5 % off the grid; duplicates dropped). Lag l of level k averages over
 // every origin o that is a multiple of 10^k with o + l a sample: floor((J - 1 - l) / 10^k) + 1
 // of them after J samples. Memory: levels x 100 positions per disk; cost per sample: the lags of
-// level 0 plus a tenth of those of level 1, and so on.
+// level 0 plus a tenth of those of level 1, and so on, each one pass over the disks without
+// temporaries; the lags of a sample share the threads (each lag's sums its own, so the bits do
+// not depend on the thread count).
 // Length-independent: a lag joins the grid when the first sample reaches it and a level is
 // opened when the first sample reaches 10^k (seeded with sample 0 from the level below), so the
 // state after J samples is the same whatever length the run was asked for: a run continued to a

@@ -14,7 +14,8 @@
 // snapshots of N positions: memory at most (2K + 1) x 2N doubles per lag, whatever the run length
 // (15 lags of N = 4000: 32 MB). Short lags (L <= K E) use every sample as an origin. Each
 // displacement is taken over exactly L steps; origins closer than L overlap, as in any
-// time-origin average.
+// time-origin average. The snapshot of a closed origin is reused for the next one opened (a
+// sample allocates nothing), and the lags closing an origin at a sample share the threads.
 // Bins: fixed for each lag once its first origin closes, in units of sigma_L, the rms of the 2N
 // components d_x, d_y of that first origin: edges +-sigma_L u_k, u_k = A sinh(k h), k = 0 .. M,
 // M = 60, h = 0.075, A = 0.05 / h (u_1 = 0.05, u_60 = 30): 120 bins, 0.05 sigma wide at the centre
