@@ -14,7 +14,8 @@
 // snapshots of N positions: memory at most (2K + 1) x 2N doubles per lag, whatever the run length
 // (15 lags of N = 4000: 32 MB). Short lags (L <= K E) use every sample as an origin. Each
 // displacement is taken over exactly L steps; origins closer than L overlap, as in any
-// time-origin average.
+// time-origin average. The snapshot of a closed origin is reused for the next one opened (a
+// sample allocates nothing), and the lags closing an origin at a sample share the threads.
 // Bins: fixed for each lag once its first origin closes, in units of sigma_L, the rms of the 2N
 // components d_x, d_y of that first origin: edges +-sigma_L u_k, u_k = A sinh(k h), k = 0 .. M,
 // M = 60, h = 0.075, A = 0.05 / h (u_1 = 0.05, u_60 = 30): 120 bins, 0.05 sigma wide at the centre
@@ -66,6 +67,9 @@ public:
   static constexpr int kHalfBins = 60;
   static constexpr int kMoments = 4;       // <d_x^2>, <d_y^2>, <d_x^4>, <d_y^4>
   static std::vector<double> unit_edges(); // the 2M + 1 edges for sigma = 1
+  // The bin b of u in [e[0], e[2M]) among unit_edges() e: e[b] <= u < e[b + 1], exactly as
+  // std::upper_bound finds it (a table of the bins of a uniform grid, corrected by the edges).
+  static int unit_bin(double u);
 
 private:
   struct Lag {
@@ -83,6 +87,11 @@ private:
   std::int64_t first_ = 0, last_ = 0;
   double dt_ = 0;
   int n_ = 0;
+  // observe()'s scratch, kept so that a sample allocates nothing: the lags closing an origin,
+  // a displacement per thread, the snapshots of closed origins for the next ones opened.
+  std::vector<std::size_t> closing_;
+  std::vector<Eigen::Array2Xd> scratch_;
+  std::vector<Eigen::Array2Xd> spare_;
 };
 
 } // namespace granudiff
