@@ -19,6 +19,7 @@
 #include "src/core/threads.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -65,9 +66,13 @@ struct Agitation {
   std::array<double, 4> unit_kick_pair(std::int64_t step, int q) const {
     const CounterRng rng(seed, Stream::kicks);
     const auto u = rng.uniform4_32(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(q));
-    constexpr double half_width = 1.2247448713915890491; // sqrt(3/2): variance 1/2
-    return {half_width * (2 * u[0] - 1), half_width * (2 * u[1] - 1), half_width * (2 * u[2] - 1),
-            half_width * (2 * u[3] - 1)};
+    return {uniform_unit(u[0]), uniform_unit(u[1]), uniform_unit(u[2]), uniform_unit(u[3])};
+  }
+  // A component of a uniform unit kick from a uniform u in (0, 1): on [-sqrt(3/2), sqrt(3/2)],
+  // variance 1/2.
+  static double uniform_unit(double u) {
+    constexpr double half_width = 1.2247448713915890491; // sqrt(3/2)
+    return half_width * (2 * u - 1);
   }
 
   // Stationary <v^2> of a free disk under this scheme (the reference of the free-disk test).
@@ -102,13 +107,22 @@ inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::i
     }
   };
   // Threaded: every kick is keyed by (step, disk) alone, so any thread count gives the same bits.
-  if (a.uniform_pairs()) { // one Philox call for disks 2q and 2q + 1
-    const int pairs = (n + 1) / 2;
+  if (a.uniform_pairs()) { // one Philox call for disks 2q and 2q + 1, kLanes calls at once
+    constexpr int lanes = CounterRng::kLanes;
+    const CounterRng rng(a.seed, Stream::kicks);
+    const int pairs = (n + 1) / 2, blocks = (pairs + lanes - 1) / lanes;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (int q = 0; q < pairs; ++q) {
-      const auto r = a.unit_kick_pair(step, q);
-      apply(2 * q, r[0], r[1]);
-      if (2 * q + 1 < n) apply(2 * q + 1, r[2], r[3]);
+    for (int b = 0; b < blocks; ++b) {
+      double u[4][lanes];
+      rng.uniform4_32_lanes(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(b * lanes),
+                            u);
+      const int q0 = b * lanes, q1 = std::min(pairs, q0 + lanes);
+      for (int q = q0; q < q1; ++q) {
+        const int j = q - q0;
+        apply(2 * q, Agitation::uniform_unit(u[0][j]), Agitation::uniform_unit(u[1][j]));
+        if (2 * q + 1 < n)
+          apply(2 * q + 1, Agitation::uniform_unit(u[2][j]), Agitation::uniform_unit(u[3][j]));
+      }
     }
     return;
   }
