@@ -22,6 +22,11 @@ foreach(source ${test_sources})
   catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS --warn NoAssertions
                        PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=passive)
 endforeach()
+if(GRANUDIFF_SANITIZE)
+  # The sanitizer build runs at -O1, where GCC contracts no product into its sum: the test's copy
+  # of the first correlator loop is then not the arithmetic the Release builds had.
+  target_compile_definitions(test_displacement PRIVATE GRANUDIFF_SANITIZE_BUILD)
+endif()
 
 # Command-line behaviour (exit status, messages, no partial files), driven by a shell script.
 file(GLOB cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)

@@ -167,7 +167,15 @@ TEST_CASE("displacement: the correlator's sums are bit for bit its first impleme
   // alone: every lag, origin, group and moment must equal the reference exactly (==), on 1 and 2
   // threads (the lags of a sample are shared out over the threads; 1000 disks are enough for
   // the threaded loop). A product fused into its sum where the first loop did not fuse it, or a
-  // sum in another order, changes the last bits of most of them.
+  // sum in another order, changes the last bits of most of them. Exact in the Release builds
+  // (native and portable), where first_sums is compiled as the first correlator was; the
+  // sanitizer build (-O1) fuses no product in first_sums, so there the sums must agree to 4 eps
+  // relative only.
+#if defined(GRANUDIFF_SANITIZE_BUILD)
+  const double tolerance = 4 * std::numeric_limits<double>::epsilon();
+#else
+  const double tolerance = 0;
+#endif
   for (int n : {7, 1000}) {
     const int J = 33;
     const auto r = random_walk(n, J, 5);
@@ -187,7 +195,8 @@ TEST_CASE("displacement: the correlator's sums are bit for bit its first impleme
           for (int g = 0; g < C::groups; ++g)
             for (int q = 0; q < C::moments; ++q) {
               ++compared;
-              if (!(c.block_mean(l, o, g, q) == want[g][q])) ++differ;
+              const double got = c.block_mean(l, o, g, q);
+              if (!(std::abs(got - want[g][q]) <= tolerance * std::abs(want[g][q]))) ++differ;
             }
         }
       INFO(n << " disks, " << threads << " threads: " << differ << " of " << compared
