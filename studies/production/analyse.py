@@ -765,29 +765,33 @@ def longest_alpha2(p):
 
 
 def revision_check(points):
-    """The campaign's second build against its first (issue item 2): the revision-check run at
-    0.800/1.55 seed 1 against the sweep's run of that seed made by another revision: T, P and D
-    (each run's own errors), or a not-yet string."""
+    """Each build that continued the campaign against its first (issue item 2): every
+    revision-check run at 0.800/1.55 seed 1 (one per build) against the sweep's run of that
+    seed made by another revision: T, P and D (each run's own errors); a list, or a not-yet
+    string."""
     a = point_at(points, "revision-check", 0.8, 1.55)
     b = point_at(points, "sweep", 0.8, 1.55)
     if not a:
         return not_yet(0, 1)
-    new = a["runs"][0]
-    old = [r for r in (b["runs"] if b else [])
-           if r["run"]["seed"] == new["run"]["seed"] and r["run"]["git_revision"] != new["run"]["git_revision"]]
-    if not old:
-        return "no sweep run of that seed by another revision"
-    old = old[0]
-    # Each revision calibrated its own Gamma (to agitation.calibration_tolerance): T and P follow
-    # the Gamma, so the code is checked by D at the measured T and by T against Gamma's ratio.
-    out = dict(revisions=[new["run"]["git_revision"], old["run"]["git_revision"]],
-               Gamma_ratio=num(new["run"]["Gamma"]) / num(old["run"]["Gamma"]))
-    for key, group, value, error in (("T", "summary", "temperature", "temperature_error"),
-                                     ("P", "summary", "pressure", "pressure_error"),
-                                     ("D", "fit", "D", "D_error")):
-        va, ea, vb, eb = (num(r[group][k]) for r in (new, old) for k in (value, error))
-        out[key] = dict(new=va, new_error=ea, old=vb, old_error=eb, compare=compare(va, ea, vb, eb))
-    return out
+    out = []
+    for new in sorted(a["runs"], key=lambda r: r["run"]["git_revision"]):
+        old = [r for r in (b["runs"] if b else [])
+               if r["run"]["seed"] == new["run"]["seed"] and r["run"]["git_revision"] != new["run"]["git_revision"]]
+        if not old:
+            continue
+        old = old[0]
+        # Each revision calibrated its own Gamma (to agitation.calibration_tolerance): T and P
+        # follow the Gamma, so the code is checked by D at the measured T and by T against
+        # Gamma's ratio.
+        row = dict(revisions=[new["run"]["git_revision"], old["run"]["git_revision"]],
+                   Gamma_ratio=num(new["run"]["Gamma"]) / num(old["run"]["Gamma"]))
+        for key, group, value, error in (("T", "summary", "temperature", "temperature_error"),
+                                         ("P", "summary", "pressure", "pressure_error"),
+                                         ("D", "fit", "D", "D_error")):
+            va, ea, vb, eb = (num(r[group][k]) for r in (new, old) for k in (value, error))
+            row[key] = dict(new=va, new_error=ea, old=vb, old_error=eb, compare=compare(va, ea, vb, eb))
+        out.append(row)
+    return out or "no sweep run of that seed by another revision"
 
 
 def checks(points, arr_sweep, counts, gamma):
@@ -1454,12 +1458,12 @@ def claims_table(R, have, of):
 def checks_table(C, ageing_rows, prep, have_counts, expected):
     """claims.md's second table: the study's own checks (dt, stepper, size, ageing, preparation)."""
     rows = ["| check | result |", "| --- | --- |"]
-    v = C["revision_check"]
-    rows.append("| build " + (" vs ".join(v["revisions"]) if isinstance(v, dict) else "") + " at 0.800/1.55 seed 1 | " + (
-        "; ".join(f"{k} {fmt(v[k]['new'], v[k]['new_error'])} vs {fmt(v[k]['old'], v[k]['old_error'])} "
-                  f"({fmt(v[k]['compare']['sigmas'], digits=2)} sigma)" for k in ("T", "P", "D"))
-        + f"; Gamma ratio {fmt(v['Gamma_ratio'], digits=4)} (each build calibrated its own)"
-        if isinstance(v, dict) else v) + " |")
+    for v in (C["revision_check"] if isinstance(C["revision_check"], list) else [C["revision_check"]]):
+        rows.append("| build " + (" vs ".join(v["revisions"]) if isinstance(v, dict) else "") + " at 0.800/1.55 seed 1 | " + (
+            "; ".join(f"{k} {fmt(v[k]['new'], v[k]['new_error'])} vs {fmt(v[k]['old'], v[k]['old_error'])} "
+                      f"({fmt(v[k]['compare']['sigmas'], digits=2)} sigma)" for k in ("T", "P", "D"))
+            + f"; Gamma ratio {fmt(v['Gamma_ratio'], digits=4)} (each build calibrated its own)"
+            if isinstance(v, dict) else v) + " |")
     d = C["dt_check"]
     rows.append("| dt 5e-4 vs 1e-3 at 0.828/1.16 | " + (
         f"D {fmt(d['D_half_dt'], d['D_half_dt_error'])} vs {fmt(d['D'], d['D_error'])} "
