@@ -32,19 +32,16 @@ void EulerMaruyama::advance(State& state, Model& model) {
   double* w = state.omega.data();
   const double* force = forces.force.data();
   const double* torque = forces.torque.data();
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (int i = 0; i < n; ++i) {
+  parallel_for(n, [&](int i) {
     for (int c = 2 * i; c < 2 * i + 2; ++c) {
       x[c] += h * v[c]; // first: the drift of x uses v^n
       v[c] = decay * v[c] + (force[c] * p.inv_mass[i]) * h;
     }
     w[i] += torque[i] * p.inv_inertia[i] * h;
-  }
+  });
   if (agitation) add_kicks(*agitation, p, state.step, h, 1.0, state.velocity);
   const std::int64_t np = static_cast<std::int64_t>(state.history.size());
-#pragma omp parallel for schedule(static) if (np >= kParallelMin)
-  for (std::int64_t k = 0; k < np; ++k)
-    state.history[k] += h * forces.slip_rate[k];
+  parallel_for(np, [&](std::int64_t k) { state.history[k] += h * forces.slip_rate[k]; });
   state.time += h;
   ++state.step;
 

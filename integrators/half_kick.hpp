@@ -22,8 +22,7 @@ inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
   const double* torque = f.torque.data();
   const double* inv_mass = p.inv_mass.data();
   const double* inv_inertia = p.inv_inertia.data();
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (int i = 0; i < n; ++i) {
+  parallel_for(n, [=](int i) {
     v[2 * i] += (force[2 * i] * inv_mass[i]) * half;
     v[2 * i + 1] += (force[2 * i + 1] * inv_mass[i]) * half;
     w[i] += torque[i] * inv_inertia[i] * half;
@@ -31,7 +30,7 @@ inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
       x[2 * i] += h * v[2 * i];
       x[2 * i + 1] += h * v[2 * i + 1];
     }
-  }
+  });
 }
 } // namespace detail
 

@@ -51,8 +51,7 @@ void StochasticHeun::advance(State& state, Model& model) {
     double* px = predictor_.position.data();
     double* pv = predictor_.velocity.data();
     double* pw = predictor_.omega.data();
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (int i = 0; i < n; ++i) {
+    parallel_for(n, [=](int i) {
       for (int c = 2 * i; c < 2 * i + 2; ++c) {
         drift[c] = force[c] * inv_mass[i] - gamma * v[c];
         px[c] = x[c] + h * v[c];
@@ -60,7 +59,7 @@ void StochasticHeun::advance(State& state, Model& model) {
         if (kick) pv[c] += kick[c];
       }
       pw[i] = w[i] + h * torque[i] * inv_inertia[i];
-    }
+    });
   }
   // A new list (once per rebuild): copy it with its index. Equal ids mean equal pairs.
   if (predictor_.pairs.id() != state.pairs.id() ||
@@ -70,9 +69,9 @@ void StochasticHeun::advance(State& state, Model& model) {
   }
   const std::int64_t np = static_cast<std::int64_t>(state.history.size());
   predictor_.history.resize(np);
-#pragma omp parallel for schedule(static) if (np >= kParallelMin)
-  for (std::int64_t k = 0; k < np; ++k)
+  parallel_for(np, [&](std::int64_t k) {
     predictor_.history[k] = state.history[k] + h * start.slip_rate[k];
+  });
   evaluate(model, predictor_, 0.0, predicted_); // projects s~ on the predicted cap
 
   // Corrector: from the step's start, averaging the two drifts, with the same kick.
@@ -86,19 +85,18 @@ void StochasticHeun::advance(State& state, Model& model) {
     const double* force = predicted_.force.data();
     const double* torque = start.torque.data();
     const double* ptorque = predicted_.torque.data();
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (int i = 0; i < n; ++i) {
+    parallel_for(n, [=](int i) {
       for (int c = 2 * i; c < 2 * i + 2; ++c) {
         x[c] += half * (v[c] + pv[c]);
         v[c] += half * (drift[c] + force[c] * inv_mass[i] - gamma * pv[c]);
         if (kick) v[c] += kick[c];
       }
       w[i] += half * (torque[i] + ptorque[i]) * inv_inertia[i];
-    }
+    });
   }
-#pragma omp parallel for schedule(static) if (np >= kParallelMin)
-  for (std::int64_t k = 0; k < np; ++k)
+  parallel_for(np, [&](std::int64_t k) {
     state.history[k] += half * (start.slip_rate[k] + predicted_.slip_rate[k]);
+  });
   state.time += h;
   ++state.step;
 

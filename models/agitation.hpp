@@ -111,8 +111,7 @@ inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::i
     constexpr int lanes = CounterRng::kLanes;
     const CounterRng rng(a.seed, Stream::kicks);
     const int pairs = (n + 1) / 2, blocks = (pairs + lanes - 1) / lanes;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (int b = 0; b < blocks; ++b) {
+    parallel_for(blocks, [&](int b) {
       double u[4][lanes];
       rng.uniform4_32_lanes(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(b * lanes),
                             u);
@@ -123,14 +122,13 @@ inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::i
         if (2 * q + 1 < n)
           apply(2 * q + 1, Agitation::uniform_unit(u[2][j]), Agitation::uniform_unit(u[3][j]));
       }
-    }
+    });
     return;
   }
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (int i = 0; i < n; ++i) {
+  parallel_for(n, [&](int i) {
     const auto r = a.unit_kick(step, i);
     apply(i, r[0], r[1]);
-  }
+  });
 }
 } // namespace detail
 

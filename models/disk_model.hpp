@@ -298,9 +298,8 @@ private:
     double* force = out.force.data();
     double* torque = out.torque.data();
     int* owner = out.owner.data();
-#pragma omp parallel num_threads(threads) if (threads > 1)
-    {
-      const int t = threads > 1 ? omp_get_thread_num() : 0;
+    // Thread t's work; on one thread called directly, outside OpenMP (src/core/threads.hpp).
+    const auto owned_part = [&](const int t) {
       Chunk c;
       for (int b = 0; b < blocks; ++b)
         for (int d = r.start(b, t); d < r.start(b, t + 1); ++d) {
@@ -372,6 +371,12 @@ private:
         }
         foreign = d1;
       }
+    };
+    if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+      owned_part(omp_get_thread_num());
+    } else {
+      owned_part(0);
     }
   }
 

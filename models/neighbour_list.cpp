@@ -6,9 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace granudiff {
 
@@ -20,11 +17,18 @@ bool NeighbourList::refresh(State& state, const Eigen::ArrayXd& radius, bool kee
   if (reference_.cols() == n) {
     const double* x = state.position.data();
     const double* x0 = reference_.data();
-    double moved2 = 0; // a maximum: the same on any thread count
-#pragma omp parallel for schedule(static) reduction(max : moved2) if (n >= kParallelMin)
-    for (int i = 0; i < n; ++i) {
+    const auto moved_squared = [&](int i) {
       const double dx = x[2 * i] - x0[2 * i], dy = x[2 * i + 1] - x0[2 * i + 1];
-      moved2 = std::max(moved2, dx * dx + dy * dy);
+      return dx * dx + dy * dy;
+    };
+    double moved2 = 0; // a maximum: the same on any thread count
+    if (runs_threaded(n)) {
+#pragma omp parallel for schedule(static) reduction(max : moved2)
+      for (int i = 0; i < n; ++i)
+        moved2 = std::max(moved2, moved_squared(i));
+    } else {
+      for (int i = 0; i < n; ++i)
+        moved2 = std::max(moved2, moved_squared(i));
     }
     if (moved2 <= 0.25 * skin_ * skin_) return false;
   }
@@ -115,23 +119,17 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
     return k;
   };
 
-  // Threads take contiguous ranges of i and their lists are joined in order: the list is the
-  // same, sorted by (i, j), on any thread count.
-  std::vector<std::vector<Pair>> parts;
-#pragma omp parallel if (n >= kParallelMin)
-  {
-#ifdef _OPENMP
-    const int threads = omp_get_num_threads(), me = omp_get_thread_num();
-#else
-    const int threads = 1, me = 0;
-#endif
-#pragma omp single
-    parts.resize(threads);
-    std::vector<Pair>& pairs = parts[me];
-    pairs.reserve(static_cast<std::size_t>(3) * n / threads + 16);
+  // The disks in contiguous ranges of i, one per thread, whose lists are joined in order: the
+  // list is the same, sorted by (i, j), on any thread count.
+  const int ranges = runs_threaded(n) ? thread_count() : 1;
+  std::vector<std::vector<Pair>> parts(ranges);
+  const auto find_range = [&](int part) {
+    std::vector<Pair>& pairs = parts[part];
+    pairs.reserve(static_cast<std::size_t>(3) * n / ranges + 16);
     std::vector<int> partners;
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) {
+    const int first = static_cast<int>(static_cast<long>(n) * part / ranges);
+    const int last = static_cast<int>(static_cast<long>(n) * (part + 1) / ranges);
+    for (int i = first; i < last; ++i) {
       const int cx = cell[i] % ncx, cy = cell[i] / ncx;
       int xs[3], ys[3];
       const int nxs = axis_neighbours(cx, ncx, box_.periodic, xs);
@@ -151,7 +149,8 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
       for (int j : partners)
         pairs.push_back({i, j});
     }
-  }
+  };
+  for_each_part(ranges, find_range);
   if (parts.size() == 1) return std::move(parts[0]); // one thread: the list itself, no join copy
   std::size_t total = 0;
   for (const auto& part : parts)

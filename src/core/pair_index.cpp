@@ -47,6 +47,10 @@ void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, co
 void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int threads,
                   OwnedRanges& out) {
   const int n = static_cast<int>(radius.size());
+  if (index.pairs_id != 0 && out.pairs_id == index.pairs_id && out.radius == radius.data() &&
+      out.disks == n && out.threads == threads)
+    return;
+  out.pairs_id = index.pairs_id, out.radius = radius.data(), out.disks = n;
   out.threads = threads;
   out.block_start.assign(1, 0);
   for (int d = 1; d < n; ++d)

@@ -66,6 +66,10 @@ struct OwnedRanges {
   int threads = 1;
   std::vector<int> block_start; // species blocks: [block_start[b], block_start[b + 1])
   std::vector<int> bounds;      // (threads + 1) per block
+  // What they were computed for (owned_ranges recomputes them only when one differs).
+  std::uint64_t pairs_id = 0;
+  const double* radius = nullptr;
+  int disks = -1;
   int start(int b, int t) const { return bounds[b * (threads + 1) + t]; }
   // The virial slot of the kDiskBlock disks from q0 in block b, and the number of slots.
   int sum_slot(int b, int q0) const {
@@ -80,7 +84,8 @@ struct OwnedRanges {
 };
 
 // The ranges of `threads` threads for the disks of radii `radius` and their pair index.
-// O(n) for the species runs, then O(n / kDiskBlock).
+// O(n) for the species runs, then O(n / kDiskBlock); O(1) when `out` already holds them (the
+// same index id, radii, disk count and threads: once per list build, not once per evaluation).
 void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int threads,
                   OwnedRanges& out);
 

@@ -60,6 +60,10 @@ void use_threads(const ThreadChoice& choice) {
   chosen_reason = choice.reason;
 }
 
+bool runs_threaded(long n) {
+  return n >= kParallelMin && thread_count() > 1;
+}
+
 int thread_count() {
 #ifdef _OPENMP
   return omp_get_max_threads();

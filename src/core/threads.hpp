@@ -11,6 +11,42 @@ namespace granudiff {
 // step). Serial and threaded loops give the same bits, so this changes speed only.
 constexpr long kParallelMin = 256;
 
+// True when a loop over n items runs on several threads: n >= kParallelMin and more than one
+// thread chosen. A loop for which it is false must not enter an OpenMP region at all: libgomp
+// ends every parallel region with a futex wake, a system call, even for a team of one thread or
+// under a false `if` clause (5 a verlet step, 9% of one thread's time at N = 2000 in a virtual
+// machine; studies/bench/PROFILE.md, "Serial loops outside OpenMP").
+bool runs_threaded(long n);
+
+// for (i = 0; i < n; ++i) body(i), on the chosen threads (static schedule) when
+// runs_threaded(n), else on the calling thread without entering OpenMP. Each body(i) must be
+// independent of the others, so both give the same bits.
+template <class Index, class Body> inline void parallel_for(Index n, Body&& body) {
+  if (runs_threaded(n)) {
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+      body(i);
+  } else {
+    // A copy whose address the parallel branch never sees: the compiler can then keep what it
+    // captured in registers (a store through a captured pointer cannot alias it) and vectorise.
+    auto serial = body;
+    for (Index i = 0; i < n; ++i)
+      serial(i);
+  }
+}
+
+// body(part) for part = 0, ..., parts - 1: one part per thread when parts > 1, else on the
+// calling thread without entering OpenMP (parts: thread_count() or 1, from runs_threaded).
+template <class Body> inline void for_each_part(int parts, Body&& body) {
+  if (parts > 1) {
+#pragma omp parallel for schedule(static, 1) num_threads(parts)
+    for (int part = 0; part < parts; ++part)
+      body(part);
+  } else {
+    body(0);
+  }
+}
+
 // Below this many disks `auto` takes one thread: a step is then too short for the barriers of
 // a threaded step to pay (measured: README "Threads").
 constexpr long kThreadedMinDisks = 50000;
