@@ -123,31 +123,48 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
   // list is the same, sorted by (i, j), on any thread count.
   const int ranges = runs_threaded(n) ? thread_count() : 1;
   std::vector<std::vector<Pair>> parts(ranges);
-  const auto find_range = [&](int part) {
+  // Disk i's candidates are the disks of its cell and the neighbouring ones; each is written
+  // into `partners` and counted when listed (no branch on the test, which is a coin toss).
+  const double* x = position.data();
+  const double* rad = radius.data();
+  const double skin = skin_, lx = box_.lx, ly = box_.ly;
+  const bool periodic = box_.periodic;
+  const auto find_range = [&, x, rad, skin, lx, ly, periodic](int part) {
     std::vector<Pair>& pairs = parts[part];
     pairs.reserve(static_cast<std::size_t>(3) * n / ranges + 16);
-    std::vector<int> partners;
+    std::vector<int> partners(64);
     const int first = static_cast<int>(static_cast<long>(n) * part / ranges);
     const int last = static_cast<int>(static_cast<long>(n) * (part + 1) / ranges);
     for (int i = first; i < last; ++i) {
       const int cx = cell[i] % ncx, cy = cell[i] / ncx;
       int xs[3], ys[3];
-      const int nxs = axis_neighbours(cx, ncx, box_.periodic, xs);
-      const int nys = axis_neighbours(cy, ncy, box_.periodic, ys);
-      partners.clear();
+      const int nxs = axis_neighbours(cx, ncx, periodic, xs);
+      const int nys = axis_neighbours(cy, ncy, periodic, ys);
+      const double xi = x[2 * i], yi = x[2 * i + 1], ri = rad[i];
+      int count = 0;
       for (int a = 0; a < nxs; ++a)
         for (int b = 0; b < nys; ++b) {
           const int c = xs[a] + ncx * ys[b];
-          for (int k = start[c]; k < start[c + 1]; ++k) {
+          const int k0 = start[c], k1 = start[c + 1];
+          if (count + (k1 - k0) > static_cast<int>(partners.size()))
+            partners.resize(2 * (count + k1 - k0));
+          int* out = partners.data();
+          for (int k = k0; k < k1; ++k) {
             const int j = members[k];
-            if (j <= i) continue;
-            const double cut = radius[i] + radius[j] + skin_;
-            if (separation(box_, position, i, j).r2() < cut * cut) partners.push_back(j);
+            // separation(): the same expressions, so the same list
+            double dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
+            if (periodic) {
+              dx -= lx * round_to_integer(dx / lx);
+              dy -= ly * round_to_integer(dy / ly);
+            }
+            const double cut = ri + rad[j] + skin;
+            out[count] = j;
+            count += (j > i) & (dx * dx + dy * dy < cut * cut);
           }
         }
-      std::sort(partners.begin(), partners.end());
-      for (int j : partners)
-        pairs.push_back({i, j});
+      std::sort(partners.begin(), partners.begin() + count);
+      for (int q = 0; q < count; ++q)
+        pairs.push_back({i, partners[q]});
     }
   };
   for_each_part(ranges, find_range);
