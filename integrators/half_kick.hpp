@@ -22,13 +22,16 @@ inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
   const double* torque = f.torque.data();
   const double* inv_mass = p.inv_mass.data();
   const double* inv_inertia = p.inv_inertia.data();
-  parallel_for(n, [=](int i) {
-    v[2 * i] += (force[2 * i] * inv_mass[i]) * half;
-    v[2 * i + 1] += (force[2 * i + 1] * inv_mass[i]) * half;
-    w[i] += torque[i] * inv_inertia[i] * half;
-    if constexpr (Drift) {
-      x[2 * i] += h * v[2 * i];
-      x[2 * i + 1] += h * v[2 * i + 1];
+  // On the disks' owners of the pair loop that computed f (src/core/pair_index.hpp).
+  for_owned_disks(f.ranges, n, [=](int first, int last) {
+    for (int i = first; i < last; ++i) {
+      v[2 * i] += (force[2 * i] * inv_mass[i]) * half;
+      v[2 * i + 1] += (force[2 * i + 1] * inv_mass[i]) * half;
+      w[i] += torque[i] * inv_inertia[i] * half;
+      if constexpr (Drift) {
+        x[2 * i] += h * v[2 * i];
+        x[2 * i + 1] += h * v[2 * i + 1];
+      }
     }
   });
 }

@@ -28,7 +28,8 @@ void VerletKick::advance(State& state, Model& model) {
   commit_history(state, forces);
   half_kick(state, model.particles(), forces, h);
   if (model.agitation())
-    apply_agitation(*model.agitation(), model.particles(), state.step, h, state.velocity);
+    apply_agitation(*model.agitation(), model.particles(), state.step, h, state.velocity,
+                    &forces.ranges);
   state.time += h;
   ++state.step;
 }

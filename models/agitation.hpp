@@ -14,6 +14,7 @@
 // kick), so one Philox call (four words) serves two disks: counter (step, disk / 2), words 0-1
 // for an even disk and 2-3 for an odd one. Gaussian kicks take one call per disk (53-bit
 // uniforms for Box-Muller, whose log needs the fine resolution near 0), counter (step, disk).
+#include "src/core/pair_index.hpp"
 #include "src/core/particles.hpp"
 #include "src/core/rng.hpp"
 #include "src/core/threads.hpp"
@@ -94,7 +95,8 @@ namespace detail {
 enum class KickOutput { accumulate, assign, impulse };
 template <KickOutput Mode>
 inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::int64_t step,
-                      double amplitude, double decay, Eigen::Array2Xd& out) {
+                      double amplitude, double decay, Eigen::Array2Xd& out,
+                      const OwnedRanges* ranges) {
   const int n = static_cast<int>(out.cols());
   auto apply = [&](int i, double rx, double ry) {
     const double scale = Mode == KickOutput::impulse ? amplitude : amplitude * inv_mass[i];
@@ -106,57 +108,63 @@ inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::i
       out(1, i) = scale * ry;
     }
   };
-  // Threaded: every kick is keyed by (step, disk) alone, so any thread count gives the same bits.
-  if (a.uniform_pairs()) { // one Philox call for disks 2q and 2q + 1, kLanes calls at once
+  // Threaded over segments of disks (the pair loop's owners when `ranges` is given,
+  // src/core/pair_index.hpp): every kick is keyed by (step, disk) alone, so any thread count and
+  // any split give the same bits.
+  static const OwnedRanges none;
+  const bool pairs = a.uniform_pairs(); // one Philox call for disks 2q and 2q + 1
+  for_owned_disks(ranges ? *ranges : none, n, [&](int first, int last) {
+    if (!pairs) {
+      for (int i = first; i < last; ++i) {
+        const auto r = a.unit_kick(step, i);
+        apply(i, r[0], r[1]);
+      }
+      return;
+    }
+    // kLanes Philox calls at once, for the pairs q0 .. q0 + kLanes - 1 (a block at a segment's
+    // edge is computed by both its segments, each applying its own disks).
     constexpr int lanes = CounterRng::kLanes;
     const CounterRng rng(a.seed, Stream::kicks);
-    const int pairs = (n + 1) / 2, blocks = (pairs + lanes - 1) / lanes;
-    parallel_for(blocks, [&](int b) {
+    for (int q0 = first / 2 / lanes * lanes; 2 * q0 < last; q0 += lanes) {
       double u[4][lanes];
-      rng.uniform4_32_lanes(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(b * lanes),
-                            u);
-      const int q0 = b * lanes, q1 = std::min(pairs, q0 + lanes);
-      for (int q = q0; q < q1; ++q) {
-        const int j = q - q0;
-        apply(2 * q, Agitation::uniform_unit(u[0][j]), Agitation::uniform_unit(u[1][j]));
-        if (2 * q + 1 < n)
-          apply(2 * q + 1, Agitation::uniform_unit(u[2][j]), Agitation::uniform_unit(u[3][j]));
+      rng.uniform4_32_lanes(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(q0), u);
+      const int i1 = std::min(last, 2 * (q0 + lanes));
+      for (int i = std::max(first, 2 * q0); i < i1; ++i) {
+        const int j = i / 2 - q0, c = 2 * (i % 2);
+        apply(i, Agitation::uniform_unit(u[c][j]), Agitation::uniform_unit(u[c + 1][j]));
       }
-    });
-    return;
-  }
-  parallel_for(n, [&](int i) {
-    const auto r = a.unit_kick(step, i);
-    apply(i, r[0], r[1]);
+    }
   });
 }
 } // namespace detail
 
 inline void add_kicks(const Agitation& a, const Particles& p, std::int64_t step, double dt,
-                      double factor, Eigen::Array2Xd& out, double decay = 1.0) {
-  detail::kick_loop<detail::KickOutput::accumulate>(a, p.inv_mass, step,
-                                                    factor * std::sqrt(a.Gamma * dt), decay, out);
+                      double factor, Eigen::Array2Xd& out, double decay = 1.0,
+                      const OwnedRanges* ranges = nullptr) {
+  detail::kick_loop<detail::KickOutput::accumulate>(
+      a, p.inv_mass, step, factor * std::sqrt(a.Gamma * dt), decay, out, ranges);
 }
 
 inline void set_kicks(const Agitation& a, const Particles& p, std::int64_t step, double dt,
                       double factor, Eigen::Array2Xd& out) {
   out.resize(2, p.size());
-  detail::kick_loop<detail::KickOutput::assign>(a, p.inv_mass, step,
-                                                factor * std::sqrt(a.Gamma * dt), 1.0, out);
+  detail::kick_loop<detail::KickOutput::assign>(
+      a, p.inv_mass, step, factor * std::sqrt(a.Gamma * dt), 1.0, out, nullptr);
 }
 
 inline void set_impulses(const Agitation& a, const Particles& p, std::int64_t step, double dt,
                          Eigen::Array2Xd& out) {
   out.resize(2, p.size());
   detail::kick_loop<detail::KickOutput::impulse>(a, p.inv_mass, step, std::sqrt(a.Gamma * dt), 1.0,
-                                                 out);
+                                                 out, nullptr);
 }
 
 // v <- exp(-gamma dt) v + sqrt(Gamma dt) R / m, with R keyed by (seed, kicks, step, disk): the
 // agitation step of stepper "verlet".
+// `ranges`: the disks' owners in the pair loop, when the stepper has them (Forces::ranges).
 inline void apply_agitation(const Agitation& a, const Particles& p, std::int64_t step, double dt,
-                            Eigen::Array2Xd& velocity) {
-  add_kicks(a, p, step, dt, 1.0, velocity, std::exp(-a.gamma * dt));
+                            Eigen::Array2Xd& velocity, const OwnedRanges* ranges = nullptr) {
+  add_kicks(a, p, step, dt, 1.0, velocity, std::exp(-a.gamma * dt), ranges);
 }
 
 } // namespace granudiff

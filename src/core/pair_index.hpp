@@ -19,9 +19,11 @@
 // Tied to its list by the list's id (src/core/pair_list.hpp) and to the box by its lengths.
 #include "src/core/box.hpp"
 #include "src/core/pair_list.hpp"
+#include "src/core/threads.hpp"
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <omp.h>
 #include <vector>
 
 namespace granudiff {
@@ -82,6 +84,31 @@ struct OwnedRanges {
     return sum_slot(static_cast<int>(block_start.size()) - 1, block_start.back());
   }
 };
+
+// body(first, last) over disk segments that cover [0, n) once: on threads > 1 threads, each thread
+// its own segments of `r` (so that a per-disk pass touches the disks whose forces that thread
+// summed, and the disks' data stay in its core's cache; studies/bench/PROFILE.md, "Round six");
+// else, or when `r` is not for n disks (no evaluation yet), parallel_for's split of [0, n).
+// Each disk's update must be independent of the others', so every split gives the same bits.
+template <class Body> inline void for_owned_disks(const OwnedRanges& r, int n, Body&& body) {
+  if (r.threads > 1 && r.disks == n && runs_threaded(n)) {
+    const int blocks = static_cast<int>(r.block_start.size()) - 1;
+#pragma omp parallel num_threads(r.threads)
+    {
+      auto local = body;
+      const int t = omp_get_thread_num();
+      for (int b = 0; b < blocks; ++b)
+        if (r.start(b, t) < r.start(b, t + 1)) local(r.start(b, t), r.start(b, t + 1));
+    }
+    return;
+  }
+  const int parts = runs_threaded(n) ? thread_count() : 1;
+  for_each_part(parts, [&](int part) {
+    auto local = body;
+    local(static_cast<int>(static_cast<long>(n) * part / parts),
+          static_cast<int>(static_cast<long>(n) * (part + 1) / parts));
+  });
+}
 
 // The ranges of `threads` threads for the disks of radii `radius` and their pair index.
 // O(n) for the species runs, then O(n / kDiskBlock); O(1) when `out` already holds them (the

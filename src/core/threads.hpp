@@ -22,16 +22,21 @@ bool runs_threaded(long n);
 // runs_threaded(n), else on the calling thread without entering OpenMP. Each body(i) must be
 // independent of the others, so both give the same bits.
 template <class Index, class Body> inline void parallel_for(Index n, Body&& body) {
+  // Each branch calls its own copy of the body (one per thread), whose address nothing else
+  // sees: the compiler can then keep what it captured in registers (a store through a captured
+  // pointer cannot alias it) and vectorise; through the shared body it reloads them every time.
   if (runs_threaded(n)) {
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i)
-      body(i);
+#pragma omp parallel
+    {
+      auto local = body;
+#pragma omp for schedule(static)
+      for (Index i = 0; i < n; ++i)
+        local(i);
+    }
   } else {
-    // A copy whose address the parallel branch never sees: the compiler can then keep what it
-    // captured in registers (a store through a captured pointer cannot alias it) and vectorise.
-    auto serial = body;
+    auto local = body;
     for (Index i = 0; i < n; ++i)
-      serial(i);
+      local(i);
   }
 }
 
