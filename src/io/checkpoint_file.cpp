@@ -3,13 +3,14 @@
 #include "src/core/errors.hpp"
 #include "src/io/hdf5_file.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <unistd.h>
+#include <vector>
 
 namespace granudiff {
 
@@ -41,15 +42,28 @@ std::string hex_of(std::uint64_t h) {
   return hex;
 }
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+// The FNV-1a hash of the first `count` bytes of the open stream `in`, read in blocks of 1 MiB
+// (a checkpoint at N = 1e6 is about 100 MB: reading it whole doubled the run's peak memory).
+// False when the stream ends before `count` bytes.
+bool hash_prefix(std::ifstream& in, std::uint64_t count, Fnv& f) {
+  std::vector<char> block(1 << 20);
+  while (count > 0) {
+    const std::streamsize want =
+        static_cast<std::streamsize>(std::min<std::uint64_t>(count, block.size()));
+    if (!in.read(block.data(), want)) return false;
+    f.add(block.data(), static_cast<std::size_t>(want));
+    count -= static_cast<std::uint64_t>(want);
+  }
+  return true;
 }
 
 void append_trailer(const std::string& path) {
   Fnv f;
-  const std::string bytes = read_bytes(path);
-  f.add(bytes.data(), bytes.size());
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in || !hash_prefix(in, std::filesystem::file_size(path), f))
+      throw std::runtime_error("cannot read " + path + " to checksum it");
+  }
   std::ofstream out(path, std::ios::binary | std::ios::app);
   out << kTrailer << hex_of(f.h);
   if (!out) throw std::runtime_error("cannot append the checksum to " + path);
@@ -57,13 +71,17 @@ void append_trailer(const std::string& path) {
 
 // Whether the file ends with the trailer of its own bytes.
 bool trailer_matches(const std::string& path) {
-  const std::string bytes = read_bytes(path);
-  if (bytes.size() < kTrailerSize) return false;
-  const std::size_t body = bytes.size() - kTrailerSize;
-  if (bytes.compare(body, kTrailer.size(), kTrailer) != 0) return false;
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error || size < kTrailerSize) return false;
+  const std::uint64_t body = size - kTrailerSize;
+  std::ifstream in(path, std::ios::binary);
   Fnv f;
-  f.add(bytes.data(), body);
-  return bytes.compare(body + kTrailer.size(), 16, hex_of(f.h)) == 0;
+  if (!in || !hash_prefix(in, body, f)) return false;
+  std::string trailer(kTrailerSize, '\0');
+  if (!in.read(trailer.data(), kTrailerSize)) return false;
+  return trailer.compare(0, kTrailer.size(), kTrailer) == 0 &&
+         trailer.compare(kTrailer.size(), 16, hex_of(f.h)) == 0;
 }
 
 void sync_file(const std::string& path) {
@@ -83,31 +101,43 @@ std::string checkpoint_path(const std::string& output_path) {
   return stem + ".checkpoint.h5";
 }
 
-void write_checkpoint(const std::string& path, OutputFile& output, const CheckpointContent& c) {
-  const std::string tmp = path + ".tmp";
+CheckpointWriter::CheckpointWriter(const std::string& path, OutputFile& output,
+                                   const std::string& scene)
+    : path_(path), tmp_(path + ".tmp") {
   output.flush();
-  std::filesystem::copy_file(output.partial_path(), tmp,
+  std::filesystem::copy_file(output.partial_path(), tmp_,
                              std::filesystem::copy_options::overwrite_existing);
-  {
-    h5::Handle file = h5::open_file_readwrite(tmp);
-    h5::Handle root = h5::create_group(file.get(), "checkpoint");
-    h5::write_attribute(root.get(), "kind", std::string(kKind));
-    h5::write_attribute(root.get(), "checkpoint_version", kVersion);
-    h5::write_attribute(root.get(), "scene", c.scene);
-    for (const auto& [part, a] : c.parts) {
-      h5::Handle g = h5::create_group(root.get(), part);
-      for (const auto& [name, v] : a.reals)
-        h5::write_dataset(g.get(), name, {v.size()}, v.data());
-      for (const auto& [name, v] : a.integers) {
-        const std::vector<long long> w(v.begin(), v.end());
-        h5::write_dataset(g.get(), name, {w.size()}, w.data());
-      }
-    }
-    h5::flush(file.get());
-  }
-  append_trailer(tmp);
-  sync_file(tmp);
-  std::filesystem::rename(tmp, path);
+  file_ = h5::open_file_readwrite(tmp_);
+  root_ = h5::create_group(file_.get(), "checkpoint");
+  h5::write_attribute(root_.get(), "kind", std::string(kKind));
+  h5::write_attribute(root_.get(), "checkpoint_version", kVersion);
+  h5::write_attribute(root_.get(), "scene", scene);
+}
+
+CheckpointWriter::~CheckpointWriter() {
+  if (committed_) return;
+  root_.reset();
+  file_.reset();
+  std::error_code ignored;
+  std::filesystem::remove(tmp_, ignored);
+}
+
+void CheckpointWriter::write_part(const std::string& part, const Archive& a) {
+  h5::Handle g = h5::create_group(root_.get(), part);
+  for (const auto& [name, v] : a.reals)
+    h5::write_dataset(g.get(), name, {v.size()}, v.data());
+  for (const auto& [name, v] : a.integers)
+    h5::write_dataset(g.get(), name, {v.size()}, v.data());
+}
+
+void CheckpointWriter::commit() {
+  h5::flush(file_.get());
+  root_.reset();
+  file_.reset();
+  append_trailer(tmp_);
+  sync_file(tmp_);
+  std::filesystem::rename(tmp_, path_);
+  committed_ = true;
 }
 
 bool is_checkpoint_file(const std::string& path) {

@@ -12,6 +12,7 @@
 // changed byte fails it. Written atomically: PATH.tmp is written, hashed, synced to disk and
 // renamed over PATH, so the previous checkpoint stays valid until the new one is complete.
 #include "src/core/archive.hpp"
+#include "src/io/hdf5_file.hpp"
 #include "src/io/output_file.hpp"
 
 #include <map>
@@ -27,7 +28,25 @@ struct CheckpointContent {
 // The checkpoint path of an output path: RUN.h5 -> RUN.checkpoint.h5 (RUN -> RUN.checkpoint.h5).
 std::string checkpoint_path(const std::string& output_path);
 
-void write_checkpoint(const std::string& path, OutputFile& output, const CheckpointContent& c);
+// Writes a checkpoint part by part, so that a caller holds one part at a time and not the whole
+// content (at N = 1e6 the parts together are about as large as the run's state: holding them
+// all doubled the peak memory of a run). PATH.tmp is made at construction (the output's partial
+// copy and the /checkpoint attributes), each write_part adds one group, commit() hashes, syncs
+// and renames it over PATH; a writer destroyed without commit() removes PATH.tmp.
+class CheckpointWriter {
+public:
+  CheckpointWriter(const std::string& path, OutputFile& output, const std::string& scene);
+  ~CheckpointWriter();
+  CheckpointWriter(const CheckpointWriter&) = delete;
+  CheckpointWriter& operator=(const CheckpointWriter&) = delete;
+  void write_part(const std::string& part, const Archive& a);
+  void commit();
+
+private:
+  std::string path_, tmp_;
+  h5::Handle file_, root_;
+  bool committed_ = false;
+};
 
 // Reads and verifies a checkpoint. InputError naming --resume (exit 2) for a file whose trailer
 // is missing or does not match (truncated, corrupted, foreign), that has no /checkpoint group,

@@ -153,6 +153,11 @@ void write_dataset(hid_t parent, const std::string& name, const std::vector<hsiz
 }
 
 void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                   const std::int64_t* data) {
+  write_typed(parent, name, shape, H5T_STD_I64LE, H5T_NATIVE_INT64, data);
+}
+
+void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
                    const std::int32_t* data) {
   write_typed(parent, name, shape, H5T_STD_I64LE, H5T_NATIVE_INT32, data);
 }

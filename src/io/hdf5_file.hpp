@@ -55,6 +55,8 @@ void write_dataset(hid_t parent, const std::string& name, const std::vector<hsiz
 // A fixed-size 64-bit integer dataset.
 void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
                    const long long* data);
+void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,
+                   const std::int64_t* data);
 // The same 64-bit integer dataset, from 32-bit integers in memory (HDF5 converts, so the caller
 // makes no 64-bit copy).
 void write_dataset(hid_t parent, const std::string& name, const std::vector<hsize_t>& shape,

@@ -369,12 +369,17 @@ void Runner::save_checkpoint() {
   close_stage_clock();
   checkpoint_stage_ = stage_;
   checkpoint_step_ = sim_.state.step;
-  CheckpointContent c;
-  c.scene = scene_text(scene_.resolved);
-  c.parts["state"] = save_state(sim_.state);
-  sim_.model->save(c.parts["model"]);
-  sim_.stepper->save(c.parts["stepper"]);
-  Archive& run = c.parts["run"];
+  // Part by part, each freed once written (CheckpointWriter: the peak memory).
+  CheckpointWriter w(checkpoint_, *out_, scene_text(scene_.resolved));
+  w.write_part("state", save_state(sim_.state));
+  const auto part = [&w](const std::string& name, const auto& saver) {
+    Archive a;
+    saver.save(a);
+    w.write_part(name, a);
+  };
+  part("model", *sim_.model);
+  part("stepper", *sim_.stepper);
+  Archive run;
   run.put_reals("box", {sim_.model->box().lx, sim_.model->box().ly});
   run.put_real("Gamma", sim_.model->agitation() ? sim_.model->agitation()->Gamma : 0.0);
   run.put_reals("seconds", {seconds_.prepare, seconds_.calibration, seconds_.equilibration,
@@ -382,11 +387,12 @@ void Runner::save_checkpoint() {
   run.put_ints("stage", {stage_, stage_last_, first_, last_, prepared_});
   run.put_real("energy_reference", guard_->reference_energy());
   if (!dt_changes_.empty()) run.put_reals("dt_changes", dt_changes_);
-  if (cal_) cal_->save(c.parts["calibration"]);
+  w.write_part("run", run);
+  if (cal_) part("calibration", *cal_);
   if (stage_ == production)
     for (const auto& ob : observers_)
-      ob->save(c.parts["observer." + ob->name()]);
-  write_checkpoint(checkpoint_, *out_, c);
+      part("observer." + ob->name(), *ob);
+  w.commit();
 }
 
 void Runner::stop_for_signal(int signal) {
