@@ -123,7 +123,7 @@ CheckpointWriter::~CheckpointWriter() {
 }
 
 void CheckpointWriter::write_part(const std::string& part, const Archive& a) {
-  h5::Handle g = h5::create_group(root_.get(), part);
+  h5::Handle g = h5::open_or_create_group(root_.get(), part);
   for (const auto& [name, v] : a.reals)
     h5::write_dataset(g.get(), name, {v.size()}, v.data());
   for (const auto& [name, v] : a.integers)

@@ -39,6 +39,7 @@ public:
   ~CheckpointWriter();
   CheckpointWriter(const CheckpointWriter&) = delete;
   CheckpointWriter& operator=(const CheckpointWriter&) = delete;
+  // Adds the entries of `a` to the group of `part` (made at its first call).
   void write_part(const std::string& part, const Archive& a);
   void commit();
 

@@ -9,20 +9,27 @@
 
 namespace granudiff {
 
-Archive save_state(const State& s) {
-  Archive a;
-  a.put_real("time", s.time);
-  a.put_int("step", s.step);
-  a.put_array("position", s.position);
-  a.put_array("velocity", s.velocity);
-  a.put_array("omega", s.omega);
-  std::vector<std::int64_t> pairs;
-  pairs.reserve(2 * s.pairs.size());
-  for (const Pair& p : s.pairs)
-    pairs.push_back(p.i), pairs.push_back(p.j);
-  a.put_ints("pairs", std::move(pairs));
-  a.put_reals("history", s.history);
-  return a;
+void save_state(const State& s, const std::function<void(const Archive&)>& sink) {
+  const auto one = [&sink](auto put) {
+    Archive a;
+    put(a);
+    sink(a);
+  };
+  one([&](Archive& a) {
+    a.put_real("time", s.time);
+    a.put_int("step", s.step);
+  });
+  one([&](Archive& a) { a.put_array("position", s.position); });
+  one([&](Archive& a) { a.put_array("velocity", s.velocity); });
+  one([&](Archive& a) { a.put_array("omega", s.omega); });
+  one([&](Archive& a) {
+    std::vector<std::int64_t> pairs;
+    pairs.reserve(2 * s.pairs.size());
+    for (const Pair& p : s.pairs)
+      pairs.push_back(p.i), pairs.push_back(p.j);
+    a.put_ints("pairs", std::move(pairs));
+  });
+  one([&](Archive& a) { a.put_reals("history", s.history); });
 }
 
 State load_state(const Archive& a) {

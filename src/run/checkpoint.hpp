@@ -4,13 +4,17 @@
 #include "src/core/archive.hpp"
 #include "src/core/state.hpp"
 
+#include <functional>
 #include <set>
 #include <string>
 #include <toml++/toml.h>
 
 namespace granudiff {
 
-Archive save_state(const State& state);
+// The state's checkpoint entries, an Archive at a time (one array each), so that a checkpoint
+// writer holds one array's copy at a time (CheckpointWriter::write_part appends to the part's
+// group); load_state reads them back from the part's Archive.
+void save_state(const State& state, const std::function<void(const Archive&)>& sink);
 State load_state(const Archive& archive);
 
 // The resolved scene as TOML text (what a checkpoint records).

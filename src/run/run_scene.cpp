@@ -371,7 +371,7 @@ void Runner::save_checkpoint() {
   checkpoint_step_ = sim_.state.step;
   // Part by part, each freed once written (CheckpointWriter: the peak memory).
   CheckpointWriter w(checkpoint_, *out_, scene_text(scene_.resolved));
-  w.write_part("state", save_state(sim_.state));
+  save_state(sim_.state, [&w](const Archive& a) { w.write_part("state", a); });
   const auto part = [&w](const std::string& name, const auto& saver) {
     Archive a;
     saver.save(a);
