@@ -20,6 +20,10 @@
 #     -(ln(D2/sqrt T2) - ln(D1/sqrt T1))/(1/T2 - 1/T1) at each phi (Eq. dxib), claims.md says
 #     "not yet" for phi_J (2 phi cannot give it), and every figure is a PNG. Skipped without
 #     snakemake (the synthetic part still runs).
+# (3) The campaign's gate of a new build (campaign.revision_agrees): a revision-check extract
+#     whose D is the sweep's first build's D within its errors passes, one whose D is 10 of the
+#     combined errors away is refused, and a build without a revision-check extract is refused.
+#     Reference: the rule itself, |D_new - D_old| <= 3 sqrt(e_new^2 + e_old^2).
 set -uo pipefail
 
 source "$(dirname "$0")/harness.sh" cli_study_production.sh "$@"
@@ -131,5 +135,34 @@ for b in bad:
     print("FAIL:", b)
 sys.exit(1 if bad else 0)
 EOF
+# (3) The revision gate, on a synthetic sweep extract.
+$py - "$src/studies/production" "$tmp/syn/sweep" "$tmp/gate" <<'EOF' || fail "revision gate"
+import json, math, os, sys
+sys.path.insert(0, sys.argv[1])
+import campaign
+campaign.EXTRACTS = sys.argv[3]
+os.makedirs(os.path.join(sys.argv[3], "sweep"))
+name = "phi0.8_T1.55_seed1.json"
+old = json.load(open(os.path.join(sys.argv[2], name)))
+json.dump(old, open(os.path.join(sys.argv[3], "sweep", name), "w"))
+e = math.hypot(float(old["fit"]["D_error"]), float(old["fit"]["D_error"]))
+def check(shift):
+    new = json.loads(json.dumps(old))
+    new["run"]["git_revision"] = "new"
+    new["fit"]["D"] = float(old["fit"]["D"]) + shift * e
+    d = os.path.join(sys.argv[3], "revision-check", f"shift{shift}")
+    os.makedirs(d)
+    json.dump(new, open(os.path.join(d, name), "w"))
+    return campaign.revision_agrees(d)
+bad = []
+if not check(1.0): bad.append("a build 1 sigma away was refused")
+if check(10.0): bad.append("a build 10 sigma away passed")
+if campaign.revision_agrees(os.path.join(sys.argv[3], "revision-check", "absent")):
+    bad.append("a build without a check passed")
+for b in bad:
+    print("FAIL:", b)
+sys.exit(1 if bad else 0)
+EOF
+
 echo "cli_study_production: $((SECONDS - started)) s"
 exit $((failures > 0))
