@@ -23,7 +23,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <omp.h>
 #include <vector>
 
 namespace granudiff {
@@ -93,13 +92,12 @@ struct OwnedRanges {
 template <class Body> inline void for_owned_disks(const OwnedRanges& r, int n, Body&& body) {
   if (r.threads > 1 && r.disks == n && runs_threaded(n)) {
     const int blocks = static_cast<int>(r.block_start.size()) - 1;
-#pragma omp parallel num_threads(r.threads)
-    {
+    // Part t on thread t (a team smaller than asked for still covers every part).
+    for_each_part(r.threads, [&](int t) {
       auto local = body;
-      const int t = omp_get_thread_num();
       for (int b = 0; b < blocks; ++b)
         if (r.start(b, t) < r.start(b, t + 1)) local(r.start(b, t), r.start(b, t + 1));
-    }
+    });
     return;
   }
   const int parts = runs_threaded(n) ? thread_count() : 1;

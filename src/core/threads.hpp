@@ -15,7 +15,7 @@ constexpr long kParallelMin = 256;
 // thread chosen. A loop for which it is false must not enter an OpenMP region at all: libgomp
 // ends every parallel region with a futex wake, a system call, even for a team of one thread or
 // under a false `if` clause (5 a verlet step, 9% of one thread's time at N = 2000 in a virtual
-// machine; studies/bench/PROFILE.md, "Serial loops outside OpenMP").
+// machine; studies/bench/PROFILE.md, "Round six").
 bool runs_threaded(long n);
 
 // for (i = 0; i < n; ++i) body(i), on the chosen threads (static schedule) when
@@ -40,8 +40,9 @@ template <class Index, class Body> inline void parallel_for(Index n, Body&& body
   }
 }
 
-// body(part) for part = 0, ..., parts - 1: one part per thread when parts > 1, else on the
-// calling thread without entering OpenMP (parts: thread_count() or 1, from runs_threaded).
+// body(part) for part = 0, ..., parts - 1: part k on thread k when parts > 1 (schedule(static,
+// 1); a smaller team than asked for takes several parts), else on the calling thread without
+// entering OpenMP (parts: thread_count() or 1, from runs_threaded).
 template <class Body> inline void for_each_part(int parts, Body&& body) {
   if (parts > 1) {
 #pragma omp parallel for schedule(static, 1) num_threads(parts)
