@@ -1,4 +1,5 @@
 #include "integrators/stochastic_heun.hpp"
+#include "src/core/pair_index.hpp"
 #include "src/core/threads.hpp"
 
 namespace granudiff {
@@ -28,7 +29,7 @@ void StochasticHeun::advance(State& state, Model& model) {
   Forces& start = carried(); // stage 1: forces, torques, slip rates at y^n
 
   const double gamma = agitation ? agitation->gamma : 0.0;
-  if (agitation) set_kicks(*agitation, p, state.step, h, 1.0, kick_);
+  if (agitation) set_kicks(*agitation, p, state.step, h, 1.0, kick_, &start.ranges);
   drift_.resize(2, n);
   predictor_.position.resize(2, n);
   predictor_.velocity.resize(2, n);
@@ -38,27 +39,37 @@ void StochasticHeun::advance(State& state, Model& model) {
   const double* kick = agitation ? kick_.data() : nullptr;
 
   // Predictor, on a copy that shares the step's pair list. Every loop below updates each disk
-  // (or pair) on its own: threaded, the same bits on any thread count.
+  // (or pair) on its own, threaded on the pair loop's owners of the disks
+  // (src/core/pair_index.hpp): the same bits on any thread count. Restrict pointers and the kick's
+  // branch outside the loop let the compiler vectorise them (studies/bench/PROFILE.md, "Round
+  // seven").
   predictor_.time = state.time + h;
   predictor_.step = state.step + 1;
   {
-    const double* x = state.position.data();
-    const double* v = state.velocity.data();
-    const double* w = state.omega.data();
-    const double* force = start.force.data();
-    const double* torque = start.torque.data();
-    double* drift = drift_.data();
-    double* px = predictor_.position.data();
-    double* pv = predictor_.velocity.data();
-    double* pw = predictor_.omega.data();
-    parallel_for(n, [=](int i) {
-      for (int c = 2 * i; c < 2 * i + 2; ++c) {
-        drift[c] = force[c] * inv_mass[i] - gamma * v[c];
-        px[c] = x[c] + h * v[c];
-        pv[c] = v[c] + h * drift[c];
-        if (kick) pv[c] += kick[c];
+    const double* __restrict x = state.position.data();
+    const double* __restrict v = state.velocity.data();
+    const double* __restrict w = state.omega.data();
+    const double* __restrict force = start.force.data();
+    const double* __restrict torque = start.torque.data();
+    double* __restrict drift = drift_.data();
+    double* __restrict px = predictor_.position.data();
+    double* __restrict pv = predictor_.velocity.data();
+    double* __restrict pw = predictor_.omega.data();
+    for_owned_disks(start.ranges, n, [=](int first, int last) {
+      for (int i = first; i < last; ++i) {
+        const double ax = force[2 * i] * inv_mass[i] - gamma * v[2 * i];
+        const double ay = force[2 * i + 1] * inv_mass[i] - gamma * v[2 * i + 1];
+        drift[2 * i] = ax, drift[2 * i + 1] = ay;
+        px[2 * i] = x[2 * i] + h * v[2 * i];
+        px[2 * i + 1] = x[2 * i + 1] + h * v[2 * i + 1];
+        pv[2 * i] = v[2 * i] + h * ax;
+        pv[2 * i + 1] = v[2 * i + 1] + h * ay;
       }
-      pw[i] = w[i] + h * torque[i] * inv_inertia[i];
+      if (kick)
+        for (int c = 2 * first; c < 2 * last; ++c)
+          pv[c] += kick[c];
+      for (int i = first; i < last; ++i)
+        pw[i] = w[i] + h * torque[i] * inv_inertia[i];
     });
   }
   // A new list (once per rebuild): copy it with its index. Equal ids mean equal pairs.
@@ -69,34 +80,46 @@ void StochasticHeun::advance(State& state, Model& model) {
   }
   const std::int64_t np = static_cast<std::int64_t>(state.history.size());
   predictor_.history.resize(np);
-  parallel_for(np, [&](std::int64_t k) {
-    predictor_.history[k] = state.history[k] + h * start.slip_rate[k];
-  });
+  {
+    const double* __restrict s = state.history.data();
+    const double* __restrict rate = start.slip_rate.data();
+    double* __restrict ps = predictor_.history.data();
+    parallel_for(np, [=](std::int64_t k) { ps[k] = s[k] + h * rate[k]; });
+  }
   evaluate(model, predictor_, 0.0, predicted_); // projects s~ on the predicted cap
 
   // Corrector: from the step's start, averaging the two drifts, with the same kick.
   const double half = 0.5 * h;
   {
-    double* x = state.position.data();
-    double* v = state.velocity.data();
-    double* w = state.omega.data();
-    const double* drift = drift_.data();
-    const double* pv = predictor_.velocity.data();
-    const double* force = predicted_.force.data();
-    const double* torque = start.torque.data();
-    const double* ptorque = predicted_.torque.data();
-    parallel_for(n, [=](int i) {
-      for (int c = 2 * i; c < 2 * i + 2; ++c) {
-        x[c] += half * (v[c] + pv[c]);
-        v[c] += half * (drift[c] + force[c] * inv_mass[i] - gamma * pv[c]);
-        if (kick) v[c] += kick[c];
+    double* __restrict x = state.position.data();
+    double* __restrict v = state.velocity.data();
+    double* __restrict w = state.omega.data();
+    const double* __restrict drift = drift_.data();
+    const double* __restrict pv = predictor_.velocity.data();
+    const double* __restrict force = predicted_.force.data();
+    const double* __restrict torque = start.torque.data();
+    const double* __restrict ptorque = predicted_.torque.data();
+    for_owned_disks(start.ranges, n, [=](int first, int last) {
+      for (int i = first; i < last; ++i) {
+        x[2 * i] += half * (v[2 * i] + pv[2 * i]);
+        x[2 * i + 1] += half * (v[2 * i + 1] + pv[2 * i + 1]);
+        v[2 * i] += half * (drift[2 * i] + force[2 * i] * inv_mass[i] - gamma * pv[2 * i]);
+        v[2 * i + 1] +=
+            half * (drift[2 * i + 1] + force[2 * i + 1] * inv_mass[i] - gamma * pv[2 * i + 1]);
       }
-      w[i] += half * (torque[i] + ptorque[i]) * inv_inertia[i];
+      if (kick)
+        for (int c = 2 * first; c < 2 * last; ++c)
+          v[c] += kick[c];
+      for (int i = first; i < last; ++i)
+        w[i] += half * (torque[i] + ptorque[i]) * inv_inertia[i];
     });
   }
-  parallel_for(np, [&](std::int64_t k) {
-    state.history[k] += half * (start.slip_rate[k] + predicted_.slip_rate[k]);
-  });
+  {
+    double* __restrict s = state.history.data();
+    const double* __restrict rate = start.slip_rate.data();
+    const double* __restrict prate = predicted_.slip_rate.data();
+    parallel_for(np, [=](std::int64_t k) { s[k] += half * (rate[k] + prate[k]); });
+  }
   state.time += h;
   ++state.step;
 
