@@ -98,14 +98,16 @@ inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::i
                       double amplitude, double decay, Eigen::Array2Xd& out,
                       const OwnedRanges* ranges) {
   const int n = static_cast<int>(out.cols());
-  auto apply = [&](int i, double rx, double ry) {
-    const double scale = Mode == KickOutput::impulse ? amplitude : amplitude * inv_mass[i];
+  double* __restrict o = out.data(); // (x, y) of disk i at 2 i, 2 i + 1
+  const double* __restrict im = inv_mass.data();
+  auto apply = [=](int i, double rx, double ry) {
+    const double scale = Mode == KickOutput::impulse ? amplitude : amplitude * im[i];
     if constexpr (Mode == KickOutput::accumulate) {
-      out(0, i) = decay * out(0, i) + scale * rx;
-      out(1, i) = decay * out(1, i) + scale * ry;
+      o[2 * i] = decay * o[2 * i] + scale * rx;
+      o[2 * i + 1] = decay * o[2 * i + 1] + scale * ry;
     } else {
-      out(0, i) = scale * rx;
-      out(1, i) = scale * ry;
+      o[2 * i] = scale * rx;
+      o[2 * i + 1] = scale * ry;
     }
   };
   // Threaded over segments of disks (the pair loop's owners when `ranges` is given,
@@ -128,6 +130,14 @@ inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::i
     for (int q0 = first / 2 / lanes * lanes; 2 * q0 < last; q0 += lanes) {
       double u[4][lanes];
       rng.uniform4_32_lanes(static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(q0), u);
+      if (2 * q0 >= first && 2 * (q0 + lanes) <= last) { // a whole block: a loop over its pairs
+        for (int j = 0; j < lanes; ++j) {
+          apply(2 * (q0 + j), Agitation::uniform_unit(u[0][j]), Agitation::uniform_unit(u[1][j]));
+          apply(2 * (q0 + j) + 1, Agitation::uniform_unit(u[2][j]),
+                Agitation::uniform_unit(u[3][j]));
+        }
+        continue;
+      }
       const int i1 = std::min(last, 2 * (q0 + lanes));
       for (int i = std::max(first, 2 * q0); i < i1; ++i) {
         const int j = i / 2 - q0, c = 2 * (i % 2);
