@@ -158,8 +158,8 @@ inline void add_kicks(const Agitation& a, const Particles& p, std::int64_t step,
 inline void set_kicks(const Agitation& a, const Particles& p, std::int64_t step, double dt,
                       double factor, Eigen::Array2Xd& out, const OwnedRanges* ranges = nullptr) {
   out.resize(2, p.size());
-  detail::kick_loop<detail::KickOutput::assign>(
-      a, p.inv_mass, step, factor * std::sqrt(a.Gamma * dt), 1.0, out, ranges);
+  detail::kick_loop<detail::KickOutput::assign>(a, p.inv_mass, step,
+                                                factor * std::sqrt(a.Gamma * dt), 1.0, out, ranges);
 }
 
 inline void set_impulses(const Agitation& a, const Particles& p, std::int64_t step, double dt,
