@@ -15,24 +15,28 @@ template <bool Drift>
 inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
   const int n = s.size();
   const double half = 0.5 * h;
-  double* x = s.position.data();
-  double* v = s.velocity.data();
-  double* w = s.omega.data();
-  const double* force = f.force.data();
-  const double* torque = f.torque.data();
-  const double* inv_mass = p.inv_mass.data();
-  const double* inv_inertia = p.inv_inertia.data();
-  // On the disks' owners of the pair loop that computed f (src/core/pair_index.hpp).
+  double* __restrict x = s.position.data();
+  double* __restrict v = s.velocity.data();
+  double* __restrict w = s.omega.data();
+  const double* __restrict force = f.force.data();
+  const double* __restrict torque = f.torque.data();
+  const double* __restrict inv_mass = p.inv_mass.data();
+  const double* __restrict inv_inertia = p.inv_inertia.data();
+  // On the disks' owners of the pair loop that computed f (src/core/pair_index.hpp). Restrict
+  // pointers and the kicked velocity held in a local let the compiler vectorise the drift too.
   for_owned_disks(f.ranges, n, [=](int first, int last) {
     for (int i = first; i < last; ++i) {
-      v[2 * i] += (force[2 * i] * inv_mass[i]) * half;
-      v[2 * i + 1] += (force[2 * i + 1] * inv_mass[i]) * half;
-      w[i] += torque[i] * inv_inertia[i] * half;
+      const double vx = v[2 * i] + (force[2 * i] * inv_mass[i]) * half;
+      const double vy = v[2 * i + 1] + (force[2 * i + 1] * inv_mass[i]) * half;
+      v[2 * i] = vx;
+      v[2 * i + 1] = vy;
       if constexpr (Drift) {
-        x[2 * i] += h * v[2 * i];
-        x[2 * i + 1] += h * v[2 * i + 1];
+        x[2 * i] += h * vx;
+        x[2 * i + 1] += h * vy;
       }
     }
+    for (int i = first; i < last; ++i)
+      w[i] += torque[i] * inv_inertia[i] * half;
   });
 }
 } // namespace detail
