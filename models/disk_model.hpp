@@ -176,7 +176,8 @@ private:
     alignas(64) double dx[kPairChunk], dy[kPairChunk], r2[kPairChunk], reach[kPairChunk];
     alignas(64) double s_old[kPairChunk];
     alignas(64) std::int32_t i[kPairChunk], j[kPairChunk], near[kPairChunk], touch[kPairChunk];
-    // Per touching pair (index into `touch`):
+    // Per touching pair (index into `touch`): its disks, then its terms.
+    alignas(64) std::int32_t touch_i[kPairChunk], touch_j[kPairChunk];
     alignas(64) double fx[kPairChunk], fy[kPairChunk], torque_i[kPairChunk], torque_j[kPairChunk];
     alignas(64) double history[kPairChunk], slip_rate[kPairChunk], virial[kPairChunk];
     alignas(64) double overlap[kPairChunk];
@@ -237,6 +238,7 @@ private:
     double* __restrict fx = c.fx, * __restrict fy = c.fy, * __restrict ti = c.torque_i;
     double* __restrict tj = c.torque_j, * __restrict hist = c.history, * __restrict vt = c.slip_rate;
     double* __restrict vir = c.virial, * __restrict ov = c.overlap;
+    std::int32_t* __restrict touch_i = c.touch_i, * __restrict touch_j = c.touch_j;
     // ivdep, not `omp simd`: omp simd gives the ContactGeometry (whose address the inlined
     // helpers take) one copy per lane in memory, and GCC 12 then leaves the loop scalar for the
     // Mindlin law; here every lane is independent (outputs indexed by q alone).
@@ -244,6 +246,7 @@ private:
     for (int q = 0; q < n_padded; ++q) {
       const int m = touch[q];
       const int i = ci[m], j = cj[m];
+      touch_i[q] = i, touch_j[q] = j;
       ContactGeometry g = pair_geometry(cdx[m], cdy[m], cr2[m], creach[m]);
       g.sqrt_delta = std::sqrt(g.delta);
       const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
@@ -301,11 +304,15 @@ private:
     // Thread t's work; on one thread called directly, outside OpenMP (src/core/threads.hpp).
     const auto owned_part = [&](const int t) {
       Chunk c;
-      for (int b = 0; b < blocks; ++b)
-        for (int d = r.start(b, t); d < r.start(b, t + 1); ++d) {
+      for (int b = 0; b < blocks; ++b) {
+        // Bounds in locals: the int stores to owner could alias them, which kept the loop
+        // scalar with a reload per disk.
+        const int d0 = r.start(b, t), d1 = r.start(b, t + 1);
+        for (int d = d0; d < d1; ++d) {
           force[2 * d] = force[2 * d + 1] = torque[d] = 0;
           owner[d] = t;
         }
+      }
       if (threads > 1) {
 #pragma omp barrier
       }
@@ -316,7 +323,7 @@ private:
         const int n = chunk_terms<How, false>(
             state, index, h, [&](int m) { return std::size_t(ks[m]); }, count, out, c);
         for (int q = 0; q < n; ++q) {
-          const int d = c.j[c.touch[q]];
+          const int d = c.touch_j[q];
           force[2 * d] -= c.fx[q];
           force[2 * d + 1] -= c.fy[q];
           if constexpr (Law::has_history) torque[d] += c.torque_j[q];
@@ -348,8 +355,7 @@ private:
             const int n = chunk_terms<How, true>(
                 state, index, h, [k0](int m) { return k0 + m; }, count, out, c);
             for (int q = 0; q < n; ++q) {
-              const int m = c.touch[q];
-              const int i = c.i[m], j = c.j[m];
+              const int i = c.touch_i[q], j = c.touch_j[q];
               force[2 * i] += c.fx[q];
               force[2 * i + 1] += c.fy[q];
               if constexpr (Law::has_history) torque[i] += c.torque_i[q];
