@@ -61,10 +61,10 @@ public:
     const std::size_t np = state.pairs.size();
     out.force.resize(2, n);
     out.torque.resize(n);
-    if constexpr (Law::has_history) {
-      out.history.resize(np);
-      out.slip_rate.resize(np);
-    }
+    // Slip rates only for a stepper that integrates s itself from them (h = 0, models/model.hpp).
+    const bool rates = Law::has_history && h == 0;
+    if constexpr (Law::has_history) out.history.resize(np);
+    out.slip_rate.resize(rates ? np : 0);
     // The state's index when built for its pairs (O(1) to check), else one of our own.
     const PairIndex* index = &state.pair_index;
     if (!index->matches(n, state.pairs)) {
@@ -77,10 +77,14 @@ public:
     owned_ranges(*index, particles_.radius, threads, out.ranges);
     out.owner.resize(n);
     out.block_sums.resize(out.ranges.sum_slots());
-    if (images)
-      evaluate_owned<Image::stored>(state, *index, h, out);
+    if (images && rates)
+      evaluate_owned<Image::stored, true>(state, *index, h, out);
+    else if (images)
+      evaluate_owned<Image::stored, false>(state, *index, h, out);
+    else if (rates)
+      evaluate_owned<Image::rounded, true>(state, *index, h, out);
     else
-      evaluate_owned<Image::rounded>(state, *index, h, out);
+      evaluate_owned<Image::rounded, false>(state, *index, h, out);
 
     out.virial = 0;
     out.contacts = 0;
@@ -187,7 +191,7 @@ private:
   // returns the number of touching ones, c.touch[0 .. n). Own: the call of the thread that owns
   // the pairs' i, the only one that writes their histories and slip rates (zeros here, the
   // touching ones' in step 3).
-  template <Image How, bool Own, class PairOf>
+  template <Image How, bool Own, bool Rates, class PairOf>
   [[gnu::noinline]] int chunk_terms(const State& state, const PairIndex& index, double h,
                                     PairOf pair_of, int count, Forces& out, Chunk& c) const {
     const double* __restrict x = state.position.data();
@@ -195,7 +199,7 @@ private:
     const Pair* __restrict pairs = state.pairs.data();
     const double* __restrict s_in = Law::has_history ? state.history.data() : nullptr;
     double* __restrict s_out = Law::has_history ? out.history.data() : nullptr;
-    double* __restrict vt_out = Law::has_history ? out.slip_rate.data() : nullptr;
+    double* __restrict vt_out = Rates ? out.slip_rate.data() : nullptr;
     const double lx = box_.lx, ly = box_.ly, inv_lx = inv_lx_, inv_ly = inv_ly_;
 #pragma omp simd
     for (int m = 0; m < count; ++m) {
@@ -216,7 +220,8 @@ private:
       c.near[m] = r2 < reach * reach;
       if constexpr (Law::has_history) {
         c.s_old[m] = s_in[k];
-        if constexpr (Own) s_out[k] = 0, vt_out[k] = 0;
+        if constexpr (Own) s_out[k] = 0;
+        if constexpr (Own && Rates) vt_out[k] = 0;
       }
     }
     int n = 0;
@@ -262,7 +267,7 @@ private:
       fy[q] = f.fn * g.ny + f.ft * g.nx;
       if constexpr (Law::has_history) {
         hist[q] = f.history;
-        vt[q] = g.vt;
+        if constexpr (Rates) vt[q] = g.vt;
         // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
         // give tau = -l F_t (same sign on the two disks).
         ti[q] = -g.li * f.ft;
@@ -277,7 +282,7 @@ private:
       for (int q = 0; q < n; ++q) {
         const std::size_t k = pair_of(c.touch[q]);
         s_out[k] = c.history[q];
-        vt_out[k] = c.slip_rate[q];
+        if constexpr (Rates) vt_out[k] = c.slip_rate[q];
       }
     return n;
   }
@@ -290,7 +295,7 @@ private:
   // Disk d thus receives its terms in increasing pair order, as on one thread (every pair with
   // j == d precedes those with i == d, src/core/pair_index.hpp), so the bits do not depend on
   // the thread count. The virial and overlap sums run over each disk block's own pairs.
-  template <Image How>
+  template <Image How, bool Rates>
   void evaluate_owned(const State& state, const PairIndex& index, double h, Forces& out) const {
     const OwnedRanges& r = out.ranges;
     const int threads = r.threads, blocks = static_cast<int>(r.block_start.size()) - 1;
@@ -320,7 +325,7 @@ private:
       // into chunks of pair ids (in increasing pair order per disk d).
       std::int32_t ks[kPairChunk];
       const auto incoming_chunk = [&](int count) {
-        const int n = chunk_terms<How, false>(
+        const int n = chunk_terms<How, false, Rates>(
             state, index, h, [&](int m) { return std::size_t(ks[m]); }, count, out, c);
         for (int q = 0; q < n; ++q) {
           const int d = c.touch_j[q];
@@ -352,7 +357,7 @@ private:
           const int q1 = std::min(d1, q0 + kDiskBlock);
           for (std::size_t k0 = row[q0]; k0 < std::size_t(row[q1]); k0 += kPairChunk) {
             const int count = static_cast<int>(std::min<std::size_t>(kPairChunk, row[q1] - k0));
-            const int n = chunk_terms<How, true>(
+            const int n = chunk_terms<How, true, Rates>(
                 state, index, h, [k0](int m) { return k0 + m; }, count, out, c);
             for (int q = 0; q < n; ++q) {
               const int i = c.touch_i[q], j = c.touch_j[q];

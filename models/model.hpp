@@ -9,9 +9,12 @@
 //  - evaluate(state, h, out) is pure (const, touches only `out`): forces and torques at the
 //    state's positions and velocities, with each pair's history advanced to
 //    s_trial = s + h v_t and projected on the Coulomb cap. out.history holds the projected
-//    trial histories (0 for pairs not touching) and out.slip_rate the slip velocities v_t = ds/dt
-//    (0 for pairs not touching); the stepper commits the history to the state once per accepted
-//    step (commit_history). h = 0 evaluates with the stored history, which is then projected.
+//    trial histories (0 for pairs not touching); the stepper commits the history to the state
+//    once per accepted step (commit_history). h = 0 evaluates with the stored history, which is
+//    then projected, and fills out.slip_rate with the slip velocities v_t = ds/dt (0 for pairs
+//    not touching) for a stepper that integrates s itself (heun, euler, ARKODE); with h > 0 the
+//    evaluation advances s itself and out.slip_rate is left empty (the verlet family needs no
+//    rates, and at N = 1e6 they would be 22 bytes per disk written every step).
 #include "models/agitation.hpp"
 #include "src/core/archive.hpp"
 #include "src/core/box.hpp"
@@ -50,7 +53,7 @@ struct Forces {
   Eigen::Array2Xd force;         // on each disk
   Eigen::ArrayXd torque;         // about +z
   std::vector<double> history;   // projected trial history per listed pair (empty: frictionless)
-  std::vector<double> slip_rate; // v_t per listed pair (empty: frictionless)
+  std::vector<double> slip_rate; // v_t per listed pair (empty: frictionless, or h > 0)
   double virial = 0;             // sum over contacts of r_ij . F_ij (for the pressure)
   int contacts = 0;              // touching pairs
   double max_overlap = 0;        // largest delta / (R_i + R_j)

@@ -97,6 +97,9 @@ void check_against_reference(const Simulation& sim, const Law& law, double h) {
     omp_set_num_threads(threads);
     sim.model->evaluate(sim.state, h, out);
     omp_set_num_threads(1);
+    // Slip rates are written for h = 0 only (models/model.hpp).
+    const bool rates = h == 0;
+    REQUIRE(out.slip_rate.size() == (rates ? sim.state.pairs.size() : 0));
     int bad_force = 0, bad_torque = 0, bad_history = 0, bad_zero = 0;
     for (int d = 0; d < sim.state.size(); ++d) {
       for (int a = 0; a < 2; ++a)
@@ -115,12 +118,13 @@ void check_against_reference(const Simulation& sim, const Law& law, double h) {
       const std::pair<int, int> key{sim.state.pairs[k].i, sim.state.pairs[k].j};
       const auto it = ref.history.find(key);
       if (it == ref.history.end()) { // not touching: the erased history
-        bad_zero += out.history[k] != 0 || out.slip_rate[k] != 0;
+        bad_zero += out.history[k] != 0 || (rates && out.slip_rate[k] != 0);
         continue;
       }
       const double scale = ref.history_scale.at(key);
       if (std::abs(out.history[k] - it->second.first) > 8 * eps * scale ||
-          std::abs(out.slip_rate[k] - it->second.second) > 8 * eps * std::abs(it->second.second))
+          (rates &&
+           std::abs(out.slip_rate[k] - it->second.second) > 8 * eps * std::abs(it->second.second)))
         ++bad_history;
     }
     CHECK(bad_force == 0);
@@ -157,6 +161,9 @@ TEST_CASE("pair kernel: forces, torques, histories and sums of a packing equal a
     for (std::size_t k = 0; k < sim.state.history.size(); ++k)
       sim.state.history[k] = 5e-4 * std::sin(0.9 * k);
     REQUIRE(sim.state.pairs.size() >= std::size_t(kParallelMin)); // the threaded path runs
-    check_against_reference(sim, law, 5e-4);
+    for (const double h : {5e-4, 0.0}) {
+      CAPTURE(h);
+      check_against_reference(sim, law, h);
+    }
   }
 }
