@@ -30,7 +30,12 @@ public:
 
   void refresh_pairs(State& state) override {
     if (list_) {
-      list_->refresh(state, particles_.radius, Law::has_history);
+      // The evaluation's owners of the disks for the list's check (O(1) once per list build).
+      const bool indexed = state.pair_index.matches(state.size(), state.pairs);
+      if (indexed)
+        owned_ranges(state.pair_index, particles_.radius, evaluation_threads(state), check_owners_);
+      list_->refresh(state, particles_.radius, Law::has_history,
+                     indexed ? check_owners_ : OwnedRanges{});
     } else if (state.pairs.empty()) { // two-disk scene: one fixed pair
       state.pairs = std::vector<Pair>{{0, 1}};
       if constexpr (Law::has_history) state.history.assign(1, 0.0);
@@ -72,8 +77,7 @@ public:
       index = &out.own_index;
     }
     const bool images = Periodic && index->has_images(box_);
-    // Few pairs: one thread (same bits, no wake-up cost; src/core/threads.hpp).
-    const int threads = state.pairs.size() < kParallelMin ? 1 : thread_count();
+    const int threads = evaluation_threads(state);
     owned_ranges(*index, particles_.radius, threads, out.ranges);
     out.owner.resize(n);
     out.block_sums.resize(out.ranges.sum_slots());
@@ -149,6 +153,11 @@ private:
   // How the pair loop finds the minimum image in a periodic box: the shift stored with the pair
   // index at the list build, or by rounding dx / lx (the same value; src/core/pair_index.hpp).
   enum class Image { stored, rounded };
+
+  // Few pairs: one thread (same bits, no wake-up cost; src/core/threads.hpp).
+  static int evaluation_threads(const State& state) {
+    return state.pairs.size() < kParallelMin ? 1 : thread_count();
+  }
 
   // True when stored image shifts hold until the next list build (src/core/pair_index.hpp);
   // never for a fixed pair (no list, no rebuild bound on how far the disks go).
@@ -315,7 +324,7 @@ private:
         const int d0 = r.start(b, t), d1 = r.start(b, t + 1);
         for (int d = d0; d < d1; ++d) {
           force[2 * d] = force[2 * d + 1] = torque[d] = 0;
-          owner[d] = t;
+          if (owner[d] != t) owner[d] = t; // unchanged: the line stays clean
         }
       }
       if (threads > 1) {
@@ -393,6 +402,7 @@ private:
 
   Law law_;
   std::optional<NeighbourList> list_;
+  OwnedRanges check_owners_; // the list check's split (refresh_pairs)
   double inv_lx_ = 1 / box_.lx, inv_ly_ = 1 / box_.ly;
 };
 

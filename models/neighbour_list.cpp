@@ -12,24 +12,22 @@ namespace granudiff {
 NeighbourList::NeighbourList(const Box& box, const Eigen::ArrayXd& radius, double skin)
     : box_(box), skin_(skin), max_radius_(radius.maxCoeff()) {}
 
-bool NeighbourList::refresh(State& state, const Eigen::ArrayXd& radius, bool keep_history) {
+bool NeighbourList::refresh(State& state, const Eigen::ArrayXd& radius, bool keep_history,
+                            const OwnedRanges& owners) {
   const int n = state.size();
   if (reference_.cols() == n) {
     const double* x = state.position.data();
     const double* x0 = reference_.data();
-    const auto moved_squared = [&](int i) {
-      const double dx = x[2 * i] - x0[2 * i], dy = x[2 * i + 1] - x0[2 * i + 1];
-      return dx * dx + dy * dy;
-    };
-    double moved2 = 0; // a maximum: the same on any thread count
-    if (runs_threaded(n)) {
-#pragma omp parallel for schedule(static) reduction(max : moved2)
-      for (int i = 0; i < n; ++i)
-        moved2 = std::max(moved2, moved_squared(i));
-    } else {
-      for (int i = 0; i < n; ++i)
-        moved2 = std::max(moved2, moved_squared(i));
-    }
+    double moved2 = 0; // a maximum: the same on any thread count and split
+    for_owned_disks(owners, n, [&moved2, x, x0](int first, int last) {
+      double m = 0;
+      for (int i = first; i < last; ++i) {
+        const double dx = x[2 * i] - x0[2 * i], dy = x[2 * i + 1] - x0[2 * i + 1];
+        m = std::max(m, dx * dx + dy * dy);
+      }
+#pragma omp critical(granudiff_list_moved)
+      moved2 = std::max(moved2, m);
+    });
     if (moved2 <= 0.25 * skin_ * skin_) return false;
   }
   rebuild(state, radius, keep_history);

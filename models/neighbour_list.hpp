@@ -6,6 +6,7 @@
 // and separations use the minimum image). Cost O(N) per build, no O(N^2) path.
 #include "src/core/archive.hpp"
 #include "src/core/box.hpp"
+#include "src/core/pair_index.hpp"
 #include "src/core/state.hpp"
 
 #include <Eigen/Core>
@@ -21,8 +22,11 @@ public:
 
   // Rebuilds state.pairs if needed; returns true when it did. With keep_history, state.history
   // is rebuilt alongside, each pair keeping its value. `radius`: the disks' radii, the same on
-  // every call (those given to the constructor).
-  bool refresh(State& state, const Eigen::ArrayXd& radius, bool keep_history);
+  // every call (those given to the constructor). `owners`: the pair loop's disk segments per
+  // thread (src/core/pair_index.hpp), over which the displacement check runs, so that each
+  // thread reads the positions its own core wrote (empty: a static split).
+  bool refresh(State& state, const Eigen::ArrayXd& radius, bool keep_history,
+               const OwnedRanges& owners = {});
   void rebuild(State& state, const Eigen::ArrayXd& radius, bool keep_history);
   long builds() const { return builds_; }
   // True when the box is periodic and large enough that a listed pair's minimum image cannot

@@ -5,11 +5,13 @@
 // pair sets (both use the same separation and the same strict inequality).
 #include "models/neighbour_list.hpp"
 #include "src/core/errors.hpp"
+#include "src/core/pair_index.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
 
 #include <catch2/catch.hpp>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -227,6 +229,40 @@ TEST_CASE("neighbour list: histories survive rebuilds and refresh only past skin
       CHECK(list.builds() == builds + 1);
       CHECK(plain(s.pairs) == brute_pairs(box, r, s.position, skin));
     }
+  }
+}
+
+// Reference: the rule itself, disk by disk. The displacement check runs over the pair loop's
+// disk segments per thread (owned_ranges); it must see every disk, the first and the last of
+// each segment included: each disk in turn moved by 0.149 (< skin / 2) keeps the list, by 0.151
+// rebuilds it, on 1, 2 and 3 threads (600 disks: the threaded path runs).
+TEST_CASE("neighbour list: the displacement check sees every disk on 1, 2 and 3 threads",
+          "[neighbours][threads]") {
+  const double skin = 0.3;
+  const Box box{30, 30, true};
+  const int n = 600;
+  const Eigen::ArrayXd r = binary_radii(n);
+  std::mt19937_64 rng(11);
+  State s;
+  s.position = random_positions(n, 0, box.lx, 0, box.ly, rng);
+  NeighbourList list(box, r, skin);
+  for (const int threads : {1, 2, 3}) {
+    CAPTURE(threads);
+    omp_set_num_threads(threads);
+    int missed = 0, early = 0;
+    for (int d = 0; d < n; ++d) {
+      list.rebuild(s, r, false);
+      build_pair_index(s.pairs, s.position, box, false, s.pair_index);
+      OwnedRanges owners;
+      owned_ranges(s.pair_index, r, threads, owners);
+      s.position(1, d) += 0.149;
+      early += list.refresh(s, r, false, owners);
+      s.position(1, d) += 0.002;
+      missed += !list.refresh(s, r, false, owners);
+    }
+    omp_set_num_threads(1);
+    CHECK(early == 0);
+    CHECK(missed == 0);
   }
 }
 
