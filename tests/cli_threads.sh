@@ -8,7 +8,7 @@
 # `threads_reason`, which must say how many and why.
 #
 # The choice of the count (src/core/threads.hpp): --threads N wins, then OMP_NUM_THREADS, then
-# auto, which takes one thread below 20000 disks; a bad --threads exits 2 with one line.
+# auto, which takes one thread below 100000 disks; a bad --threads exits 2 with one line.
 set -uo pipefail
 
 source "$(dirname "$0")/harness.sh" cli_threads.sh "$@"
@@ -79,7 +79,7 @@ short=(--set initial.from="$tmp/packing.h5" --set run.steps=10 --set 'run.observ
 (unset OMP_NUM_THREADS; "$bin" run "$tmp/scene.toml" "${short[@]}" --out "$tmp/auto.h5" >/dev/null 2>&1) ||
   fail "the auto run failed"
 [[ $(attribute "$tmp/auto.h5" threads) == 1 ]] || fail "auto at 500 disks: $(attribute "$tmp/auto.h5" threads) threads, not 1"
-[[ $(attribute "$tmp/auto.h5" threads_reason) == "auto: 500 disks < 20000" ]] ||
+[[ $(attribute "$tmp/auto.h5" threads_reason) == "auto: 500 disks < 100000" ]] ||
   fail "auto at 500 disks: reason '$(attribute "$tmp/auto.h5" threads_reason)'"
 OMP_NUM_THREADS=2 "$bin" run "$tmp/scene.toml" "${short[@]}" --out "$tmp/env.h5" >/dev/null 2>&1 || fail "the OMP_NUM_THREADS run failed"
 [[ $(attribute "$tmp/env.h5" threads) == 2 && $(attribute "$tmp/env.h5" threads_reason) == "OMP_NUM_THREADS=2" ]] ||

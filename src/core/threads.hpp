@@ -55,11 +55,11 @@ template <class Body> inline void for_each_part(int parts, Body&& body) {
 
 // Below this many disks `auto` takes one thread: a step is then too short for the barriers of
 // a threaded step to pay (measured: README "Threads").
-constexpr long kThreadedMinDisks = 20000;
+constexpr long kThreadedMinDisks = 100000;
 
 struct ThreadChoice {
   int threads = 1;
-  std::string reason; // how it was chosen, e.g. "--threads 2" or "auto: 2000 disks < 20000"
+  std::string reason; // how it was chosen, e.g. "--threads 2" or "auto: 2000 disks < 100000"
 };
 
 // requested > 0: that many (--threads). Otherwise OMP_NUM_THREADS when it is set; otherwise
