@@ -2,6 +2,8 @@
 #include "src/core/pair_index.hpp"
 #include "src/core/threads.hpp"
 
+#include <utility>
+
 namespace granudiff {
 
 namespace {
@@ -72,12 +74,6 @@ void StochasticHeun::advance(State& state, Model& model) {
         pw[i] = w[i] + h * torque[i] * inv_inertia[i];
     });
   }
-  // A new list (once per rebuild): copy it with its index. Equal ids mean equal pairs.
-  if (predictor_.pairs.id() != state.pairs.id() ||
-      predictor_.pair_index.pairs_id != state.pair_index.pairs_id) {
-    predictor_.pairs = state.pairs;
-    predictor_.pair_index = state.pair_index;
-  }
   const std::int64_t np = static_cast<std::int64_t>(state.history.size());
   predictor_.history.resize(np);
   {
@@ -86,7 +82,20 @@ void StochasticHeun::advance(State& state, Model& model) {
     double* __restrict ps = predictor_.history.data();
     parallel_for(np, [=](std::int64_t k) { ps[k] = s[k] + h * rate[k]; });
   }
-  evaluate(model, predictor_, 0.0, predicted_); // projects s~ on the predicted cap
+  // Evaluated in the state itself, its arrays swapped with the predictor's (O(1)), so that the
+  // evaluation reads the step's pair list and index, not a copy of them (half the list's
+  // memory traffic and cache footprint at large N); projects s~ on the predicted cap.
+  const auto swap_in_predictor = [&] {
+    state.position.swap(predictor_.position);
+    state.velocity.swap(predictor_.velocity);
+    state.omega.swap(predictor_.omega);
+    state.history.swap(predictor_.history);
+    std::swap(state.time, predictor_.time);
+    std::swap(state.step, predictor_.step);
+  };
+  swap_in_predictor();
+  evaluate(model, state, 0.0, predicted_);
+  swap_in_predictor(); // back: the state holds y^n again
 
   // Corrector: from the step's start, averaging the two drifts, with the same kick.
   const double half = 0.5 * h;

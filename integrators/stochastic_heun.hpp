@@ -19,7 +19,7 @@ public:
 private:
   void advance(State& state, Model& model) override;
   Forces predicted_;      // stage 2: at y~
-  State predictor_;       // y~ (same pair list as the state)
+  State predictor_;       // y~: positions, velocities, spins, histories (no pair list of its own)
   Eigen::Array2Xd kick_;  // dW of the step
   Eigen::Array2Xd drift_; // F/m - gamma v at y^n
 };
