@@ -841,6 +841,28 @@ def checks(points, arr_sweep, counts, gamma):
                         D_seed=4 * p["D"], eq_diff=eq_diff, D_seed_over_eq_diff=4 * p["D"] / eq_diff,
                         D_free=free, D_over_free=p["D"] / free))
     out["gas"] = gas or not_yet(counts.get("gas", 0), 6)
+    out["long"] = long_runs(points) or not_yet(counts.get("long", 0), 4)
+    return out
+
+
+def long_runs(points):
+    """The series `long` (0.800, seed 1, 20 times the sweep's run time) against the sweep at
+    the same (phi, T): the long run's D (diffusive where its window says so) against the
+    sweep's seed-1 run, the same packing, Gamma and kicks over its first twentieth, whose D is
+    the crossover fit's, and against the sweep's seeds combined."""
+    out = []
+    for p in series_points(points, "long"):
+        s = point_at(points, "sweep", p["phi"], p["T_target"])
+        if not s:
+            continue
+        first = [r for r in s["runs"] if r["run"]["seed"] == p["runs"][0]["run"]["seed"] and "fit" in r]
+        D1, e1 = (num(first[0]["fit"]["D"]), num(first[0]["fit"]["D_error"])) if first else (float("nan"),) * 2
+        out.append(dict(phi=p["phi"], T_target=p["T_target"], diffusive=p["diffusive"],
+                        D_method=p["runs"][0].get("fit", {}).get("D_method", ""),
+                        D=p["D"], D_error=p["D_error"], D_same_seed=D1, D_same_seed_error=e1,
+                        D_sweep=s["D"], D_sweep_error=s["D_error"],
+                        same_seed=compare(D1, e1, p["D"], p["D_error"]),
+                        sweep=compare(s["D"], s["D_error"], p["D"], p["D_error"])))
     return out
 
 
@@ -1442,7 +1464,8 @@ def claims_table(R, have, of):
     add("mobile regions sparser closer to phi_J", "fewer movers at 0.8319 than 0.822", a, b,
         "mobile fraction at the interval nearest t_xi")
     tc = R.get("t_cross_summary")
-    add("t_cross ~ t_xi", "t_xi sets the crossover", f"t_cross/t_xi {fmt(tc['min'])} to {fmt(tc['max'])}" if tc
+    add("t_cross ~ t_xi", "t_xi sets the crossover", (f"t_cross/t_xi {fmt(tc['min'])} to {fmt(tc['max'])} over {tc['points']} points "
+                                                        f"({', '.join(tc['where'])})") if tc
         else ("none: no run diffusive in its window (t_cross needs one)" if R.get("scales") else ny),
         "", "measured t_cross (diffusive runs only) against t_xi of Eq. txi")
     gas = R["checks"].get("gas")
@@ -1495,6 +1518,12 @@ def checks_table(C, ageing_rows, prep, have_counts, expected):
         f"D {fmt(prep['D_fast'], prep['D_fast_error'])} vs {fmt(prep['D'], prep['D_error'])}, ratio "
         f"{fmt(prep['compare']['ratio'])} ({fmt(prep['compare']['sigmas'], digits=2)} sigma)" if prep
         else not_yet(have_counts.get("fast-compression", 0), expected["fast-compression"])) + " |")
+    lr = C.get("long")
+    rows.append("| sweep D (crossover fit) vs long runs (20x, 0.800) | " + (
+        "; ".join(f"T {q['T_target']:g}: {fmt(q['D_same_seed'], q['D_same_seed_error'])} (seed 1; "
+                  f"{fmt(q['same_seed']['sigmas'], digits=2)} sigma), {fmt(q['D_sweep'], q['D_sweep_error'])} (seeds) vs "
+                  f"{fmt(q['D'], q['D_error'])} ({'diffusive' if q['diffusive'] else 'not diffusive'})" for q in lr)
+        if isinstance(lr, list) else lr) + " |")
     return "\n".join(rows) + "\n"
 
 
@@ -1569,15 +1598,17 @@ def main(argv=None):
         R["scales"] = [dict(phi=k[0], T_target=k[1], xi=v[0], t_xi=v[1]) for k, v in sorted(txi.items())]
         R["collapse_sensitivity"] = collapse_sensitivity(sweep, fit)
         ratios = []
-        for p in sweep:
+        for p in sweep + series_points(points, "long"):  # the long runs at the sweep's t_xi
             tc = combine([num(r["fit"].get("t_cross")) for r in p["runs"] if "fit" in r])[0]
             key = (p["phi"], p["T_target"])
             if math.isfinite(tc) and key in txi:
-                ratios.append(dict(phi=p["phi"], T_target=p["T_target"], t_cross=tc, t_xi=txi[key][1],
+                ratios.append(dict(series=p["series"], phi=p["phi"], T_target=p["T_target"], t_cross=tc, t_xi=txi[key][1],
                                    ratio=tc / txi[key][1]))
         R["t_cross"] = ratios
         if ratios:
-            R["t_cross_summary"] = dict(min=min(r["ratio"] for r in ratios), max=max(r["ratio"] for r in ratios))
+            R["t_cross_summary"] = dict(min=min(r["ratio"] for r in ratios), max=max(r["ratio"] for r in ratios),
+                                        points=len(ratios),
+                                        where=[f"{r['series']} {r['phi']:g}/{r['T_target']:g}" for r in ratios])
     txi_of = lambda p: txi.get((p["phi"], p["T_target"]), (float("nan"), float("nan")))  # noqa: E731
     # PDFs: the shape at each point's lag in the diffusive regime; the collapse; scaled variance.
     shapes = [pdf_point_shape(p, txi_of(p)[1]) for p in sweep]

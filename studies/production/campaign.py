@@ -9,8 +9,8 @@ Series, in order (config.yaml with the overlay series/NAME.yaml; README "Product
 revision-check (the build that runs the campaign, $GRANUDIFF or build/granudiff, at one sweep
 point, compared with the sweep's first build: once per build, in revision-check/REVISION/), dt-check (the
 stepper's dt near jamming, before the sweep is trusted there), the sweep's first seed (every
-point), then gas, delta-dt, delta-stepper, size-2000, fast-compression, size-4000 (so that every
-part of the analysis has data early), then the sweep's other seeds.
+point), then gas, delta-dt, delta-stepper, size-2000, fast-compression, size-4000, long (so that
+every part of the analysis has data early), then the sweep's other seeds.
 Each series has its own working directory WORKDIR/NAME (packings, calibrations, run files,
 checkpoints: never committed) and writes one extract per run into
 studies/production/results/extracts/NAME/ (committed). Only runs whose extract is missing are
@@ -34,7 +34,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
 import granudiff  # noqa: E402
 SERIES = ["revision-check", "dt-check", "sweep", "gas", "delta-dt", "delta-stepper", "size-2000",
-          "fast-compression", "size-4000"]
+          "fast-compression", "size-4000", "long"]
 EXTRACTS = os.path.join(HERE, "results", "extracts")
 
 
