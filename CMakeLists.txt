@@ -99,6 +99,10 @@ target_link_libraries(granudiff PRIVATE granudiff_core CLI11::CLI11)
 # The memory bandwidth of the machine, for the limit of the kernel (studies/bench/PROFILE.md).
 add_executable(bandwidth studies/bench/bandwidth.cpp)
 target_link_libraries(bandwidth PRIVATE OpenMP::OpenMP_CXX)
+# What data crossing between two cores costs, for the two-thread limit (the same PROFILE.md).
+add_executable(core_latency studies/bench/core_latency.cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(core_latency PRIVATE OpenMP::OpenMP_CXX Threads::Threads)
 
 # cmake --install build --prefix P: the binary into P/bin and, once there are any, the plotting
 # scripts of studies/plots/ into P/share/granudiff/plots.
