@@ -848,8 +848,8 @@ def checks(points, arr_sweep, counts, gamma):
 def long_runs(points):
     """The series `long` (0.800, seed 1, 20 times the sweep's run time) against the sweep at
     the same (phi, T): the long run's D (diffusive where its window says so) against the
-    sweep's seed-1 run, the same packing, Gamma and kicks over its first twentieth, whose D is
-    the crossover fit's, and against the sweep's seeds combined."""
+    sweep's seed-1 run (the same packing, prepared with the same seed), whose D is the crossover
+    fit's, and against the sweep's seeds combined."""
     out = []
     for p in series_points(points, "long"):
         s = point_at(points, "sweep", p["phi"], p["T_target"])
