@@ -310,14 +310,20 @@ private:
     const int threads = r.threads, blocks = static_cast<int>(r.block_start.size()) - 1;
     const Pair* pairs = state.pairs.data();
     const std::int32_t* row = index.row_start.data();
-    const std::int32_t* col = index.column_start.data();
-    const std::int32_t* col_pair = index.column_pair.data();
     double* force = out.force.data();
     double* torque = out.torque.data();
     int* owner = out.owner.data();
+    IncomingPairs& in = out.incoming;
+    const bool build_lists = threads > 1 && !in.matches(r);
+    if (build_lists) {
+      in.ids.resize(threads);
+      in.starts.resize(threads);
+      in.pairs_id = r.pairs_id, in.threads = threads, in.disks = r.disks;
+    }
     // Thread t's work; on one thread called directly, outside OpenMP (src/core/threads.hpp).
     const auto owned_part = [&](const int t) {
       Chunk c;
+      if (build_lists) build_incoming(r, index, pairs, t, in);
       for (int b = 0; b < blocks; ++b) {
         // Bounds in locals: the int stores to owner could alias them, which kept the loop
         // scalar with a reload per disk.
@@ -330,37 +336,26 @@ private:
       if (threads > 1) {
 #pragma omp barrier
       }
-      // The pairs (i, d) of every own disk d with i in [a, b), another thread's disks, gathered
-      // into chunks of pair ids (in increasing pair order per disk d).
-      std::int32_t ks[kPairChunk];
-      const auto incoming_chunk = [&](int count) {
-        const int n = chunk_terms<How, false, Rates>(
-            state, index, h, [&](int m) { return std::size_t(ks[m]); }, count, out, c);
-        for (int q = 0; q < n; ++q) {
-          const int d = c.touch_j[q];
-          force[2 * d] -= c.fx[q];
-          force[2 * d + 1] -= c.fy[q];
-          if constexpr (Law::has_history) torque[d] += c.torque_j[q];
+      // The pairs (i, d) of own disks d with i in the other threads' disks before block s's
+      // segment (in.ids[t], built once per list build by build_incoming, in increasing pair
+      // order per disk d), in chunks.
+      const auto incoming = [&](int s) {
+        const std::int32_t* ks = in.ids[t].data();
+        for (int k0 = in.starts[t][s]; k0 < in.starts[t][s + 1]; k0 += kPairChunk) {
+          const int count = std::min(kPairChunk, in.starts[t][s + 1] - k0);
+          const int n = chunk_terms<How, false, Rates>(
+              state, index, h, [ks, k0](int m) { return std::size_t(ks[k0 + m]); }, count, out, c);
+          for (int q = 0; q < n; ++q) {
+            const int d = c.touch_j[q];
+            force[2 * d] -= c.fx[q];
+            force[2 * d + 1] -= c.fy[q];
+            if constexpr (Law::has_history) torque[d] += c.torque_j[q];
+          }
         }
       };
-      const auto incoming = [&](int a, int b) {
-        int count = 0;
-        for (int s = 0; s < blocks; ++s)
-          for (int d = std::max(a, r.start(s, t)); d < r.start(s, t + 1); ++d)
-            for (int e = col[d]; e < col[d + 1]; ++e) {
-              const std::int32_t k = col_pair[e];
-              const int i = pairs[k].i;
-              if (i < a) continue;
-              if (i >= b) break; // column entries increase in pair order, hence in i
-              ks[count++] = k;
-              if (count == kPairChunk) incoming_chunk(count), count = 0;
-            }
-        if (count > 0) incoming_chunk(count);
-      };
-      int foreign = 0; // start of the disks since the last own segment
       for (int s = 0; s < blocks; ++s) {
         const int d0 = r.start(s, t), d1 = r.start(s, t + 1);
-        if (foreign < d0) incoming(foreign, d0);
+        if (threads > 1) incoming(s);
         for (int q0 = d0; q0 < d1; q0 += kDiskBlock) {
           BlockSums sums;
           const int q1 = std::min(d1, q0 + kDiskBlock);
@@ -389,7 +384,6 @@ private:
           }
           out.block_sums[r.sum_slot(s, q0)] = sums;
         }
-        foreign = d1;
       }
     };
     if (threads > 1) {

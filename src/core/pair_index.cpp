@@ -75,4 +75,29 @@ void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int thre
   }
 }
 
+void build_incoming(const OwnedRanges& r, const PairIndex& index, const Pair* pairs, int t,
+                    IncomingPairs& out) {
+  const int blocks = static_cast<int>(r.block_start.size()) - 1;
+  std::vector<std::int32_t>& ids = out.ids[t];
+  std::vector<std::int32_t>& starts = out.starts[t];
+  ids.clear();
+  starts.assign(1, 0);
+  int foreign = 0; // start of the disks since t's last segment
+  for (int s = 0; s < blocks; ++s) {
+    const int a = foreign, b = r.start(s, t);
+    if (a < b)
+      for (int s2 = 0; s2 < blocks; ++s2)
+        for (int d = std::max(a, r.start(s2, t)); d < r.start(s2, t + 1); ++d)
+          for (int e = index.column_start[d]; e < index.column_start[d + 1]; ++e) {
+            const std::int32_t k = index.column_pair[e];
+            const int i = pairs[k].i;
+            if (i < a) continue;
+            if (i >= b) break; // column entries increase in pair order, hence in i
+            ids.push_back(k);
+          }
+    starts.push_back(static_cast<std::int32_t>(ids.size()));
+    foreign = r.start(s, t + 1);
+  }
+}
+
 } // namespace granudiff

@@ -108,6 +108,27 @@ template <class Body> inline void for_owned_disks(const OwnedRanges& r, int n, B
   });
 }
 
+// The pairs each thread computes again for its own disks (models/disk_model.hpp,
+// evaluate_owned): for thread t and species block s, the pairs (i, d) with d one of t's disks and
+// i in the other threads' disks between t's segment in block s - 1 (or 0) and its segment in
+// block s, in the order the pair loop applies them (d's blocks and disks increasing, each d's
+// pairs in increasing order). Found by a walk of the index's columns once per list build instead
+// of once per evaluation. Each thread builds and reads its own lists.
+struct IncomingPairs {
+  std::vector<std::vector<std::int32_t>> ids;    // per thread: pair ids, gap after gap
+  std::vector<std::vector<std::int32_t>> starts; // per thread: blocks + 1 offsets into ids
+  std::uint64_t pairs_id = 0;                    // what they were built for (as OwnedRanges)
+  int threads = 0, disks = -1;
+  bool matches(const OwnedRanges& r) const {
+    return r.pairs_id != 0 && pairs_id == r.pairs_id && threads == r.threads && disks == r.disks;
+  }
+};
+
+// Thread t's lists of `out` for the ranges `r` of `index` over `pairs` (O(t's column entries x
+// blocks)); the caller has sized out.ids and out.starts to r.threads and set their key.
+void build_incoming(const OwnedRanges& r, const PairIndex& index, const Pair* pairs, int t,
+                    IncomingPairs& out);
+
 // The ranges of `threads` threads for the disks of radii `radius` and their pair index.
 // O(n) for the species runs, then O(n / kDiskBlock); O(1) when `out` already holds them (the
 // same index id, radii, disk count and threads: once per list build, not once per evaluation).
