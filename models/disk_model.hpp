@@ -313,12 +313,12 @@ private:
     double* force = out.force.data();
     double* torque = out.torque.data();
     int* owner = out.owner.data();
-    IncomingPairs& in = out.incoming;
-    const bool build_lists = threads > 1 && !in.matches(r);
+    IncomingPairs& in = out.ranges.incoming;
+    const bool build_lists = threads > 1 && !in.built;
     if (build_lists) {
       in.ids.resize(threads);
       in.starts.resize(threads);
-      in.pairs_id = r.pairs_id, in.threads = threads, in.disks = r.disks;
+      in.built = true;
     }
     // Thread t's work; on one thread called directly, outside OpenMP (src/core/threads.hpp).
     const auto owned_part = [&](const int t) {

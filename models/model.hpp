@@ -57,11 +57,10 @@ struct Forces {
   double virial = 0;             // sum over contacts of r_ij . F_ij (for the pressure)
   int contacts = 0;              // touching pairs
   double max_overlap = 0;        // largest delta / (R_i + R_j)
-  // Scratch of the evaluation (not results): the threads' disk ranges, the pairs each computes
-  // again, the owners, the sums per disk block, and a pair index for a state whose own does not
-  // match its pairs.
+  // Scratch of the evaluation (not results): the threads' disk ranges (with the pairs each
+  // computes again), the owners, the sums per disk block, and a pair index for a state whose own
+  // does not match its pairs.
   OwnedRanges ranges;
-  IncomingPairs incoming;
   std::vector<int> owner; // per disk: the thread that owns it in this evaluation
   std::vector<BlockSums> block_sums;
   PairIndex own_index;

@@ -51,6 +51,7 @@ void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int thre
       out.disks == n && out.threads == threads)
     return;
   out.pairs_id = index.pairs_id, out.radius = radius.data(), out.disks = n;
+  out.incoming.built = false;
   out.threads = threads;
   out.block_start.assign(1, 0);
   for (int d = 1; d < n; ++d)

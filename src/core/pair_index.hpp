@@ -63,6 +63,19 @@ constexpr int kDiskBlock = 64;
 // boundaries lie at whole blocks of kDiskBlock disks from the block's start, where the virial
 // sums are cut too (sum_slot), so the sums are the same on any thread count.
 inline constexpr int kMaxSpeciesBlocks = 4;
+// The pairs each thread computes again for its own disks (models/disk_model.hpp,
+// evaluate_owned): for thread t and species block s, the pairs (i, d) with d one of t's disks and
+// i in the other threads' disks between t's segment in block s - 1 (or 0) and its segment in
+// block s, in the order the pair loop applies them (d's blocks and disks increasing, each d's
+// pairs in increasing order). Found by a walk of the index's columns once per list build instead
+// of once per evaluation. Held by the ranges they belong to, which owned_ranges marks unbuilt
+// whenever it recomputes them; each thread builds and reads its own lists.
+struct IncomingPairs {
+  std::vector<std::vector<std::int32_t>> ids;    // per thread: pair ids, gap after gap
+  std::vector<std::vector<std::int32_t>> starts; // per thread: blocks + 1 offsets into ids
+  bool built = false;                            // for the ranges that hold them
+};
+
 struct OwnedRanges {
   int threads = 1;
   std::vector<int> block_start; // species blocks: [block_start[b], block_start[b + 1])
@@ -71,6 +84,7 @@ struct OwnedRanges {
   std::uint64_t pairs_id = 0;
   const double* radius = nullptr;
   int disks = -1;
+  IncomingPairs incoming; // built by the pair loop on its first evaluation with these ranges
   int start(int b, int t) const { return bounds[b * (threads + 1) + t]; }
   // The virial slot of the kDiskBlock disks from q0 in block b, and the number of slots.
   int sum_slot(int b, int q0) const {
@@ -108,24 +122,8 @@ template <class Body> inline void for_owned_disks(const OwnedRanges& r, int n, B
   });
 }
 
-// The pairs each thread computes again for its own disks (models/disk_model.hpp,
-// evaluate_owned): for thread t and species block s, the pairs (i, d) with d one of t's disks and
-// i in the other threads' disks between t's segment in block s - 1 (or 0) and its segment in
-// block s, in the order the pair loop applies them (d's blocks and disks increasing, each d's
-// pairs in increasing order). Found by a walk of the index's columns once per list build instead
-// of once per evaluation. Each thread builds and reads its own lists.
-struct IncomingPairs {
-  std::vector<std::vector<std::int32_t>> ids;    // per thread: pair ids, gap after gap
-  std::vector<std::vector<std::int32_t>> starts; // per thread: blocks + 1 offsets into ids
-  std::uint64_t pairs_id = 0;                    // what they were built for (as OwnedRanges)
-  int threads = 0, disks = -1;
-  bool matches(const OwnedRanges& r) const {
-    return r.pairs_id != 0 && pairs_id == r.pairs_id && threads == r.threads && disks == r.disks;
-  }
-};
-
 // Thread t's lists of `out` for the ranges `r` of `index` over `pairs` (O(t's column entries x
-// blocks)); the caller has sized out.ids and out.starts to r.threads and set their key.
+// blocks)); the caller has sized out.ids and out.starts to r.threads.
 void build_incoming(const OwnedRanges& r, const PairIndex& index, const Pair* pairs, int t,
                     IncomingPairs& out);
 
