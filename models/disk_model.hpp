@@ -296,6 +296,14 @@ private:
     return n;
   }
 
+  // Software prefetch, in the pair loop, of the disks a chunk kPrefetchAhead pairs on will
+  // gather and scatter: the j of each pair (i follows the pair order, which the hardware
+  // prefetcher tracks). Only for states larger than a last-level cache (kPrefetchMinDisks;
+  // below it the loads hit and the prefetches cost about 4%). studies/bench/PROFILE.md, round
+  // nine. (Written out in the loop: as a function, GCC finds it pure and drops the call.)
+  static constexpr std::size_t kPrefetchAhead = 512;
+  static constexpr int kPrefetchMinDisks = 100000;
+
   // Each thread t owns the segments [r.start(b, t), r.start(b, t + 1)) of the species blocks b
   // (owned_ranges) and sums its disks' forces itself, with no scratch, going up the index range:
   // for each block, the pairs (i, d) of its disks d whose i lies in the other threads' disks
@@ -315,6 +323,10 @@ private:
     int* owner = out.owner.data();
     IncomingPairs& in = out.ranges.incoming;
     const bool build_lists = threads > 1 && !in.built;
+    const bool prefetch = state.size() >= kPrefetchMinDisks;
+    const std::size_t k_end = state.pairs.size();
+    const double *x = state.position.data(), *v = state.velocity.data();
+    const double *w = state.omega.data(), *radius = particles_.radius.data();
     if (build_lists) {
       in.ids.resize(threads);
       in.starts.resize(threads);
@@ -361,6 +373,17 @@ private:
           const int q1 = std::min(d1, q0 + kDiskBlock);
           for (std::size_t k0 = row[q0]; k0 < std::size_t(row[q1]); k0 += kPairChunk) {
             const int count = static_cast<int>(std::min<std::size_t>(kPairChunk, row[q1] - k0));
+            if (prefetch)
+              for (std::size_t k = k0 + kPrefetchAhead;
+                   k < std::min(k_end, k0 + kPrefetchAhead + count); ++k) {
+                const int j = pairs[k].j;
+                __builtin_prefetch(x + 2 * j);
+                __builtin_prefetch(v + 2 * j);
+                __builtin_prefetch(w + j);
+                __builtin_prefetch(radius + j);
+                __builtin_prefetch(force + 2 * j, 1);
+                __builtin_prefetch(torque + j, 1);
+              }
             const int n = chunk_terms<How, true, Rates>(
                 state, index, h, [k0](int m) { return k0 + m; }, count, out, c);
             for (int q = 0; q < n; ++q) {
