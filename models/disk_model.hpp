@@ -22,6 +22,14 @@
 
 namespace granudiff {
 
+// Software prefetch, in the pair loop, of the disks a chunk kPrefetchAhead pairs on will gather
+// and scatter: the j of each pair (i follows the pair order, which the hardware prefetcher
+// tracks). Only for states of kPrefetchMinDisks and more, larger than a last-level cache (below
+// it the loads hit and the prefetches cost about 4%); studies/bench/PROFILE.md, round nine.
+// (Written out in the loop: as a function, GCC finds it pure and drops the call.)
+constexpr std::size_t kPrefetchAhead = 512;
+constexpr int kPrefetchMinDisks = 100000;
+
 template <class Law, bool Periodic> class DiskModel final : public Model {
 public:
   DiskModel(Particles p, Box b, std::optional<Agitation> a, Law law,
@@ -295,14 +303,6 @@ private:
       }
     return n;
   }
-
-  // Software prefetch, in the pair loop, of the disks a chunk kPrefetchAhead pairs on will
-  // gather and scatter: the j of each pair (i follows the pair order, which the hardware
-  // prefetcher tracks). Only for states larger than a last-level cache (kPrefetchMinDisks;
-  // below it the loads hit and the prefetches cost about 4%). studies/bench/PROFILE.md, round
-  // nine. (Written out in the loop: as a function, GCC finds it pure and drops the call.)
-  static constexpr std::size_t kPrefetchAhead = 512;
-  static constexpr int kPrefetchMinDisks = 100000;
 
   // Each thread t owns the segments [r.start(b, t), r.start(b, t + 1)) of the species blocks b
   // (owned_ranges) and sums its disks' forces itself, with no scratch, going up the index range:

@@ -4,7 +4,9 @@
 // the scene's constants (not by make_model), the stored history looked up by (i, j) (0 for a
 // pair the list does not hold), and the
 // terms summed per disk in pair order, so it shares with the kernel only the one-pair
-// expressions (pair_geometry, set_normal_rate, set_slip, the law's evaluate).
+// expressions (pair_geometry, set_normal_rate, set_slip, the law's evaluate). Above the pair
+// loop's prefetch threshold (1e5 disks) O(N^2) is too slow: there the same scalar loop runs
+// over the listed pairs, and shares the list with the kernel too.
 //
 // Tolerance: the same expressions may be contracted into fused multiply-adds differently in
 // vector and scalar code (a few ulps per term), so a disk's force and torque may differ from
@@ -13,6 +15,7 @@
 // inputs' magnitudes (|s| + h |v_t|, |v_t|); contact count exact, virial 1e-13 relative.
 #include "models/contact_law.hpp"
 #include "models/damping_linear.hpp"
+#include "models/disk_model.hpp"
 #include "models/normal_hertz.hpp"
 #include "models/tangential_mindlin.hpp"
 #include "src/core/threads.hpp"
@@ -46,8 +49,13 @@ struct Reference {
   int contacts = 0;
 };
 
-Reference brute_force(const State& s, const Particles& p, const Box& box, const Law& law,
-                      double h) {
+// Candidates: every pair i < j in order (O(N^2)), or, for a state too large for that, the
+// listed pairs, in list order, which is the same (i, j) order: the sums are the same as long as
+// the list holds every touching pair (the neighbour list's tests).
+enum class Candidates { all, listed };
+
+Reference brute_force(const State& s, const Particles& p, const Box& box, const Law& law, double h,
+                      Candidates candidates = Candidates::all) {
   const int n = s.size();
   std::map<std::pair<int, int>, double> stored;
   for (std::size_t k = 0; k < s.pairs.size(); ++k)
@@ -55,40 +63,49 @@ Reference brute_force(const State& s, const Particles& p, const Box& box, const 
   Reference r;
   r.force = r.force_scale = Eigen::Array2Xd::Zero(2, n);
   r.torque = r.torque_scale = Eigen::ArrayXd::Zero(n);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      double dx = s.position(0, i) - s.position(0, j), dy = s.position(1, i) - s.position(1, j);
-      if (box.periodic) {
-        dx -= box.lx * std::nearbyint(dx / box.lx);
-        dy -= box.ly * std::nearbyint(dy / box.ly);
-      }
-      const double reach = p.radius[i] + p.radius[j];
-      if (dx * dx + dy * dy >= reach * reach) continue;
-      ContactGeometry g = pair_geometry(dx, dy, dx * dx + dy * dy, reach);
-      g.sqrt_delta = std::sqrt(g.delta);
-      const double dvx = s.velocity(0, i) - s.velocity(0, j);
-      const double dvy = s.velocity(1, i) - s.velocity(1, j);
-      set_normal_rate(g, dvx, dvy);
-      set_slip(g, p.radius[i], p.radius[j], dvx, dvy, s.omega[i], s.omega[j]);
-      const auto it = stored.find({i, j});
-      const double s0 = it == stored.end() ? 0.0 : it->second;
-      const PairForce f = law.evaluate(g, s0 + h * g.vt);
-      const double fx = f.fn * g.nx - f.ft * g.ny, fy = f.fn * g.ny + f.ft * g.nx;
-      r.force(0, i) += fx, r.force(1, i) += fy, r.force(0, j) -= fx, r.force(1, j) -= fy;
-      r.force_scale.col(i) += std::abs(fx) + std::abs(fy);
-      r.force_scale.col(j) += std::abs(fx) + std::abs(fy);
-      r.torque[i] += -g.li * f.ft, r.torque[j] += -g.lj * f.ft;
-      r.torque_scale[i] += std::abs(g.li * f.ft), r.torque_scale[j] += std::abs(g.lj * f.ft);
-      r.history[{i, j}] = {f.history, g.vt};
-      r.history_scale[{i, j}] = std::abs(s0) + h * std::abs(g.vt);
-      r.virial += g.r * f.fn;
-      ++r.contacts;
+  std::vector<std::pair<int, int>> pairs;
+  if (candidates == Candidates::all)
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j)
+        pairs.emplace_back(i, j);
+  else
+    for (const Pair& q : s.pairs)
+      pairs.emplace_back(q.i, q.j);
+  for (const auto& [i, j] : pairs) {
+    double dx = s.position(0, i) - s.position(0, j), dy = s.position(1, i) - s.position(1, j);
+    if (box.periodic) {
+      dx -= box.lx * std::nearbyint(dx / box.lx);
+      dy -= box.ly * std::nearbyint(dy / box.ly);
     }
+    const double reach = p.radius[i] + p.radius[j];
+    if (dx * dx + dy * dy >= reach * reach) continue;
+    ContactGeometry g = pair_geometry(dx, dy, dx * dx + dy * dy, reach);
+    g.sqrt_delta = std::sqrt(g.delta);
+    const double dvx = s.velocity(0, i) - s.velocity(0, j);
+    const double dvy = s.velocity(1, i) - s.velocity(1, j);
+    set_normal_rate(g, dvx, dvy);
+    set_slip(g, p.radius[i], p.radius[j], dvx, dvy, s.omega[i], s.omega[j]);
+    const auto it = stored.find({i, j});
+    const double s0 = it == stored.end() ? 0.0 : it->second;
+    const PairForce f = law.evaluate(g, s0 + h * g.vt);
+    const double fx = f.fn * g.nx - f.ft * g.ny, fy = f.fn * g.ny + f.ft * g.nx;
+    r.force(0, i) += fx, r.force(1, i) += fy, r.force(0, j) -= fx, r.force(1, j) -= fy;
+    r.force_scale.col(i) += std::abs(fx) + std::abs(fy);
+    r.force_scale.col(j) += std::abs(fx) + std::abs(fy);
+    r.torque[i] += -g.li * f.ft, r.torque[j] += -g.lj * f.ft;
+    r.torque_scale[i] += std::abs(g.li * f.ft), r.torque_scale[j] += std::abs(g.lj * f.ft);
+    r.history[{i, j}] = {f.history, g.vt};
+    r.history_scale[{i, j}] = std::abs(s0) + h * std::abs(g.vt);
+    r.virial += g.r * f.fn;
+    ++r.contacts;
+  }
   return r;
 }
 
-void check_against_reference(const Simulation& sim, const Law& law, double h) {
-  const Reference ref = brute_force(sim.state, sim.model->particles(), sim.model->box(), law, h);
+void check_against_reference(const Simulation& sim, const Law& law, double h,
+                             Candidates candidates = Candidates::all) {
+  const Reference ref =
+      brute_force(sim.state, sim.model->particles(), sim.model->box(), law, h, candidates);
   REQUIRE(ref.contacts >= 500); // many chunks of the kernel hold touching pairs
   constexpr double eps = std::numeric_limits<double>::epsilon();
   for (int threads : {1, 2, 3}) {
@@ -166,4 +183,26 @@ TEST_CASE("pair kernel: forces, torques, histories and sums of a packing equal a
       check_against_reference(sim, law, h);
     }
   }
+}
+
+TEST_CASE("pair kernel: at N >= kPrefetchMinDisks (the path with software prefetch) the forces, "
+          "torques, histories and sums equal the scalar evaluation of the listed pairs within a "
+          "few ulps per pair, on 1, 2 and 3 threads",
+          "[pairs][threads]") {
+  // The 64-disk packing, 40 x 40 copies: 102400 disks, above the prefetch threshold.
+  const Scene scene = jammed_scene(64, 0.84, 3);
+  const PackingRecord base = prepare_packing(packing_params(scene), *scene.phi, {}).record;
+  PackingRecord p = tile_packing(base, 40, 40);
+  const Scene tiled = jammed_scene(64 * 1600, 0.84, 3);
+  REQUIRE(p.position.cols() >= kPrefetchMinDisks);
+  set_motion(p);
+  const ContactLaw<HertzNormal, LinearDamping, MindlinCoulomb> law{
+      {scene.kn}, {scene.gamma_n}, {scene.kt, scene.mu}};
+  Simulation sim;
+  sim.model = make_model(tiled.model_params(), Box{p.lx, p.ly, true}, false);
+  sim.state = state_of(p);
+  sim.model->refresh_pairs(sim.state);
+  for (std::size_t k = 0; k < sim.state.history.size(); ++k)
+    sim.state.history[k] = 5e-4 * std::sin(0.9 * k);
+  check_against_reference(sim, law, 5e-4, Candidates::listed);
 }
