@@ -153,30 +153,36 @@ void check_against_reference(const Simulation& sim, const Law& law, double h,
   }
 }
 
+// The jammed 64-disk packing of `scene`, copies x copies, moving (damping and slip take part),
+// its list built, with stored histories of both signs (some trial histories reach the Coulomb
+// cap, some do not).
+Simulation tiled_simulation(const Scene& scene, int copies, bool periodic) {
+  const PackingRecord base = prepare_packing(packing_params(scene), *scene.phi, {}).record;
+  PackingRecord p = tile_packing(base, copies, copies);
+  set_motion(p);
+  const Scene tiled = jammed_scene(64 * copies * copies, 0.84, 3); // the tiled disks' model
+  Simulation sim;
+  sim.model = make_model(tiled.model_params(), Box{p.lx, p.ly, periodic}, false);
+  sim.state = state_of(p);
+  sim.model->refresh_pairs(sim.state);
+  for (std::size_t k = 0; k < sim.state.history.size(); ++k)
+    sim.state.history[k] = 5e-4 * std::sin(0.9 * k);
+  return sim;
+}
+
 } // namespace
 
 TEST_CASE("pair kernel: forces, torques, histories and sums of a packing equal a brute-force "
           "scalar O(N^2) evaluation within a few ulps per pair (8 eps of the terms' magnitudes), "
           "periodic and open, on 1, 2 and 3 threads",
           "[pairs][threads]") {
-  // A jammed packing of 64 disks, 3 x 3 copies (576 disks, 1000 and more listed pairs: many
-  // chunks of the kernel, and the threaded path), moving (damping and slip take part), with
-  // stored histories of both signs (some trial histories reach the Coulomb cap, some do not).
+  // 3 x 3 copies: 576 disks, 1000 and more listed pairs (many chunks of the kernel, and the
+  // threaded path).
   const Scene scene = jammed_scene(64, 0.84, 3);
-  const PackingRecord base = prepare_packing(packing_params(scene), *scene.phi, {}).record;
-  PackingRecord p = tile_packing(base, 3, 3);
-  const Scene tiled = jammed_scene(64 * 9, 0.84, 3); // the model of the tiled packing's disks
-  set_motion(p);
-  const ContactLaw<HertzNormal, LinearDamping, MindlinCoulomb> law{
-      {scene.kn}, {scene.gamma_n}, {scene.kt, scene.mu}};
+  const Law law{{scene.kn}, {scene.gamma_n}, {scene.kt, scene.mu}};
   for (const bool periodic : {true, false}) {
     CAPTURE(periodic);
-    Simulation sim;
-    sim.model = make_model(tiled.model_params(), Box{p.lx, p.ly, periodic}, false);
-    sim.state = state_of(p);
-    sim.model->refresh_pairs(sim.state);
-    for (std::size_t k = 0; k < sim.state.history.size(); ++k)
-      sim.state.history[k] = 5e-4 * std::sin(0.9 * k);
+    const Simulation sim = tiled_simulation(scene, 3, periodic);
     REQUIRE(sim.state.pairs.size() >= std::size_t(kParallelMin)); // the threaded path runs
     for (const double h : {5e-4, 0.0}) {
       CAPTURE(h);
@@ -189,20 +195,10 @@ TEST_CASE("pair kernel: at N >= kPrefetchMinDisks (the path with software prefet
           "torques, histories and sums equal the scalar evaluation of the listed pairs within a "
           "few ulps per pair, on 1, 2 and 3 threads",
           "[pairs][threads]") {
-  // The 64-disk packing, 40 x 40 copies: 102400 disks, above the prefetch threshold.
+  // 40 x 40 copies: 102400 disks, above the prefetch threshold.
   const Scene scene = jammed_scene(64, 0.84, 3);
-  const PackingRecord base = prepare_packing(packing_params(scene), *scene.phi, {}).record;
-  PackingRecord p = tile_packing(base, 40, 40);
-  const Scene tiled = jammed_scene(64 * 1600, 0.84, 3);
-  REQUIRE(p.position.cols() >= kPrefetchMinDisks);
-  set_motion(p);
-  const ContactLaw<HertzNormal, LinearDamping, MindlinCoulomb> law{
-      {scene.kn}, {scene.gamma_n}, {scene.kt, scene.mu}};
-  Simulation sim;
-  sim.model = make_model(tiled.model_params(), Box{p.lx, p.ly, true}, false);
-  sim.state = state_of(p);
-  sim.model->refresh_pairs(sim.state);
-  for (std::size_t k = 0; k < sim.state.history.size(); ++k)
-    sim.state.history[k] = 5e-4 * std::sin(0.9 * k);
+  const Law law{{scene.kn}, {scene.gamma_n}, {scene.kt, scene.mu}};
+  const Simulation sim = tiled_simulation(scene, 40, true);
+  REQUIRE(sim.state.size() >= kPrefetchMinDisks);
   check_against_reference(sim, law, 5e-4, Candidates::listed);
 }
