@@ -25,7 +25,7 @@ namespace granudiff {
 // Software prefetch, in the pair loop, of the disks a chunk kPrefetchAhead pairs on will gather
 // and scatter: the j of each pair (i follows the pair order, which the hardware prefetcher
 // tracks). Only for states of kPrefetchMinDisks and more, larger than a last-level cache (below
-// it the loads hit and the prefetches cost about 4%); studies/bench/PROFILE.md, round nine.
+// it the loads hit and the prefetches cost 4 to 7%); studies/bench/PROFILE.md, round nine.
 // (Written out in the loop: as a function, GCC finds it pure and drops the call.)
 constexpr std::size_t kPrefetchAhead = 512;
 constexpr int kPrefetchMinDisks = 100000;

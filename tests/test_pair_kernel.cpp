@@ -153,6 +153,11 @@ void check_against_reference(const Simulation& sim, const Law& law, double h,
   }
 }
 
+// The contact law of `scene`, built here from its constants (not by make_model).
+Law law_of(const Scene& scene) {
+  return Law{{scene.kn}, {scene.gamma_n}, {scene.kt, scene.mu}};
+}
+
 // The jammed 64-disk packing of `scene`, copies x copies, moving (damping and slip take part),
 // its list built, with stored histories of both signs (some trial histories reach the Coulomb
 // cap, some do not).
@@ -179,7 +184,7 @@ TEST_CASE("pair kernel: forces, torques, histories and sums of a packing equal a
   // 3 x 3 copies: 576 disks, 1000 and more listed pairs (many chunks of the kernel, and the
   // threaded path).
   const Scene scene = jammed_scene(64, 0.84, 3);
-  const Law law{{scene.kn}, {scene.gamma_n}, {scene.kt, scene.mu}};
+  const Law law = law_of(scene);
   for (const bool periodic : {true, false}) {
     CAPTURE(periodic);
     const Simulation sim = tiled_simulation(scene, 3, periodic);
@@ -197,7 +202,7 @@ TEST_CASE("pair kernel: at N >= kPrefetchMinDisks (the path with software prefet
           "[pairs][threads]") {
   // 40 x 40 copies: 102400 disks, above the prefetch threshold.
   const Scene scene = jammed_scene(64, 0.84, 3);
-  const Law law{{scene.kn}, {scene.gamma_n}, {scene.kt, scene.mu}};
+  const Law law = law_of(scene);
   const Simulation sim = tiled_simulation(scene, 40, true);
   REQUIRE(sim.state.size() >= kPrefetchMinDisks);
   check_against_reference(sim, law, 5e-4, Candidates::listed);
