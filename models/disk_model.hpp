@@ -87,7 +87,6 @@ public:
     const bool images = Periodic && index->has_images(box_);
     const int threads = evaluation_threads(state);
     owned_ranges(*index, particles_.radius, threads, out.ranges);
-    out.owner.resize(n);
     out.block_sums.resize(out.ranges.sum_slots());
     if (images && rates)
       evaluate_owned<Image::stored, true>(state, *index, h, out);
@@ -320,7 +319,6 @@ private:
     const std::int32_t* row = index.row_start.data();
     double* force = out.force.data();
     double* torque = out.torque.data();
-    int* owner = out.owner.data();
     IncomingPairs& in = out.ranges.incoming;
     const bool build_lists = threads > 1 && !in.built;
     const bool prefetch = state.size() >= kPrefetchMinDisks;
@@ -336,15 +334,21 @@ private:
     const auto owned_part = [&](const int t) {
       Chunk c;
       if (build_lists) build_incoming(r, index, pairs, t, in);
+      // t's segments as offsets and lengths, unused blocks empty: j is t's when
+      // j - first[b] < length[b] (unsigned) for some b, with no load per pair.
+      unsigned first[kMaxSpeciesBlocks] = {}, length[kMaxSpeciesBlocks] = {};
       for (int b = 0; b < blocks; ++b) {
-        // Bounds in locals: the int stores to owner could alias them, which kept the loop
-        // scalar with a reload per disk.
         const int d0 = r.start(b, t), d1 = r.start(b, t + 1);
-        for (int d = d0; d < d1; ++d) {
+        first[b] = unsigned(d0), length[b] = unsigned(d1 - d0);
+        for (int d = d0; d < d1; ++d)
           force[2 * d] = force[2 * d + 1] = torque[d] = 0;
-          if (owner[d] != t) owner[d] = t; // unchanged: the line stays clean
-        }
       }
+      const auto owns = [&first, &length](int j) {
+        bool own = false;
+        for (int b = 0; b < kMaxSpeciesBlocks; ++b)
+          own |= unsigned(j) - first[b] < length[b];
+        return own;
+      };
       if (threads > 1) {
 #pragma omp barrier
       }
@@ -373,17 +377,22 @@ private:
           const int q1 = std::min(d1, q0 + kDiskBlock);
           for (std::size_t k0 = row[q0]; k0 < std::size_t(row[q1]); k0 += kPairChunk) {
             const int count = static_cast<int>(std::min<std::size_t>(kPairChunk, row[q1] - k0));
-            if (prefetch)
-              for (std::size_t k = k0 + kPrefetchAhead;
-                   k < std::min(k_end, k0 + kPrefetchAhead + count); ++k) {
-                const int j = pairs[k].j;
-                __builtin_prefetch(x + 2 * j);
-                __builtin_prefetch(v + 2 * j);
-                __builtin_prefetch(w + j);
-                __builtin_prefetch(radius + j);
-                __builtin_prefetch(force + 2 * j, 1);
-                __builtin_prefetch(torque + j, 1);
+            if (prefetch) {
+              // Local copies: through the lambda's references GCC reloads them per pair.
+              const Pair* __restrict pp = pairs;
+              const double *px = x, *pv = v, *pw = w, *pr = radius;
+              double *pf = force, *pt = torque;
+              const std::size_t k1 = std::min(k_end, k0 + kPrefetchAhead + count);
+              for (std::size_t k = k0 + kPrefetchAhead; k < k1; ++k) {
+                const std::size_t j = std::size_t(pp[k].j);
+                __builtin_prefetch(px + 2 * j);
+                __builtin_prefetch(pv + 2 * j);
+                __builtin_prefetch(pw + j);
+                __builtin_prefetch(pr + j);
+                __builtin_prefetch(pf + 2 * j, 1);
+                __builtin_prefetch(pt + j, 1);
               }
+            }
             const int n = chunk_terms<How, true, Rates>(
                 state, index, h, [k0](int m) { return k0 + m; }, count, out, c);
             for (int q = 0; q < n; ++q) {
@@ -391,7 +400,7 @@ private:
               force[2 * i] += c.fx[q];
               force[2 * i + 1] += c.fy[q];
               if constexpr (Law::has_history) torque[i] += c.torque_i[q];
-              if (owner[j] == t) {
+              if (threads == 1 || owns(j)) { // one thread owns every disk
                 force[2 * j] -= c.fx[q];
                 force[2 * j + 1] -= c.fy[q];
                 if constexpr (Law::has_history) torque[j] += c.torque_j[q];

@@ -58,10 +58,9 @@ struct Forces {
   int contacts = 0;              // touching pairs
   double max_overlap = 0;        // largest delta / (R_i + R_j)
   // Scratch of the evaluation (not results): the threads' disk ranges (with the pairs each
-  // computes again), the owners, the sums per disk block, and a pair index for a state whose own
-  // does not match its pairs.
+  // computes again), the sums per disk block, and a pair index for a state whose own does not
+  // match its pairs.
   OwnedRanges ranges;
-  std::vector<int> owner; // per disk: the thread that owns it in this evaluation
   std::vector<BlockSums> block_sums;
   PairIndex own_index;
 };
