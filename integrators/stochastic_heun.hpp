@@ -14,11 +14,13 @@ namespace granudiff {
 class StochasticHeun final : public FixedStepStepper {
 public:
   explicit StochasticHeun(double dt)
-      : FixedStepStepper(StepperKind::heun, dt, Priming::evaluate_and_commit) {}
+      : FixedStepStepper(StepperKind::heun, dt, Priming::evaluate_and_commit) {
+    predicted_.want_history = false;
+  }
 
 private:
   void advance(State& state, Model& model) override;
-  Forces predicted_;      // stage 2: at y~
+  Forces predicted_;      // stage 2: at y~ (rates only, no histories)
   State predictor_;       // y~: positions, velocities, spins, histories (no pair list of its own)
   Eigen::Array2Xd kick_;  // dW of the step
   Eigen::Array2Xd drift_; // F/m - gamma v at y^n

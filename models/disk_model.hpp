@@ -76,7 +76,9 @@ public:
     out.torque.resize(n);
     // Slip rates only for a stepper that integrates s itself from them (h = 0, models/model.hpp).
     const bool rates = Law::has_history && h == 0;
-    if constexpr (Law::has_history) out.history.resize(np);
+    // Projected histories unless a stage evaluation asked for rates alone (models/model.hpp).
+    const bool history = Law::has_history && (out.want_history || !rates);
+    out.history.resize(history ? np : 0);
     out.slip_rate.resize(rates ? np : 0);
     // The state's index when built for its pairs (O(1) to check), else one of our own.
     const PairIndex* index = &state.pair_index;
@@ -88,14 +90,10 @@ public:
     const int threads = evaluation_threads(state);
     owned_ranges(*index, particles_.radius, threads, out.ranges);
     out.block_sums.resize(out.ranges.sum_slots());
-    if (images && rates)
-      evaluate_owned<Image::stored, true>(state, *index, h, out);
-    else if (images)
-      evaluate_owned<Image::stored, false>(state, *index, h, out);
-    else if (rates)
-      evaluate_owned<Image::rounded, true>(state, *index, h, out);
+    if (images)
+      evaluate_outputs<Image::stored>(state, *index, h, rates, history, out);
     else
-      evaluate_owned<Image::rounded, false>(state, *index, h, out);
+      evaluate_outputs<Image::rounded>(state, *index, h, rates, history, out);
 
     out.virial = 0;
     out.contacts = 0;
@@ -207,14 +205,14 @@ private:
   // returns the number of touching ones, c.touch[0 .. n). Own: the call of the thread that owns
   // the pairs' i, the only one that writes their histories and slip rates (zeros here, the
   // touching ones' in step 3).
-  template <Image How, bool Own, bool Rates, class PairOf>
+  template <Image How, bool Own, bool Rates, bool History, class PairOf>
   [[gnu::noinline]] int chunk_terms(const State& state, const PairIndex& index, double h,
                                     PairOf pair_of, int count, Forces& out, Chunk& c) const {
     const double* __restrict x = state.position.data();
     const double* __restrict radius = particles_.radius.data();
     const Pair* __restrict pairs = state.pairs.data();
     const double* __restrict s_in = Law::has_history ? state.history.data() : nullptr;
-    double* __restrict s_out = Law::has_history ? out.history.data() : nullptr;
+    double* __restrict s_out = History ? out.history.data() : nullptr;
     double* __restrict vt_out = Rates ? out.slip_rate.data() : nullptr;
     const double lx = box_.lx, ly = box_.ly, inv_lx = inv_lx_, inv_ly = inv_ly_;
 #pragma omp simd
@@ -236,7 +234,7 @@ private:
       c.near[m] = r2 < reach * reach;
       if constexpr (Law::has_history) {
         c.s_old[m] = s_in[k];
-        if constexpr (Own) s_out[k] = 0;
+        if constexpr (Own && History) s_out[k] = 0;
         if constexpr (Own && Rates) vt_out[k] = 0;
       }
     }
@@ -282,7 +280,7 @@ private:
       fx[q] = f.fn * g.nx - f.ft * g.ny;
       fy[q] = f.fn * g.ny + f.ft * g.nx;
       if constexpr (Law::has_history) {
-        hist[q] = f.history;
+        if constexpr (History) hist[q] = f.history;
         if constexpr (Rates) vt[q] = g.vt;
         // Torque of F_t t applied at the contact point: arm -l_i n on i, +l_j n on j; both
         // give tau = -l F_t (same sign on the two disks).
@@ -294,10 +292,10 @@ private:
         ov[q] = g.delta / creach[m];
       }
     }
-    if constexpr (Law::has_history && Own)
+    if constexpr ((History || Rates) && Own)
       for (int q = 0; q < n; ++q) {
         const std::size_t k = pair_of(c.touch[q]);
-        s_out[k] = c.history[q];
+        if constexpr (History) s_out[k] = c.history[q];
         if constexpr (Rates) vt_out[k] = c.slip_rate[q];
       }
     return n;
@@ -311,7 +309,23 @@ private:
   // Disk d thus receives its terms in increasing pair order, as on one thread (every pair with
   // j == d precedes those with i == d, src/core/pair_index.hpp), so the bits do not depend on
   // the thread count. The virial and overlap sums run over each disk block's own pairs.
-  template <Image How, bool Rates>
+  // The loop compiled for the outputs asked for: slip rates (h = 0), projected histories.
+  template <Image How>
+  void evaluate_outputs(const State& state, const PairIndex& index, double h, bool rates,
+                        bool history, Forces& out) const {
+    if constexpr (Law::has_history) {
+      if (rates && history)
+        evaluate_owned<How, true, true>(state, index, h, out);
+      else if (rates)
+        evaluate_owned<How, true, false>(state, index, h, out);
+      else
+        evaluate_owned<How, false, true>(state, index, h, out);
+    } else {
+      evaluate_owned<How, false, false>(state, index, h, out);
+    }
+  }
+
+  template <Image How, bool Rates, bool History>
   void evaluate_owned(const State& state, const PairIndex& index, double h, Forces& out) const {
     const OwnedRanges& r = out.ranges;
     const int threads = r.threads, blocks = static_cast<int>(r.block_start.size()) - 1;
@@ -359,7 +373,7 @@ private:
         const std::int32_t* ks = in.ids[t].data();
         for (int k0 = in.starts[t][s]; k0 < in.starts[t][s + 1]; k0 += kPairChunk) {
           const int count = std::min(kPairChunk, in.starts[t][s + 1] - k0);
-          const int n = chunk_terms<How, false, Rates>(
+          const int n = chunk_terms<How, false, Rates, History>(
               state, index, h, [ks, k0](int m) { return std::size_t(ks[k0 + m]); }, count, out, c);
           for (int q = 0; q < n; ++q) {
             const int d = c.touch_j[q];
@@ -393,7 +407,7 @@ private:
                 __builtin_prefetch(pt + j, 1);
               }
             }
-            const int n = chunk_terms<How, true, Rates>(
+            const int n = chunk_terms<How, true, Rates, History>(
                 state, index, h, [k0](int m) { return k0 + m; }, count, out, c);
             for (int q = 0; q < n; ++q) {
               const int i = c.touch_i[q], j = c.touch_j[q];

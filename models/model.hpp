@@ -14,7 +14,9 @@
 //    then projected, and fills out.slip_rate with the slip velocities v_t = ds/dt (0 for pairs
 //    not touching) for a stepper that integrates s itself (heun, euler, ARKODE); with h > 0 the
 //    evaluation advances s itself and out.slip_rate is left empty (the verlet family needs no
-//    rates, and at N = 1e6 they would be 22 bytes per disk written every step).
+//    rates, and at N = 1e6 they would be 22 bytes per disk written every step). An evaluation
+//    at h = 0 into an `out` with want_history = false leaves out.history empty (a stage whose
+//    projected histories are never read).
 #include "models/agitation.hpp"
 #include "src/core/archive.hpp"
 #include "src/core/box.hpp"
@@ -54,9 +56,12 @@ struct Forces {
   Eigen::ArrayXd torque;         // about +z
   std::vector<double> history;   // projected trial history per listed pair (empty: frictionless)
   std::vector<double> slip_rate; // v_t per listed pair (empty: frictionless, or h > 0)
-  double virial = 0;             // sum over contacts of r_ij . F_ij (for the pressure)
-  int contacts = 0;              // touching pairs
-  double max_overlap = 0;        // largest delta / (R_i + R_j)
+  // Set by the caller: false when an evaluation at h = 0 is a stage whose projected histories
+  // are never read (the caller integrates s from the slip rates); `history` is then left empty.
+  bool want_history = true;
+  double virial = 0;      // sum over contacts of r_ij . F_ij (for the pressure)
+  int contacts = 0;       // touching pairs
+  double max_overlap = 0; // largest delta / (R_i + R_j)
   // Scratch of the evaluation (not results): the threads' disk ranges (with the pairs each
   // computes again), the sums per disk block, and a pair index for a state whose own does not
   // match its pairs.

@@ -102,8 +102,10 @@ Reference brute_force(const State& s, const Particles& p, const Box& box, const 
   return r;
 }
 
+// want_history = false (honoured at h = 0 only): the stage evaluation with rates alone, whose
+// out.history must stay empty while the rest equals the reference as with histories.
 void check_against_reference(const Simulation& sim, const Law& law, double h,
-                             Candidates candidates = Candidates::all) {
+                             Candidates candidates = Candidates::all, bool want_history = true) {
   const Reference ref =
       brute_force(sim.state, sim.model->particles(), sim.model->box(), law, h, candidates);
   REQUIRE(ref.contacts >= 500); // many chunks of the kernel hold touching pairs
@@ -111,12 +113,15 @@ void check_against_reference(const Simulation& sim, const Law& law, double h,
   for (int threads : {1, 2, 3}) {
     CAPTURE(threads);
     Forces out;
+    out.want_history = want_history;
     omp_set_num_threads(threads);
     sim.model->evaluate(sim.state, h, out);
     omp_set_num_threads(1);
     // Slip rates are written for h = 0 only (models/model.hpp).
     const bool rates = h == 0;
     REQUIRE(out.slip_rate.size() == (rates ? sim.state.pairs.size() : 0));
+    const bool histories = want_history || !rates;
+    REQUIRE(out.history.size() == (histories ? sim.state.pairs.size() : 0));
     int bad_force = 0, bad_torque = 0, bad_history = 0, bad_zero = 0;
     for (int d = 0; d < sim.state.size(); ++d) {
       for (int a = 0; a < 2; ++a)
@@ -135,11 +140,11 @@ void check_against_reference(const Simulation& sim, const Law& law, double h,
       const std::pair<int, int> key{sim.state.pairs[k].i, sim.state.pairs[k].j};
       const auto it = ref.history.find(key);
       if (it == ref.history.end()) { // not touching: the erased history
-        bad_zero += out.history[k] != 0 || (rates && out.slip_rate[k] != 0);
+        bad_zero += (histories && out.history[k] != 0) || (rates && out.slip_rate[k] != 0);
         continue;
       }
       const double scale = ref.history_scale.at(key);
-      if (std::abs(out.history[k] - it->second.first) > 8 * eps * scale ||
+      if ((histories && std::abs(out.history[k] - it->second.first) > 8 * eps * scale) ||
           (rates &&
            std::abs(out.slip_rate[k] - it->second.second) > 8 * eps * std::abs(it->second.second)))
         ++bad_history;
@@ -193,12 +198,14 @@ TEST_CASE("pair kernel: forces, torques, histories and sums of a packing equal a
       CAPTURE(h);
       check_against_reference(sim, law, h);
     }
+    INFO("h = 0, rates alone (want_history = false)");
+    check_against_reference(sim, law, 0.0, Candidates::all, false);
   }
 }
 
 TEST_CASE("pair kernel: at N >= kPrefetchMinDisks (the path with software prefetch) the forces, "
-          "torques, histories and sums equal the scalar evaluation of the listed pairs within a "
-          "few ulps per pair, on 1, 2 and 3 threads",
+          "torques, histories (or slip rates alone) and sums equal the scalar evaluation of the "
+          "listed pairs within a few ulps per pair, on 1, 2 and 3 threads",
           "[pairs][threads]") {
   // 40 x 40 copies: 102400 disks, above the prefetch threshold.
   const Scene scene = jammed_scene(64, 0.84, 3);
@@ -206,4 +213,6 @@ TEST_CASE("pair kernel: at N >= kPrefetchMinDisks (the path with software prefet
   const Simulation sim = tiled_simulation(scene, 40, true);
   REQUIRE(sim.state.size() >= kPrefetchMinDisks);
   check_against_reference(sim, law, 5e-4, Candidates::listed);
+  INFO("h = 0, rates alone (want_history = false)");
+  check_against_reference(sim, law, 0.0, Candidates::listed, false);
 }

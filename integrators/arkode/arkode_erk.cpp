@@ -40,8 +40,8 @@ namespace {} // namespace
 
 struct ArkodeErk::Impl : ErkCore {
   const ErkTable table;
-  double gamma = 0; // background damping rate (0 without agitation)
-  Forces forces, projected;
+  double gamma = 0;         // background damping rate (0 without agitation)
+  Forces forces, projected; // rhs (rates only, no histories), project (histories)
 
   std::int64_t primed_step = -1; // state.step at which ARKODE's y_n is the State
   long builds_seen = -1;
@@ -66,7 +66,9 @@ struct ArkodeErk::Impl : ErkCore {
   Forces end;
   std::int64_t end_step = -1;
 
-  explicit Impl(const StepperOptions& o) : ErkCore(o), table(erk_table(o.table)) {}
+  explicit Impl(const StepperOptions& o) : ErkCore(o), table(erk_table(o.table)) {
+    forces.want_history = false;
+  }
 
   // ---- the model as ARKODE sees it ----------------------------------------------------------
 
