@@ -337,6 +337,7 @@ private:
     const bool build_lists = threads > 1 && !in.built;
     const bool prefetch = state.size() >= kPrefetchMinDisks;
     const std::size_t k_end = state.pairs.size();
+    const int n_disks = state.size();
     const double *x = state.position.data(), *v = state.velocity.data();
     const double *w = state.omega.data(), *radius = particles_.radius.data();
     if (build_lists) {
@@ -389,6 +390,9 @@ private:
         for (int q0 = d0; q0 < d1; q0 += kDiskBlock) {
           BlockSums sums;
           const int q1 = std::min(d1, q0 + kDiskBlock);
+          // The index's row starts of the block four on (the hardware misses them: one line per
+          // block, between the streams of the pairs).
+          if (prefetch) __builtin_prefetch(row + std::min(q1 + 4 * kDiskBlock, n_disks));
           for (std::size_t k0 = row[q0]; k0 < std::size_t(row[q1]); k0 += kPairChunk) {
             const int count = static_cast<int>(std::min<std::size_t>(kPairChunk, row[q1] - k0));
             if (prefetch) {
