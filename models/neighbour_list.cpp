@@ -3,6 +3,7 @@
 
 #include "models/contact_geometry.hpp"
 #include "src/core/errors.hpp"
+#include "src/core/prefault.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -38,7 +39,7 @@ void NeighbourList::rebuild(State& state, const Eigen::ArrayXd& radius, bool kee
   std::vector<Pair> fresh = find_pairs(state.position, radius);
   if (keep_history) {
     // Both lists are sorted by (i, j): carry each history over in one merge.
-    std::vector<double> history(fresh.size(), 0.0);
+    std::vector<double> history = mapped_vector(fresh.size(), 0.0);
     const bool had = state.history.size() == state.pairs.size();
     std::size_t old = 0;
     for (std::size_t k = 0; had && k < fresh.size(); ++k) {
@@ -86,8 +87,10 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
     cy = std::min(ncy - 1, static_cast<int>(y / wy * ncy));
   };
 
-  // Counting sort of disks into cells.
-  std::vector<int> cell(n), start(ncx * ncy + 1, 0), members(n);
+  // Counting sort of disks into cells (this and every array below allocated anew at each build,
+  // its pages mapped at once: src/core/prefault.hpp).
+  std::vector<int> cell = mapped_vector(n, 0), start = mapped_vector(ncx * ncy + 1, 0);
+  std::vector<int> members = mapped_vector(n, 0);
   for (int i = 0; i < n; ++i) {
     int cx, cy;
     cell_of(i, cx, cy);
@@ -129,7 +132,7 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
   const bool periodic = box_.periodic;
   const auto find_range = [&, x, rad, skin, lx, ly, periodic](int part) {
     std::vector<Pair>& pairs = parts[part];
-    pairs.reserve(static_cast<std::size_t>(3) * n / ranges + 16);
+    reserve_mapped(pairs, static_cast<std::size_t>(3) * n / ranges + 16);
     std::vector<int> partners(64);
     const int first = static_cast<int>(static_cast<long>(n) * part / ranges);
     const int last = static_cast<int>(static_cast<long>(n) * (part + 1) / ranges);
@@ -171,7 +174,7 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
   for (const auto& part : parts)
     total += part.size();
   std::vector<Pair> pairs;
-  pairs.reserve(total);
+  reserve_mapped(pairs, total);
   for (const auto& part : parts)
     pairs.insert(pairs.end(), part.begin(), part.end());
   return pairs;

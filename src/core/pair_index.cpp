@@ -1,4 +1,5 @@
 #include "src/core/pair_index.hpp"
+#include "src/core/prefault.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +19,9 @@ void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, co
     index.column_start[d + 1] += index.column_start[d];
   }
   index.column_pair.resize(pairs.size());
-  std::vector<std::int32_t> fill(index.column_start.begin(), index.column_start.end() - 1);
+  std::vector<std::int32_t> fill; // anew at each list build: its pages mapped at once
+  reserve_mapped(fill, n);
+  fill.assign(index.column_start.begin(), index.column_start.end() - 1);
   for (std::size_t k = 0; k < pairs.size(); ++k) // increasing k: each column stays sorted
     index.column_pair[fill[pairs[k].j]++] = static_cast<std::int32_t>(k);
 

@@ -1,0 +1,33 @@
+#pragma once
+// Large buffers mapped at once before they are written. A buffer of 1 MiB and more comes from
+// mmap (src/cli/main.cpp), and its first write costs a page fault per 4 KiB page: 8 us each in
+// the virtual machine of the bench, where one madvise(MADV_POPULATE_WRITE) maps the same pages at
+// 0.65 us each (studies/bench/PROFILE.md, "Round ten"). For the arrays of a neighbour-list
+// rebuild, allocated anew each time. Contents are unchanged; buffers under 1 MiB, and kernels
+// without the call (before Linux 5.14), fault page by page as before.
+#include <cstddef>
+#include <vector>
+
+namespace granudiff {
+
+inline constexpr std::size_t kPrefaultMinBytes = std::size_t(1) << 20;
+
+// Maps the whole pages inside [data, data + bytes) for writing. Returns whether it did (false:
+// under kPrefaultMinBytes, or the kernel refused).
+bool prefault(void* data, std::size_t bytes);
+
+// v.reserve(n), the reserved pages mapped.
+template <class T> void reserve_mapped(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  prefault(v.data(), v.capacity() * sizeof(T));
+}
+
+// n copies of value, in pages mapped before they are written.
+template <class T> std::vector<T> mapped_vector(std::size_t n, const T& value) {
+  std::vector<T> v;
+  reserve_mapped(v, n);
+  v.assign(n, value);
+  return v;
+}
+
+} // namespace granudiff
