@@ -38,18 +38,32 @@ bool NeighbourList::refresh(State& state, const Eigen::ArrayXd& radius, bool kee
 void NeighbourList::rebuild(State& state, const Eigen::ArrayXd& radius, bool keep_history) {
   std::vector<Pair> fresh = find_pairs(state.position, radius);
   if (keep_history) {
-    // Both lists are sorted by (i, j): carry each history over in one merge.
+    // Both lists are sorted by (i, j): each new pair takes the old pair's history (0 for a pair
+    // not listed before), by a merge over contiguous ranges of the new list, one per thread, each
+    // from the first old pair not before its first (a binary search): the same on any split.
     std::vector<double> history = mapped_vector(fresh.size(), 0.0);
-    const bool had = state.history.size() == state.pairs.size();
-    std::size_t old = 0;
-    for (std::size_t k = 0; had && k < fresh.size(); ++k) {
-      const Pair& p = fresh[k];
-      while (old < state.pairs.size() &&
-             (state.pairs[old].i < p.i || (state.pairs[old].i == p.i && state.pairs[old].j < p.j)))
-        ++old;
-      if (old < state.pairs.size() && state.pairs[old].i == p.i && state.pairs[old].j == p.j)
-        history[k] = state.history[old];
-    }
+    const std::vector<Pair>& old_pairs = state.pairs.list();
+    const bool had = state.history.size() == old_pairs.size();
+    const auto before = [](const Pair& a, const Pair& b) {
+      return a.i < b.i || (a.i == b.i && a.j < b.j);
+    };
+    const long np = static_cast<long>(fresh.size());
+    const int parts = had && runs_threaded(np) ? thread_count() : 1;
+    for_each_part(parts, [&](int part) {
+      const std::size_t k0 = static_cast<std::size_t>(np * part / parts);
+      const std::size_t k1 = static_cast<std::size_t>(np * (part + 1) / parts);
+      if (!had || k0 == k1) return;
+      std::size_t old = static_cast<std::size_t>(
+          std::lower_bound(old_pairs.begin(), old_pairs.end(), fresh[k0], before) -
+          old_pairs.begin());
+      for (std::size_t k = k0; k < k1; ++k) {
+        const Pair& p = fresh[k];
+        while (old < old_pairs.size() && before(old_pairs[old], p))
+          ++old;
+        if (old < old_pairs.size() && old_pairs[old].i == p.i && old_pairs[old].j == p.j)
+          history[k] = state.history[old];
+      }
+    });
     state.history = std::move(history);
   }
   state.pairs = std::move(fresh);

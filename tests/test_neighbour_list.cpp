@@ -6,6 +6,7 @@
 #include "models/neighbour_list.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/pair_index.hpp"
+#include "src/core/threads.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
 #include "tests/problems/steppers.hpp"
@@ -164,72 +165,79 @@ TEST_CASE("neighbour list: pairs equal the brute-force O(N^2) search (periodic a
 // Reference: each surviving pair keeps its history value, a new pair gets 0, a vanished pair is
 // gone (history array parallel to pairs); refresh() rebuilds exactly when some disk moved more
 // than skin / 2 since the last build.
-TEST_CASE("neighbour list: histories survive rebuilds and refresh only past skin / 2",
-          "[neighbours]") {
+// The histories' merge runs over ranges of the new list, one per thread: 1, 2 and 3 threads, on a
+// list long enough for the threaded path.
+TEST_CASE("neighbour list: histories survive rebuilds (on 1, 2 and 3 threads) and refresh only "
+          "past skin / 2",
+          "[neighbours][threads]") {
   const double skin = 0.3;
-  for (const bool periodic : {true, false}) {
-    DYNAMIC_SECTION((periodic ? "periodic" : "open")) {
-      const Box box{14, 14, periodic};
-      const int n = 120;
-      const Eigen::ArrayXd r = binary_radii(n);
-      std::mt19937_64 rng(periodic ? 7 : 8);
-      State s;
-      s.position = random_positions(n, 0, box.lx, 0, box.ly, rng);
-      NeighbourList list(box, r, skin);
-      list.rebuild(s, r, true);
-      REQUIRE(s.history.size() == s.pairs.size());
-      CHECK(std::all_of(s.history.begin(), s.history.end(), [](double h) { return h == 0; }));
-
-      auto value = [](const Pair& p) { return 1000.0 * p.i + p.j + 0.25; };
-      for (int round = 0; round < 4; ++round) {
-        std::map<std::pair<int, int>, double> before;
-        for (std::size_t k = 0; k < s.pairs.size(); ++k) {
-          s.history[k] = value(s.pairs[k]);
-          before[{s.pairs[k].i, s.pairs[k].j}] = s.history[k];
-        }
-        // Move every disk by up to 0.4 per axis (some across the boundary).
-        std::uniform_real_distribution<double> jiggle(-0.4, 0.4);
-        for (int i = 0; i < n; ++i)
-          s.position(0, i) += jiggle(rng), s.position(1, i) += jiggle(rng);
+  for (const bool periodic : {true, false})
+    for (const int threads : {1, 2, 3}) {
+      DYNAMIC_SECTION((periodic ? "periodic" : "open") << ", " << threads << " threads") {
+        omp_set_num_threads(threads);
+        const Box box{18, 18, periodic}; // 200 disks: over kParallelMin pairs, open too
+        const int n = 200;
+        const Eigen::ArrayXd r = binary_radii(n);
+        std::mt19937_64 rng(periodic ? 7 : 8);
+        State s;
+        s.position = random_positions(n, 0, box.lx, 0, box.ly, rng);
+        NeighbourList list(box, r, skin);
         list.rebuild(s, r, true);
-        REQUIRE(plain(s.pairs) == brute_pairs(box, r, s.position, skin));
         REQUIRE(s.history.size() == s.pairs.size());
-        int kept = 0, fresh = 0;
-        for (std::size_t k = 0; k < s.pairs.size(); ++k) {
-          const auto it = before.find({s.pairs[k].i, s.pairs[k].j});
-          if (it != before.end()) {
-            CHECK(s.history[k] == it->second);
-            ++kept;
-          } else {
-            CHECK(s.history[k] == 0.0);
-            ++fresh;
+        REQUIRE(runs_threaded(static_cast<long>(s.pairs.size())) == (threads > 1));
+        CHECK(std::all_of(s.history.begin(), s.history.end(), [](double h) { return h == 0; }));
+
+        auto value = [](const Pair& p) { return 1000.0 * p.i + p.j + 0.25; };
+        for (int round = 0; round < 4; ++round) {
+          std::map<std::pair<int, int>, double> before;
+          for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+            s.history[k] = value(s.pairs[k]);
+            before[{s.pairs[k].i, s.pairs[k].j}] = s.history[k];
           }
+          // Move every disk by up to 0.4 per axis (some across the boundary).
+          std::uniform_real_distribution<double> jiggle(-0.4, 0.4);
+          for (int i = 0; i < n; ++i)
+            s.position(0, i) += jiggle(rng), s.position(1, i) += jiggle(rng);
+          list.rebuild(s, r, true);
+          REQUIRE(plain(s.pairs) == brute_pairs(box, r, s.position, skin));
+          REQUIRE(s.history.size() == s.pairs.size());
+          int kept = 0, fresh = 0;
+          for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+            const auto it = before.find({s.pairs[k].i, s.pairs[k].j});
+            if (it != before.end()) {
+              CHECK(s.history[k] == it->second);
+              ++kept;
+            } else {
+              CHECK(s.history[k] == 0.0);
+              ++fresh;
+            }
+          }
+          CAPTURE(kept, fresh, before.size());
+          CHECK(kept > 0);
+          CHECK(fresh > 0);
+          CHECK(kept < static_cast<int>(before.size())); // some pairs vanished
         }
-        CAPTURE(kept, fresh, before.size());
-        CHECK(kept > 0);
-        CHECK(fresh > 0);
-        CHECK(kept < static_cast<int>(before.size())); // some pairs vanished
+
+        // keep_history = false leaves the history array alone.
+        const std::vector<double> untouched = s.history;
+        s.position(0, 0) += 1.0;
+        list.rebuild(s, r, false);
+        CHECK(s.history == untouched);
+
+        // refresh(): no rebuild while every disk moved at most skin / 2 from the last build.
+        s.history.assign(s.pairs.size(), 0.0);
+        const long builds = list.builds();
+        s.position(1, 5) += 0.149;
+        s.position(0, 9) -= 0.1;
+        CHECK_FALSE(list.refresh(s, r, true));
+        CHECK(list.builds() == builds);
+        s.position(1, 5) += 0.002; // now 0.151 > skin / 2
+        CHECK(list.refresh(s, r, true));
+        CHECK(list.builds() == builds + 1);
+        CHECK(plain(s.pairs) == brute_pairs(box, r, s.position, skin));
+        omp_set_num_threads(1);
       }
-
-      // keep_history = false leaves the history array alone.
-      const std::vector<double> untouched = s.history;
-      s.position(0, 0) += 1.0;
-      list.rebuild(s, r, false);
-      CHECK(s.history == untouched);
-
-      // refresh(): no rebuild while every disk moved at most skin / 2 from the last build.
-      s.history.assign(s.pairs.size(), 0.0);
-      const long builds = list.builds();
-      s.position(1, 5) += 0.149;
-      s.position(0, 9) -= 0.1;
-      CHECK_FALSE(list.refresh(s, r, true));
-      CHECK(list.builds() == builds);
-      s.position(1, 5) += 0.002; // now 0.151 > skin / 2
-      CHECK(list.refresh(s, r, true));
-      CHECK(list.builds() == builds + 1);
-      CHECK(plain(s.pairs) == brute_pairs(box, r, s.position, skin));
     }
-  }
 }
 
 // Reference: the rule itself, disk by disk. The displacement check runs over the pair loop's
