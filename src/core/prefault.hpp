@@ -1,16 +1,17 @@
 #pragma once
-// Large buffers mapped at once before they are written. A buffer of 1 MiB and more comes from
-// mmap (src/cli/main.cpp), and its first write costs a page fault per 4 KiB page: 8 us each in
-// the virtual machine of the bench, where one madvise(MADV_POPULATE_WRITE) maps the same pages at
-// 0.65 us each (studies/bench/PROFILE.md, "Round ten"). For the arrays of a neighbour-list
-// rebuild, allocated anew each time. Contents are unchanged; buffers under 1 MiB, and kernels
-// without the call (before Linux 5.14), fault page by page as before.
+// Large buffers mapped at once before they are written. A buffer of 128 KiB and more comes from
+// mmap (M_MMAP_THRESHOLD, src/cli/main.cpp), and its first write costs a page fault per 4 KiB
+// page: 8 us each in the virtual machine of the bench, where one madvise(MADV_POPULATE_WRITE)
+// maps the same pages at 0.4 to 0.7 us each (studies/bench/PROFILE.md, "Round ten"). For the
+// arrays of a neighbour-list rebuild, allocated anew each time. Contents are unchanged; smaller
+// buffers (from the heap, mostly mapped already), and kernels without the call (before Linux
+// 5.14), fault page by page as before.
 #include <cstddef>
 #include <vector>
 
 namespace granudiff {
 
-inline constexpr std::size_t kPrefaultMinBytes = std::size_t(1) << 20;
+inline constexpr std::size_t kPrefaultMinBytes = std::size_t(128) << 10;
 
 // Maps the whole pages inside [data, data + bytes) for writing. Returns whether it did (false:
 // under kPrefaultMinBytes, or the kernel refused).
