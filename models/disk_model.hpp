@@ -301,14 +301,6 @@ private:
     return n;
   }
 
-  // Each thread t owns the segments [r.start(b, t), r.start(b, t + 1)) of the species blocks b
-  // (owned_ranges) and sums its disks' forces itself, with no scratch, going up the index range:
-  // for each block, the pairs (i, d) of its disks d whose i lies in the other threads' disks
-  // since its last segment (recomputed here, without history or sums: the owner of i computes
-  // them too), then its own segment's pairs in list order, adding to j as well when it owns j.
-  // Disk d thus receives its terms in increasing pair order, as on one thread (every pair with
-  // j == d precedes those with i == d, src/core/pair_index.hpp), so the bits do not depend on
-  // the thread count. The virial and overlap sums run over each disk block's own pairs.
   // The loop compiled for the outputs asked for: slip rates (h = 0), projected histories.
   template <Image How>
   void evaluate_outputs(const State& state, const PairIndex& index, double h, bool rates,
@@ -325,6 +317,14 @@ private:
     }
   }
 
+  // Each thread t owns the segments [r.start(b, t), r.start(b, t + 1)) of the species blocks b
+  // (owned_ranges) and sums its disks' forces itself, with no scratch, going up the index range:
+  // for each block, the pairs (i, d) of its disks d whose i lies in the other threads' disks
+  // since its last segment (recomputed here, without history or sums: the owner of i computes
+  // them too), then its own segment's pairs in list order, adding to j as well when it owns j.
+  // Disk d thus receives its terms in increasing pair order, as on one thread (every pair with
+  // j == d precedes those with i == d, src/core/pair_index.hpp), so the bits do not depend on
+  // the thread count. The virial and overlap sums run over each disk block's own pairs.
   template <Image How, bool Rates, bool History>
   void evaluate_owned(const State& state, const PairIndex& index, double h, Forces& out) const {
     const OwnedRanges& r = out.ranges;

@@ -102,60 +102,62 @@ Reference brute_force(const State& s, const Particles& p, const Box& box, const 
   return r;
 }
 
-// want_history = false (honoured at h = 0 only): the stage evaluation with rates alone, whose
-// out.history must stay empty while the rest equals the reference as with histories.
+// Each evaluation with want_history true and false: false is honoured at h = 0 only (the stage
+// evaluation with rates alone, whose out.history must stay empty while the rest equals the
+// reference as with histories); at h > 0 the histories are written all the same.
 void check_against_reference(const Simulation& sim, const Law& law, double h,
-                             Candidates candidates = Candidates::all, bool want_history = true) {
+                             Candidates candidates = Candidates::all) {
   const Reference ref =
       brute_force(sim.state, sim.model->particles(), sim.model->box(), law, h, candidates);
   REQUIRE(ref.contacts >= 500); // many chunks of the kernel hold touching pairs
   constexpr double eps = std::numeric_limits<double>::epsilon();
-  for (int threads : {1, 2, 3}) {
-    CAPTURE(threads);
-    Forces out;
-    out.want_history = want_history;
-    omp_set_num_threads(threads);
-    sim.model->evaluate(sim.state, h, out);
-    omp_set_num_threads(1);
-    // Slip rates are written for h = 0 only (models/model.hpp).
-    const bool rates = h == 0;
-    REQUIRE(out.slip_rate.size() == (rates ? sim.state.pairs.size() : 0));
-    const bool histories = want_history || !rates;
-    REQUIRE(out.history.size() == (histories ? sim.state.pairs.size() : 0));
-    int bad_force = 0, bad_torque = 0, bad_history = 0, bad_zero = 0;
-    for (int d = 0; d < sim.state.size(); ++d) {
-      for (int a = 0; a < 2; ++a)
-        if (std::abs(out.force(a, d) - ref.force(a, d)) > 8 * eps * ref.force_scale(a, d)) {
-          if (bad_force++ == 0)
-            UNSCOPED_INFO("disk " << d << " force " << out.force(a, d) << " reference "
-                                  << ref.force(a, d));
+  for (const bool want_history : {true, false})
+    for (int threads : {1, 2, 3}) {
+      CAPTURE(want_history, threads);
+      Forces out;
+      out.want_history = want_history;
+      omp_set_num_threads(threads);
+      sim.model->evaluate(sim.state, h, out);
+      omp_set_num_threads(1);
+      // Slip rates are written for h = 0 only (models/model.hpp).
+      const bool rates = h == 0;
+      REQUIRE(out.slip_rate.size() == (rates ? sim.state.pairs.size() : 0));
+      const bool histories = want_history || !rates;
+      REQUIRE(out.history.size() == (histories ? sim.state.pairs.size() : 0));
+      int bad_force = 0, bad_torque = 0, bad_history = 0, bad_zero = 0;
+      for (int d = 0; d < sim.state.size(); ++d) {
+        for (int a = 0; a < 2; ++a)
+          if (std::abs(out.force(a, d) - ref.force(a, d)) > 8 * eps * ref.force_scale(a, d)) {
+            if (bad_force++ == 0)
+              UNSCOPED_INFO("disk " << d << " force " << out.force(a, d) << " reference "
+                                    << ref.force(a, d));
+          }
+        if (std::abs(out.torque[d] - ref.torque[d]) > 8 * eps * ref.torque_scale[d]) {
+          if (bad_torque++ == 0)
+            UNSCOPED_INFO("disk " << d << " torque " << out.torque[d] << " reference "
+                                  << ref.torque[d]);
         }
-      if (std::abs(out.torque[d] - ref.torque[d]) > 8 * eps * ref.torque_scale[d]) {
-        if (bad_torque++ == 0)
-          UNSCOPED_INFO("disk " << d << " torque " << out.torque[d] << " reference "
-                                << ref.torque[d]);
       }
-    }
-    for (std::size_t k = 0; k < sim.state.pairs.size(); ++k) {
-      const std::pair<int, int> key{sim.state.pairs[k].i, sim.state.pairs[k].j};
-      const auto it = ref.history.find(key);
-      if (it == ref.history.end()) { // not touching: the erased history
-        bad_zero += (histories && out.history[k] != 0) || (rates && out.slip_rate[k] != 0);
-        continue;
+      for (std::size_t k = 0; k < sim.state.pairs.size(); ++k) {
+        const std::pair<int, int> key{sim.state.pairs[k].i, sim.state.pairs[k].j};
+        const auto it = ref.history.find(key);
+        if (it == ref.history.end()) { // not touching: the erased history
+          bad_zero += (histories && out.history[k] != 0) || (rates && out.slip_rate[k] != 0);
+          continue;
+        }
+        const double scale = ref.history_scale.at(key);
+        if ((histories && std::abs(out.history[k] - it->second.first) > 8 * eps * scale) ||
+            (rates && std::abs(out.slip_rate[k] - it->second.second) >
+                          8 * eps * std::abs(it->second.second)))
+          ++bad_history;
       }
-      const double scale = ref.history_scale.at(key);
-      if ((histories && std::abs(out.history[k] - it->second.first) > 8 * eps * scale) ||
-          (rates &&
-           std::abs(out.slip_rate[k] - it->second.second) > 8 * eps * std::abs(it->second.second)))
-        ++bad_history;
+      CHECK(bad_force == 0);
+      CHECK(bad_torque == 0);
+      CHECK(bad_history == 0);
+      CHECK(bad_zero == 0);
+      CHECK(out.contacts == ref.contacts);
+      CHECK(std::abs(out.virial - ref.virial) <= 1e-13 * std::abs(ref.virial));
     }
-    CHECK(bad_force == 0);
-    CHECK(bad_torque == 0);
-    CHECK(bad_history == 0);
-    CHECK(bad_zero == 0);
-    CHECK(out.contacts == ref.contacts);
-    CHECK(std::abs(out.virial - ref.virial) <= 1e-13 * std::abs(ref.virial));
-  }
 }
 
 // The contact law of `scene`, built here from its constants (not by make_model).
@@ -182,9 +184,9 @@ Simulation tiled_simulation(const Scene& scene, int copies, bool periodic) {
 
 } // namespace
 
-TEST_CASE("pair kernel: forces, torques, histories and sums of a packing equal a brute-force "
-          "scalar O(N^2) evaluation within a few ulps per pair (8 eps of the terms' magnitudes), "
-          "periodic and open, on 1, 2 and 3 threads",
+TEST_CASE("pair kernel: forces, torques, histories (or slip rates alone) and sums of a packing "
+          "equal a brute-force scalar O(N^2) evaluation within a few ulps per pair (8 eps of the "
+          "terms' magnitudes), periodic and open, on 1, 2 and 3 threads",
           "[pairs][threads]") {
   // 3 x 3 copies: 576 disks, 1000 and more listed pairs (many chunks of the kernel, and the
   // threaded path).
@@ -198,8 +200,6 @@ TEST_CASE("pair kernel: forces, torques, histories and sums of a packing equal a
       CAPTURE(h);
       check_against_reference(sim, law, h);
     }
-    INFO("h = 0, rates alone (want_history = false)");
-    check_against_reference(sim, law, 0.0, Candidates::all, false);
   }
 }
 
@@ -212,7 +212,8 @@ TEST_CASE("pair kernel: at N >= kPrefetchMinDisks (the path with software prefet
   const Law law = law_of(scene);
   const Simulation sim = tiled_simulation(scene, 40, true);
   REQUIRE(sim.state.size() >= kPrefetchMinDisks);
-  check_against_reference(sim, law, 5e-4, Candidates::listed);
-  INFO("h = 0, rates alone (want_history = false)");
-  check_against_reference(sim, law, 0.0, Candidates::listed, false);
+  for (const double h : {5e-4, 0.0}) {
+    CAPTURE(h);
+    check_against_reference(sim, law, h, Candidates::listed);
+  }
 }
