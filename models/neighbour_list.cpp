@@ -145,8 +145,9 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
   const double skin = skin_, lx = box_.lx, ly = box_.ly;
   const bool periodic = box_.periodic;
   const auto find_range = [&, x, rad, skin, lx, ly, periodic](int part) {
+    // Part 0 becomes the list: it is reserved for the whole of it (the other parts are appended).
     std::vector<Pair>& pairs = parts[part];
-    reserve_mapped(pairs, static_cast<std::size_t>(3) * n / ranges + 16);
+    reserve_mapped(pairs, static_cast<std::size_t>(3) * n / (part == 0 ? 1 : ranges) + 16);
     std::vector<int> partners(64);
     const int first = static_cast<int>(static_cast<long>(n) * part / ranges);
     const int last = static_cast<int>(static_cast<long>(n) * (part + 1) / ranges);
@@ -157,10 +158,15 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
       const int nys = axis_neighbours(cy, ncy, periodic, ys);
       const double xi = x[2 * i], yi = x[2 * i + 1], ri = rad[i];
       int count = 0;
-      for (int a = 0; a < nxs; ++a)
-        for (int b = 0; b < nys; ++b) {
-          const int c = xs[a] + ncx * ys[b];
-          const int k0 = start[c], k1 = start[c + 1];
+      for (int b = 0; b < nys; ++b) {
+        // The row's cells in runs of consecutive indices, each one range of `members` (one run
+        // of three cells away from a periodic edge).
+        for (int a = 0; a < nxs;) {
+          const int c0 = xs[a] + ncx * ys[b];
+          int c1 = c0 + 1;
+          for (++a; a < nxs && xs[a] + ncx * ys[b] == c1; ++a)
+            ++c1;
+          const int k0 = start[c0], k1 = start[c1];
           if (count + (k1 - k0) > static_cast<int>(partners.size()))
             partners.resize(2 * (count + k1 - k0));
           int* out = partners.data();
@@ -177,20 +183,16 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
             count += (j > i) & (dx * dx + dy * dy < cut * cut);
           }
         }
+      }
       std::sort(partners.begin(), partners.begin() + count);
       for (int q = 0; q < count; ++q)
         pairs.push_back({i, partners[q]});
     }
   };
   for_each_part(ranges, find_range);
-  if (parts.size() == 1) return std::move(parts[0]); // one thread: the list itself, no join copy
-  std::size_t total = 0;
-  for (const auto& part : parts)
-    total += part.size();
-  std::vector<Pair> pairs;
-  reserve_mapped(pairs, total);
-  for (const auto& part : parts)
-    pairs.insert(pairs.end(), part.begin(), part.end());
+  std::vector<Pair> pairs = std::move(parts[0]); // one thread: the list itself, no copy
+  for (std::size_t part = 1; part < parts.size(); ++part)
+    pairs.insert(pairs.end(), parts[part].begin(), parts[part].end());
   return pairs;
 }
 

@@ -96,9 +96,14 @@ struct Config {
 // Periodic boxes from 2 cells wide (side 3.5 < 3 * (2 R_large + skin) = 5.1, still above the
 // scene's minimum-image limit 3.4) to many cells, and open scenes, including a sparse one whose
 // cell grid is coarsened. Reference: brute force, exact equality.
-TEST_CASE("neighbour list: pairs equal the brute-force O(N^2) search (periodic and open)",
-          "[neighbours]") {
+// On 1, 2 and 3 threads: the 2000-disk search runs in one range of disks per thread, whose lists
+// are joined.
+TEST_CASE("neighbour list: pairs equal the brute-force O(N^2) search (periodic and open, 1, 2 "
+          "and 3 threads)",
+          "[neighbours][threads]") {
   const double skin = 0.3;
+  const int threads = GENERATE(1, 2, 3);
+  omp_set_num_threads(threads);
   const std::vector<Config> configs = {
       {"periodic 3.5 x 3.5 (2 x 2 cells)", {3.5, 3.5, true}, 8},
       {"periodic 3.5 x 30 (2 x 17 cells)", {3.5, 30, true}, 60},
@@ -160,6 +165,7 @@ TEST_CASE("neighbour list: pairs equal the brute-force O(N^2) search (periodic a
     CHECK(plain(s.pairs) == expected);
     CHECK(expected.size() == 2); // (0, 1) through the corner, (2, 3) through the unwrap
   }
+  omp_set_num_threads(1);
 }
 
 // Reference: each surviving pair keeps its history value, a new pair gets 0, a vanished pair is
