@@ -3,6 +3,9 @@
 // each, threaded (every disk's update is independent, so any thread count gives the same bits):
 //   half_kick:            v += (h/2) F / m,   w += (h/2) tau / I
 //   half_kick_and_drift:  the same, then x += h v (with the kicked v)
+//   half_kick_and_agitation: the same bits as half_kick then apply_agitation (models/
+//     agitation.hpp), the velocities' half kick done in the agitation's pass over the disks
+#include "models/agitation.hpp"
 #include "models/model.hpp"
 #include "src/core/particles.hpp"
 #include "src/core/state.hpp"
@@ -11,6 +14,13 @@
 namespace granudiff {
 
 namespace detail {
+inline void spin_half_kicks(double* __restrict w, const double* __restrict torque,
+                            const double* __restrict inv_inertia, double half, int first,
+                            int last) {
+  for (int i = first; i < last; ++i)
+    w[i] += torque[i] * inv_inertia[i] * half;
+}
+
 template <bool Drift>
 inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
   const int n = s.size();
@@ -35,10 +45,20 @@ inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
         x[2 * i + 1] += h * vy;
       }
     }
-    for (int i = first; i < last; ++i)
-      w[i] += torque[i] * inv_inertia[i] * half;
+    spin_half_kicks(w, torque, inv_inertia, half, first, last);
   });
 }
+
+// One disk's half kick of its velocity (given): the expressions of kick_pass.
+struct VelocityHalfKick {
+  const double* force;
+  const double* inv_mass;
+  double half;
+  void operator()(int i, double& vx, double& vy) const {
+    vx = vx + (force[2 * i] * inv_mass[i]) * half;
+    vy = vy + (force[2 * i + 1] * inv_mass[i]) * half;
+  }
+};
 } // namespace detail
 
 inline void half_kick(State& s, const Particles& p, const Forces& f, double h) {
@@ -47,6 +67,21 @@ inline void half_kick(State& s, const Particles& p, const Forces& f, double h) {
 
 inline void half_kick_and_drift(State& s, const Particles& p, const Forces& f, double h) {
   detail::kick_pass<true>(s, p, f, h);
+}
+
+// The same bits as half_kick then apply_agitation, in one pass over the disks instead of two.
+inline void half_kick_and_agitation(State& s, const Particles& p, const Forces& f, double h,
+                                    const Agitation& a) {
+  const detail::VelocityHalfKick kick{f.force.data(), p.inv_mass.data(), 0.5 * h};
+  detail::kick_loop<detail::KickOutput::accumulate>(a, p.inv_mass, s.step, std::sqrt(a.Gamma * h),
+                                                    std::exp(-a.gamma * h), s.velocity, &f.ranges,
+                                                    kick);
+  double* w = s.omega.data();
+  const double *torque = f.torque.data(), *inv_inertia = p.inv_inertia.data();
+  const double half = 0.5 * h;
+  for_owned_disks(f.ranges, s.size(), [=](int first, int last) {
+    detail::spin_half_kicks(w, torque, inv_inertia, half, first, last);
+  });
 }
 
 } // namespace granudiff

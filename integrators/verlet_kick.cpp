@@ -26,10 +26,10 @@ void VerletKick::advance(State& state, Model& model) {
   model.refresh_pairs(state);
   evaluate(model, state, h, forces);
   commit_history(state, forces);
-  half_kick(state, model.particles(), forces, h);
   if (model.agitation())
-    apply_agitation(*model.agitation(), model.particles(), state.step, h, state.velocity,
-                    &forces.ranges);
+    half_kick_and_agitation(state, model.particles(), forces, h, *model.agitation());
+  else
+    half_kick(state, model.particles(), forces, h);
   state.time += h;
   ++state.step;
 }

@@ -91,20 +91,28 @@ struct Agitation {
 // (A / m_i is computed as A * inv_mass[i]; every stepper's kicks are these values, bit for bit.)
 // `factor` is a stepper's share of the step's kick: 1 for a whole kick, 1/2 for a Strang half
 // kick, BAOAB's exact-OU factor c; `out` has one column per disk (set_* resize it).
+// add_kicks with `before`: before(i, vx, vy) is called once for every disk i on its velocity
+// (vx, vy) just before the kick, which then applies to the velocity it leaves; a stepper fuses its
+// own per-disk update of the same pass into it this way (verlet's second half kick).
 namespace detail {
 enum class KickOutput { accumulate, assign, impulse };
-template <KickOutput Mode>
+struct NothingBefore {
+  void operator()(int, double&, double&) const {}
+};
+template <KickOutput Mode, class Before = NothingBefore>
 inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::int64_t step,
                       double amplitude, double decay, Eigen::Array2Xd& out,
-                      const OwnedRanges* ranges) {
+                      const OwnedRanges* ranges, Before before = {}) {
   const int n = static_cast<int>(out.cols());
   double* __restrict o = out.data(); // (x, y) of disk i at 2 i, 2 i + 1
   const double* __restrict im = inv_mass.data();
   auto apply = [=](int i, double rx, double ry) {
     const double scale = Mode == KickOutput::impulse ? amplitude : amplitude * im[i];
     if constexpr (Mode == KickOutput::accumulate) {
-      o[2 * i] = decay * o[2 * i] + scale * rx;
-      o[2 * i + 1] = decay * o[2 * i + 1] + scale * ry;
+      double vx = o[2 * i], vy = o[2 * i + 1];
+      before(i, vx, vy);
+      o[2 * i] = decay * vx + scale * rx;
+      o[2 * i + 1] = decay * vy + scale * ry;
     } else {
       o[2 * i] = scale * rx;
       o[2 * i + 1] = scale * ry;
