@@ -12,6 +12,7 @@
 #include "models/contact_law.hpp"
 #include "models/model.hpp"
 #include "models/neighbour_list.hpp"
+#include "src/core/prefault.hpp"
 #include "src/core/threads.hpp"
 
 #include <omp.h>
@@ -78,8 +79,8 @@ public:
     const bool rates = Law::has_history && h == 0;
     // Projected histories unless a stage evaluation asked for rates alone (models/model.hpp).
     const bool history = Law::has_history && (out.want_history || !rates);
-    out.history.resize(history ? np : 0);
-    out.slip_rate.resize(rates ? np : 0);
+    resize_mapped(out.history, history ? np : 0); // grows after a list build: src/core/prefault.hpp
+    resize_mapped(out.slip_rate, rates ? np : 0);
     // The state's index when built for its pairs (O(1) to check), else one of our own.
     const PairIndex* index = &state.pair_index;
     if (!index->matches(n, state.pairs)) {

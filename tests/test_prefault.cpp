@@ -2,7 +2,8 @@
 // says which pages of a fresh anonymous mapping are resident, before and after the call (a
 // fresh mapping has none; after it, every whole page inside the range must be), and the bytes
 // of a filled buffer are compared with the values written before the call (exact). Buffers
-// under kPrefaultMinBytes are left alone.
+// under kPrefaultMinBytes are left alone. The huge pages against the kernel's account of the
+// mapping in /proc/self/smaps (AnonHugePages), where its transparent huge pages are not "never".
 #include "src/core/prefault.hpp"
 
 #include <catch2/catch.hpp>
@@ -11,6 +12,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <vector>
 
 using namespace granudiff;
@@ -26,6 +30,33 @@ std::size_t resident_pages(void* p, std::size_t bytes) {
   for (unsigned char c : in)
     count += c & 1;
   return count;
+}
+
+// AnonHugePages (kB) of the mapping holding `p`, from /proc/self/smaps.
+long anon_huge_kb(const void* p) {
+  std::ifstream smaps("/proc/self/smaps");
+  const auto at = reinterpret_cast<std::uintptr_t>(p);
+  std::string line;
+  bool inside = false;
+  while (std::getline(smaps, line)) {
+    std::uintptr_t start = 0, end = 0;
+    char dash = 0;
+    std::istringstream head(line);
+    if (head >> std::hex >> start >> dash >> end && dash == '-') {
+      inside = start <= at && at < end;
+      continue;
+    }
+    long kb = 0;
+    if (inside && std::sscanf(line.c_str(), "AnonHugePages: %ld kB", &kb) == 1) return kb;
+  }
+  return -1;
+}
+
+bool huge_pages_possible() {
+  std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string text;
+  std::getline(mode, text);
+  return !text.empty() && text.find("[never]") == std::string::npos;
 }
 
 } // namespace
@@ -65,4 +96,43 @@ TEST_CASE("prefault and mapped_vector keep a buffer's contents (the values writt
   for (double x : w)
     wrong += x != 1.5;
   CHECK(wrong == 0);
+}
+
+TEST_CASE("prefault backs the whole 2 MiB pages of its range with huge pages (smaps), where the "
+          "kernel allows them",
+          "[prefault]") {
+  const std::size_t huge = std::size_t(2) << 20;
+  void* map = mmap(nullptr, 5 * huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  REQUIRE(map != MAP_FAILED);
+  // From 16 bytes into the first whole huge page of the mapping to 16 bytes into the fourth:
+  // the second and third are whole (2 x 2048 kB), the first and fourth are not.
+  const std::uintptr_t aligned = (reinterpret_cast<std::uintptr_t>(map) + huge - 1) / huge * huge;
+  auto* first = reinterpret_cast<unsigned char*>(aligned);
+  REQUIRE(prefault(first + 16, 3 * huge));
+  if (!huge_pages_possible()) {
+    WARN("transparent huge pages are off in this kernel: only the mapping is checked");
+  } else {
+    CHECK(anon_huge_kb(first + huge) == 4096);
+    CHECK(anon_huge_kb(first) == 0);
+  }
+  CHECK(resident_pages(first, 4 * huge) == 3 * huge / sysconf(_SC_PAGESIZE) - 1); // not page 0
+  munmap(map, 5 * huge);
+}
+
+TEST_CASE("resize_mapped keeps the contents when it grows a vector (exact), and its buffer when "
+          "the size fits",
+          "[prefault]") {
+  std::vector<double> v(1000);
+  for (std::size_t k = 0; k < v.size(); ++k)
+    v[k] = 0.5 * static_cast<double>(k);
+  resize_mapped(v, 200000);
+  REQUIRE(v.size() == 200000);
+  std::size_t wrong = 0;
+  for (std::size_t k = 0; k < v.size(); ++k)
+    wrong += v[k] != (k < 1000 ? 0.5 * static_cast<double>(k) : 0.0);
+  CHECK(wrong == 0);
+  const double* buffer = v.data();
+  resize_mapped(v, 150000);
+  CHECK(v.size() == 150000);
+  CHECK(v.data() == buffer);
 }

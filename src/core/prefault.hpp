@@ -13,14 +13,27 @@ namespace granudiff {
 
 inline constexpr std::size_t kPrefaultMinBytes = std::size_t(128) << 10;
 
-// Maps the whole pages inside [data, data + bytes) for writing. Returns whether it did (false:
-// under kPrefaultMinBytes, or the kernel refused).
+// Maps the whole pages inside [data, data + bytes) for writing, the whole 2 MiB pages inside it
+// as transparent huge pages where the kernel allows them (MADV_HUGEPAGE: one fault for 512
+// pages). Returns whether it mapped them (false: under kPrefaultMinBytes, or the kernel refused).
 bool prefault(void* data, std::size_t bytes);
 
 // v.reserve(n), the reserved pages mapped.
 template <class T> void reserve_mapped(std::vector<T>& v, std::size_t n) {
   v.reserve(n);
   prefault(v.data(), v.capacity() * sizeof(T));
+}
+
+// v.resize(n); when that outgrows its capacity, the new buffer's pages are mapped before the
+// contents are copied in.
+template <class T> void resize_mapped(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) {
+    std::vector<T> grown;
+    reserve_mapped(grown, n);
+    grown.assign(v.begin(), v.end());
+    v.swap(grown);
+  }
+  v.resize(n);
 }
 
 // n copies of value, in pages mapped before they are written.
