@@ -18,6 +18,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 using namespace granudiff;
@@ -109,6 +110,39 @@ TEST_CASE("pair index: image counts in 16 bits, none stored when one does not fi
     const bool fits = std::abs(apart) <= 32767;
     CHECK(index.has_images(box) == fits);
     if (fits) check_stored_images(pairs, x, box, index);
+  }
+}
+
+// The counts are computed over ranges of the list, one per thread: on 1, 2 and 3 threads, 3000
+// pairs of disks up to 3 boxes apart in unwrapped coordinates; one pair that does not fit, in
+// the last thread's range, leaves none stored.
+TEST_CASE("pair index: image counts on 1, 2 and 3 threads, none stored when one in any range "
+          "does not fit",
+          "[pairs][threads]") {
+  const Box box{10.0, 10.0, true};
+  const int n = 1000;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> coordinate(-30, 30);
+  Eigen::Array2Xd x = Eigen::Array2Xd::NullaryExpr(2, n, [&] { return coordinate(rng); });
+  std::vector<Pair> list;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j <= i + 3 && j < n; ++j)
+      list.push_back({i, j});
+  const PairList pairs = list;
+  for (const int threads : {1, 2, 3}) {
+    DYNAMIC_SECTION(threads << " threads") {
+      omp_set_num_threads(threads);
+      REQUIRE(runs_threaded(static_cast<long>(pairs.size())) == (threads > 1));
+      PairIndex index;
+      build_pair_index(pairs, x, box, true, index);
+      REQUIRE(index.has_images(box));
+      check_stored_images(pairs, x, box, index);
+      Eigen::Array2Xd far = x;
+      far(0, n - 1) += 40000 * box.lx; // in the last pair, (n - 2, n - 1)
+      build_pair_index(pairs, far, box, true, index);
+      CHECK_FALSE(index.has_images(box));
+      omp_set_num_threads(1);
+    }
   }
 }
 

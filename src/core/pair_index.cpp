@@ -18,7 +18,7 @@ void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, co
     index.row_start[d + 1] += index.row_start[d];
     index.column_start[d + 1] += index.column_start[d];
   }
-  index.column_pair.resize(pairs.size());
+  resize_mapped(index.column_pair, pairs.size()); // grows after a list build
   std::vector<std::int32_t> fill; // anew at each list build: its pages mapped at once
   reserve_mapped(fill, n);
   fill.assign(index.column_start.begin(), index.column_start.end() - 1);
@@ -27,20 +27,29 @@ void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, co
 
   index.image.clear();
   if (images_valid && box.periodic) {
-    index.image.resize(2 * pairs.size());
+    resize_mapped(index.image, 2 * pairs.size());
     const double inv_lx = 1 / box.lx, inv_ly = 1 / box.ly;
     constexpr double limit = std::numeric_limits<std::int16_t>::max();
-    bool fits = true;
-    for (std::size_t k = 0; k < pairs.size() && fits; ++k) {
-      const int i = pairs[k].i, j = pairs[k].j;
-      // The expressions of the pair loop's minimum image, so lx * count is its very shift.
-      const double cx = round_to_integer((position(0, i) - position(0, j)) * inv_lx);
-      const double cy = round_to_integer((position(1, i) - position(1, j)) * inv_ly);
-      fits = std::abs(cx) <= limit && std::abs(cy) <= limit;
-      index.image[2 * k] = static_cast<std::int16_t>(fits ? cx : 0);
-      index.image[2 * k + 1] = static_cast<std::int16_t>(fits ? cy : 0);
-    }
-    if (!fits) index.image.clear(); // the loop rounds instead (pair_index.hpp)
+    // Each pair on its own, over contiguous ranges of the list, one per thread.
+    const long np = static_cast<long>(pairs.size());
+    const int parts = runs_threaded(np) ? thread_count() : 1;
+    std::vector<char> fits(parts, 1);
+    for_each_part(parts, [&](int part) {
+      for (long k = np * part / parts; k < np * (part + 1) / parts; ++k) {
+        const int i = pairs[k].i, j = pairs[k].j;
+        // The expressions of the pair loop's minimum image, so lx * count is its very shift.
+        const double cx = round_to_integer((position(0, i) - position(0, j)) * inv_lx);
+        const double cy = round_to_integer((position(1, i) - position(1, j)) * inv_ly);
+        if (std::abs(cx) > limit || std::abs(cy) > limit) {
+          fits[part] = 0;
+          return;
+        }
+        index.image[2 * k] = static_cast<std::int16_t>(cx);
+        index.image[2 * k + 1] = static_cast<std::int16_t>(cy);
+      }
+    });
+    if (std::find(fits.begin(), fits.end(), 0) != fits.end())
+      index.image.clear(); // the loop rounds instead (pair_index.hpp)
   }
   index.image_lx = box.lx;
   index.image_ly = box.ly;
