@@ -2,7 +2,8 @@
 // The per-disk updates shared by the Verlet family (verlet, baoab, gjf), one pass over the disks
 // each, threaded (every disk's update is independent, so any thread count gives the same bits):
 //   half_kick:            v += (h/2) F / m,   w += (h/2) tau / I
-//   half_kick_and_drift:  the same, then x += h v (with the kicked v)
+//   half_kick_and_drift:  the same, then x += h v (with the kicked v), counting the disks beyond
+//                         the neighbour list's skin check on the way
 //   half_kick_and_agitation: the same bits as half_kick then apply_agitation (models/
 //     agitation.hpp), the velocities' half kick done in the agitation's pass over the disks
 #include "models/agitation.hpp"
@@ -21,8 +22,11 @@ inline void spin_half_kicks(double* __restrict w, const double* __restrict torqu
     w[i] += torque[i] * inv_inertia[i] * half;
 }
 
+// With Drift, returns the count of disks beyond `check` at their new positions (0 when
+// check.reference is null).
 template <bool Drift>
-inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
+inline long kick_pass(State& s, const Particles& p, const Forces& f, double h,
+                      const SkinCheck& check = {}) {
   const int n = s.size();
   const double half = 0.5 * h;
   double* __restrict x = s.position.data();
@@ -32,9 +36,13 @@ inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
   const double* __restrict torque = f.torque.data();
   const double* __restrict inv_mass = p.inv_mass.data();
   const double* __restrict inv_inertia = p.inv_inertia.data();
+  const double* __restrict x0 = check.reference;
+  const double limit = check.limit2;
+  long beyond = 0;
   // On the disks' owners of the pair loop that computed f (src/core/pair_index.hpp). Restrict
   // pointers and the kicked velocity held in a local let the compiler vectorise the drift too.
-  for_owned_disks(f.ranges, n, [=](int first, int last) {
+  for_owned_disks(f.ranges, n, [=, &beyond](int first, int last) {
+    long count = 0;
     for (int i = first; i < last; ++i) {
       const double vx = v[2 * i] + (force[2 * i] * inv_mass[i]) * half;
       const double vy = v[2 * i + 1] + (force[2 * i + 1] * inv_mass[i]) * half;
@@ -43,10 +51,19 @@ inline void kick_pass(State& s, const Particles& p, const Forces& f, double h) {
       if constexpr (Drift) {
         x[2 * i] += h * vx;
         x[2 * i + 1] += h * vy;
+        if (x0) { // the list's own expressions (models/neighbour_list.cpp, refresh)
+          const double dx = x[2 * i] - x0[2 * i], dy = x[2 * i + 1] - x0[2 * i + 1];
+          count += dx * dx + dy * dy > limit;
+        }
       }
     }
     spin_half_kicks(w, torque, inv_inertia, half, first, last);
+    if (count > 0) {
+#pragma omp atomic
+      beyond += count;
+    }
   });
+  return beyond;
 }
 
 // One disk's half kick of its velocity (given): the expressions of kick_pass.
@@ -65,8 +82,11 @@ inline void half_kick(State& s, const Particles& p, const Forces& f, double h) {
   detail::kick_pass<false>(s, p, f, h);
 }
 
-inline void half_kick_and_drift(State& s, const Particles& p, const Forces& f, double h) {
-  detail::kick_pass<true>(s, p, f, h);
+// Returns the count of disks beyond `check` at their new positions (model.skin_check, taken
+// before the drift: models/model.hpp), 0 when check.reference is null.
+inline long half_kick_and_drift(State& s, const Particles& p, const Forces& f, double h,
+                                const SkinCheck& check = {}) {
+  return detail::kick_pass<true>(s, p, f, h, check);
 }
 
 // The same bits as half_kick then apply_agitation, in one pass over the disks instead of two.

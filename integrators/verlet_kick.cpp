@@ -22,8 +22,12 @@ const StepperRow kRow{StepperKind::verlet,
 void VerletKick::advance(State& state, Model& model) {
   const double h = dt();
   Forces& forces = carried();
-  half_kick_and_drift(state, model.particles(), forces, h);
-  model.refresh_pairs(state);
+  const SkinCheck check = model.skin_check(state);
+  const long beyond = half_kick_and_drift(state, model.particles(), forces, h, check);
+  if (check.reference)
+    model.refresh_pairs_counted(state, beyond);
+  else
+    model.refresh_pairs(state);
   evaluate(model, state, h, forces);
   commit_history(state, forces);
   if (model.agitation())

@@ -49,9 +49,16 @@ public:
       state.pairs = std::vector<Pair>{{0, 1}};
       if constexpr (Law::has_history) state.history.assign(1, 0.0);
     }
-    // Pairs set from outside (a file, a copy) get their index here; the list builds its own.
-    if (!state.pair_index.matches(state.size(), state.pairs))
-      build_pair_index(state.pairs, state.position, box_, images_hold(), state.pair_index);
+    index_pairs_set_from_outside(state);
+  }
+  SkinCheck skin_check(const State& state) const override {
+    if (!list_) return {};
+    return {list_->reference(state.size()), list_->limit2()};
+  }
+  void refresh_pairs_counted(State& state, long beyond) override {
+    if (!list_) return refresh_pairs(state);
+    list_->refresh_counted(state, particles_.radius, Law::has_history, beyond);
+    index_pairs_set_from_outside(state);
   }
 
   void set_box(const Box& box) override {
@@ -443,6 +450,12 @@ private:
     } else {
       owned_part(0);
     }
+  }
+
+  // Pairs set from outside (a file, a copy) get their index here; the list builds its own.
+  void index_pairs_set_from_outside(State& state) const {
+    if (!state.pair_index.matches(state.size(), state.pairs))
+      build_pair_index(state.pairs, state.position, box_, images_hold(), state.pair_index);
   }
 
   Law law_;

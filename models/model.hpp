@@ -6,6 +6,9 @@
 //  - refresh_pairs(state) is called by a stepper after it moves positions and before it calls
 //    evaluate(); it rebuilds the pair list when a disk moved more than half the skin since the
 //    last build, carrying every history over. It changes nothing else.
+//    A stepper that moves every disk in a pass of its own may count there the disks beyond the
+//    list's skin check (skin_check before the move, then refresh_pairs_counted after it): the
+//    same decision and the same list, one pass over the disks fewer.
 //  - evaluate(state, h, out) is pure (const, touches only `out`): forces and torques at the
 //    state's positions and velocities, with each pair's history advanced to
 //    s_trial = s + h v_t and projected on the Coulomb cap. out.history holds the projected
@@ -70,10 +73,21 @@ struct Forces {
   PairIndex own_index;
 };
 
+// The neighbour list's check, as a stepper counts it: the disks d whose squared displacement
+// (x_d - reference_d)^2, summed over both components, exceeds limit2. reference == nullptr: there
+// is nothing to count (no list, or none built for these disks yet): call refresh_pairs.
+struct SkinCheck {
+  const double* reference = nullptr; // (x, y) of disk d at 2 d, 2 d + 1
+  double limit2 = 0;
+};
+
 class Model {
 public:
   virtual ~Model() = default;
   virtual void refresh_pairs(State& state) = 0;
+  virtual SkinCheck skin_check(const State& /*state*/) const { return {}; }
+  // refresh_pairs, given the count of disks beyond skin_check() at the moved positions.
+  virtual void refresh_pairs_counted(State& state, long /*beyond*/) { refresh_pairs(state); }
   virtual void evaluate(const State& state, double h, Forces& out) const = 0;
   virtual bool has_history() const = 0;
   virtual long neighbour_builds() const = 0;

@@ -16,21 +16,31 @@ NeighbourList::NeighbourList(const Box& box, const Eigen::ArrayXd& radius, doubl
 bool NeighbourList::refresh(State& state, const Eigen::ArrayXd& radius, bool keep_history,
                             const OwnedRanges& owners) {
   const int n = state.size();
-  if (reference_.cols() == n) {
-    const double* x = state.position.data();
-    const double* x0 = reference_.data();
-    double moved2 = 0; // a maximum: the same on any thread count and split
-    for_owned_disks(owners, n, [&moved2, x, x0](int first, int last) {
-      double m = 0;
-      for (int i = first; i < last; ++i) {
-        const double dx = x[2 * i] - x0[2 * i], dy = x[2 * i + 1] - x0[2 * i + 1];
-        m = std::max(m, dx * dx + dy * dy);
-      }
-#pragma omp critical(granudiff_list_moved)
-      moved2 = std::max(moved2, m);
-    });
-    if (moved2 <= 0.25 * skin_ * skin_) return false;
+  const double* __restrict x0 = reference(n);
+  if (!x0) {
+    rebuild(state, radius, keep_history);
+    return true;
   }
+  const double* __restrict x = state.position.data();
+  // A count of the disks beyond the limit (an integer sum, which the compiler vectorises, unlike
+  // a maximum of doubles): the same on any split.
+  const double limit = limit2();
+  long beyond = 0;
+  for_owned_disks(owners, n, [&beyond, x, x0, limit](int first, int last) {
+    long count = 0;
+    for (int i = first; i < last; ++i) {
+      const double dx = x[2 * i] - x0[2 * i], dy = x[2 * i + 1] - x0[2 * i + 1];
+      count += dx * dx + dy * dy > limit;
+    }
+#pragma omp atomic
+    beyond += count;
+  });
+  return refresh_counted(state, radius, keep_history, beyond);
+}
+
+bool NeighbourList::refresh_counted(State& state, const Eigen::ArrayXd& radius, bool keep_history,
+                                    long beyond) {
+  if (beyond == 0 && reference(state.size())) return false;
   rebuild(state, radius, keep_history);
   return true;
 }

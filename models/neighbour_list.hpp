@@ -27,6 +27,14 @@ public:
   // thread reads the positions its own core wrote (empty: a static split).
   bool refresh(State& state, const Eigen::ArrayXd& radius, bool keep_history,
                const OwnedRanges& owners = {});
+  // The check of refresh, counted by the caller: the reference positions of the last build
+  // (nullptr when it was not for n disks: refresh rebuilds) and the squared displacement beyond
+  // which a disk makes refresh rebuild; refresh_counted then decides on the count of such disks.
+  const double* reference(int n) const {
+    return reference_.cols() == n ? reference_.data() : nullptr;
+  }
+  double limit2() const { return 0.25 * skin_ * skin_; }
+  bool refresh_counted(State& state, const Eigen::ArrayXd& radius, bool keep_history, long beyond);
   void rebuild(State& state, const Eigen::ArrayXd& radius, bool keep_history);
   long builds() const { return builds_; }
   // True when the box is periodic and large enough that a listed pair's minimum image cannot
