@@ -4,8 +4,10 @@
 #include "models/contact_geometry.hpp"
 #include "src/core/errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace granudiff {
 
@@ -37,10 +39,20 @@ struct PairView {
 
 // The listed pair with the largest Hertz overlap its normal motion leads to: the kinetic energy of
 // the relative normal motion plus the elastic energy, (1/2) m_eff v0^2 = (1/2) m_eff v_n^2 +
-// (2/5) Kn delta^{5/2}, read as an impact at v0 (integrators/stability_limits.hpp).
+// (2/5) Kn delta^{5/2}, read as an impact at v0 (integrators/stability_limits.hpp); the first such
+// pair in list order. Within a class of pairs of the same m_eff and R_i + R_j (a pair of species
+// of a mixture) that overlap grows with v0, so only a pair faster than every earlier pair of its
+// class can be the one: the impact is solved for those alone (a few per class instead of one per
+// pair, which cost 6% of a run at N = 2e5 checked every 100 steps), the same pair as solving it
+// for every pair. More than kClasses classes (a polydisperse packing): the rest solved per pair.
 PairView worst_pair(const Simulation& sim) {
   const State& s = sim.state;
   const Particles& p = sim.model->particles();
+  struct Class {
+    double m_eff, sum, fastest;
+  };
+  constexpr std::size_t kClasses = 16;
+  std::vector<Class> classes;
   PairView worst;
   for (const Pair& q : s.pairs) {
     const Separation d = separation(sim.model->box(), s.position, q.i, q.j);
@@ -51,6 +63,16 @@ PairView worst_pair(const Simulation& sim) {
     const double vn = g.vn, delta = std::max(0.0, g.delta);
     const double m_eff = p.mass[q.i] * p.mass[q.j] / (p.mass[q.i] + p.mass[q.j]);
     const double v0 = sim.model->impact_speed(m_eff, vn, delta);
+    auto c = std::find_if(classes.begin(), classes.end(),
+                          [&](const Class& k) { return k.m_eff == m_eff && k.sum == sum; });
+    if (c == classes.end() && classes.size() < kClasses) {
+      classes.push_back({m_eff, sum, -1});
+      c = classes.end() - 1;
+    }
+    if (c != classes.end()) {
+      if (!(v0 > c->fastest)) continue; // (a NaN v0 gives no reach in the full solve either)
+      c->fastest = v0;
+    }
     const double reach = v0 > 0 ? sim.model->impact(m_eff, v0).max_overlap / sum : 0;
     if (reach > worst.max_overlap) worst = {q.i, q.j, delta / sum, std::abs(vn), v0, reach, m_eff};
   }
