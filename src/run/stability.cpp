@@ -43,7 +43,7 @@ struct PairView {
 // pair in list order. Within a class of pairs of the same m_eff and R_i + R_j (a pair of species
 // of a mixture) that overlap grows with v0, so only a pair faster than every earlier pair of its
 // class can be the one: the impact is solved for those alone (a few per class instead of one per
-// pair, which cost 6% of a run at N = 2e5 checked every 100 steps), the same pair as solving it
+// pair, which cost 4% of a run at N = 2e5 checked every 100 steps), the same pair as solving it
 // for every pair. More than kClasses classes (a polydisperse packing): the rest solved per pair.
 PairView worst_pair(const Simulation& sim) {
   const State& s = sim.state;
