@@ -66,14 +66,21 @@ inline long kick_pass(State& s, const Particles& p, const Forces& f, double h,
   return beyond;
 }
 
-// One disk's half kick of its velocity (given): the expressions of kick_pass.
-struct VelocityHalfKick {
+// Verlet's second half kick, for the agitation's pass (models/agitation.hpp, kick_loop): the
+// velocity of each disk, then the spins of each segment; the expressions of kick_pass.
+struct FusedHalfKick {
+  double* w;
   const double* force;
+  const double* torque;
   const double* inv_mass;
+  const double* inv_inertia;
   double half;
-  void operator()(int i, double& vx, double& vy) const {
+  void velocity(int i, double& vx, double& vy) const {
     vx = vx + (force[2 * i] * inv_mass[i]) * half;
     vy = vy + (force[2 * i + 1] * inv_mass[i]) * half;
+  }
+  void segment(int first, int last) const {
+    spin_half_kicks(w, torque, inv_inertia, half, first, last);
   }
 };
 } // namespace detail
@@ -92,16 +99,11 @@ inline long half_kick_and_drift(State& s, const Particles& p, const Forces& f, d
 // The same bits as half_kick then apply_agitation, in one pass over the disks instead of two.
 inline void half_kick_and_agitation(State& s, const Particles& p, const Forces& f, double h,
                                     const Agitation& a) {
-  const detail::VelocityHalfKick kick{f.force.data(), p.inv_mass.data(), 0.5 * h};
+  const detail::FusedHalfKick kick{s.omega.data(),    f.force.data(),       f.torque.data(),
+                                   p.inv_mass.data(), p.inv_inertia.data(), 0.5 * h};
   detail::kick_loop<detail::KickOutput::accumulate>(a, p.inv_mass, s.step, std::sqrt(a.Gamma * h),
                                                     std::exp(-a.gamma * h), s.velocity, &f.ranges,
                                                     kick);
-  double* w = s.omega.data();
-  const double *torque = f.torque.data(), *inv_inertia = p.inv_inertia.data();
-  const double half = 0.5 * h;
-  for_owned_disks(f.ranges, s.size(), [=](int first, int last) {
-    detail::spin_half_kicks(w, torque, inv_inertia, half, first, last);
-  });
 }
 
 } // namespace granudiff

@@ -91,18 +91,20 @@ struct Agitation {
 // (A / m_i is computed as A * inv_mass[i]; every stepper's kicks are these values, bit for bit.)
 // `factor` is a stepper's share of the step's kick: 1 for a whole kick, 1/2 for a Strang half
 // kick, BAOAB's exact-OU factor c; `out` has one column per disk (set_* resize it).
-// add_kicks with `before`: before(i, vx, vy) is called once for every disk i on its velocity
-// (vx, vy) just before the kick, which then applies to the velocity it leaves; a stepper fuses its
-// own per-disk update of the same pass into it this way (verlet's second half kick).
+// `fused`: a stepper's own per-disk update done in the same pass (verlet's second half kick).
+// With add_kicks, fused.velocity(i, vx, vy) is called once for every disk i on its velocity
+// (vx, vy) just before the kick, which then applies to the velocity it leaves; fused.segment(first,
+// last) after the kicks of each segment of disks [first, last) (in the same parallel region).
 namespace detail {
 enum class KickOutput { accumulate, assign, impulse };
-struct NothingBefore {
-  void operator()(int, double&, double&) const {}
+struct NothingFused {
+  void velocity(int, double&, double&) const {}
+  void segment(int, int) const {}
 };
-template <KickOutput Mode, class Before = NothingBefore>
+template <KickOutput Mode, class Fused = NothingFused>
 inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::int64_t step,
                       double amplitude, double decay, Eigen::Array2Xd& out,
-                      const OwnedRanges* ranges, Before before = {}) {
+                      const OwnedRanges* ranges, Fused fused = {}) {
   const int n = static_cast<int>(out.cols());
   double* __restrict o = out.data(); // (x, y) of disk i at 2 i, 2 i + 1
   const double* __restrict im = inv_mass.data();
@@ -110,7 +112,7 @@ inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::i
     const double scale = Mode == KickOutput::impulse ? amplitude : amplitude * im[i];
     if constexpr (Mode == KickOutput::accumulate) {
       double vx = o[2 * i], vy = o[2 * i + 1];
-      before(i, vx, vy);
+      fused.velocity(i, vx, vy);
       o[2 * i] = decay * vx + scale * rx;
       o[2 * i + 1] = decay * vy + scale * ry;
     } else {
@@ -129,6 +131,7 @@ inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::i
         const auto r = a.unit_kick(step, i);
         apply(i, r[0], r[1]);
       }
+      fused.segment(first, last);
       return;
     }
     // kLanes Philox calls at once, for the pairs q0 .. q0 + kLanes - 1 (a block at a segment's
@@ -152,6 +155,7 @@ inline void kick_loop(const Agitation& a, const Eigen::ArrayXd& inv_mass, std::i
         apply(i, Agitation::uniform_unit(u[c][j]), Agitation::uniform_unit(u[c + 1][j]));
       }
     }
+    fused.segment(first, last);
   });
 }
 } // namespace detail
