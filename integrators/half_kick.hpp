@@ -36,8 +36,6 @@ inline long kick_pass(State& s, const Particles& p, const Forces& f, double h,
   const double* __restrict torque = f.torque.data();
   const double* __restrict inv_mass = p.inv_mass.data();
   const double* __restrict inv_inertia = p.inv_inertia.data();
-  const double* __restrict x0 = check.reference;
-  const double limit = check.limit2;
   long beyond = 0;
   // On the disks' owners of the pair loop that computed f (src/core/pair_index.hpp). Restrict
   // pointers and the kicked velocity held in a local let the compiler vectorise the drift too.
@@ -51,10 +49,7 @@ inline long kick_pass(State& s, const Particles& p, const Forces& f, double h,
       if constexpr (Drift) {
         x[2 * i] += h * vx;
         x[2 * i + 1] += h * vy;
-        if (x0) { // the list's own expressions (models/neighbour_list.cpp, refresh)
-          const double dx = x[2 * i] - x0[2 * i], dy = x[2 * i + 1] - x0[2 * i + 1];
-          count += dx * dx + dy * dy > limit;
-        }
+        if (check.reference) count += check.beyond(x, i); // refresh's own test
       }
     }
     spin_half_kicks(w, torque, inv_inertia, half, first, last);

@@ -24,10 +24,7 @@ void VerletKick::advance(State& state, Model& model) {
   Forces& forces = carried();
   const SkinCheck check = model.skin_check(state);
   const long beyond = half_kick_and_drift(state, model.particles(), forces, h, check);
-  if (check.reference)
-    model.refresh_pairs_counted(state, beyond);
-  else
-    model.refresh_pairs(state);
+  model.refresh_pairs_counted(state, beyond);
   evaluate(model, state, h, forces);
   commit_history(state, forces);
   if (model.agitation())

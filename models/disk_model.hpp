@@ -52,8 +52,7 @@ public:
     index_pairs_set_from_outside(state);
   }
   SkinCheck skin_check(const State& state) const override {
-    if (!list_) return {};
-    return {list_->reference(state.size()), list_->limit2()};
+    return list_ ? list_->check(state.size()) : SkinCheck{};
   }
   void refresh_pairs_counted(State& state, long beyond) override {
     if (!list_) return refresh_pairs(state);

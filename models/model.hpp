@@ -21,6 +21,7 @@
 //    at h = 0 into an `out` with want_history = false leaves out.history empty (a stage whose
 //    projected histories are never read).
 #include "models/agitation.hpp"
+#include "models/neighbour_list.hpp"
 #include "src/core/archive.hpp"
 #include "src/core/box.hpp"
 #include "src/core/particles.hpp"
@@ -73,20 +74,14 @@ struct Forces {
   PairIndex own_index;
 };
 
-// The neighbour list's check, as a stepper counts it: the disks d whose squared displacement
-// (x_d - reference_d)^2, summed over both components, exceeds limit2. reference == nullptr: there
-// is nothing to count (no list, or none built for these disks yet): call refresh_pairs.
-struct SkinCheck {
-  const double* reference = nullptr; // (x, y) of disk d at 2 d, 2 d + 1
-  double limit2 = 0;
-};
-
 class Model {
 public:
   virtual ~Model() = default;
   virtual void refresh_pairs(State& state) = 0;
+  // The list's check (models/neighbour_list.hpp; none without a list), taken before the move.
   virtual SkinCheck skin_check(const State& /*state*/) const { return {}; }
-  // refresh_pairs, given the count of disks beyond skin_check() at the moved positions.
+  // refresh_pairs, given the count of disks beyond skin_check() at the moved positions (0 when
+  // its reference was null: the list is then built).
   virtual void refresh_pairs_counted(State& state, long /*beyond*/) { refresh_pairs(state); }
   virtual void evaluate(const State& state, double h, Forces& out) const = 0;
   virtual bool has_history() const = 0;

@@ -16,31 +16,26 @@ NeighbourList::NeighbourList(const Box& box, const Eigen::ArrayXd& radius, doubl
 bool NeighbourList::refresh(State& state, const Eigen::ArrayXd& radius, bool keep_history,
                             const OwnedRanges& owners) {
   const int n = state.size();
-  const double* __restrict x0 = reference(n);
-  if (!x0) {
-    rebuild(state, radius, keep_history);
-    return true;
-  }
-  const double* __restrict x = state.position.data();
-  // A count of the disks beyond the limit (an integer sum, which the compiler vectorises, unlike
-  // a maximum of doubles): the same on any split.
-  const double limit = limit2();
+  const SkinCheck skin = check(n);
   long beyond = 0;
-  for_owned_disks(owners, n, [&beyond, x, x0, limit](int first, int last) {
-    long count = 0;
-    for (int i = first; i < last; ++i) {
-      const double dx = x[2 * i] - x0[2 * i], dy = x[2 * i + 1] - x0[2 * i + 1];
-      count += dx * dx + dy * dy > limit;
-    }
+  if (skin.reference) {
+    // A count of the disks beyond (an integer sum, which the compiler vectorises, unlike a
+    // maximum of doubles): the same on any split.
+    const double* x = state.position.data();
+    for_owned_disks(owners, n, [&beyond, x, skin](int first, int last) {
+      long count = 0;
+      for (int i = first; i < last; ++i)
+        count += skin.beyond(x, i);
 #pragma omp atomic
-    beyond += count;
-  });
+      beyond += count;
+    });
+  }
   return refresh_counted(state, radius, keep_history, beyond);
 }
 
 bool NeighbourList::refresh_counted(State& state, const Eigen::ArrayXd& radius, bool keep_history,
                                     long beyond) {
-  if (beyond == 0 && reference(state.size())) return false;
+  if (beyond == 0 && check(state.size()).reference) return false;
   rebuild(state, radius, keep_history);
   return true;
 }

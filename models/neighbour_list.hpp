@@ -14,6 +14,20 @@
 
 namespace granudiff {
 
+// The list's check, as refresh makes it and as a stepper may count it in its own pass over the
+// disks: disk d is beyond when its squared displacement from the last build's position exceeds
+// limit2 = (skin / 2)^2. reference == nullptr: no build for these disks yet (the next refresh
+// builds the list).
+struct SkinCheck {
+  const double* reference = nullptr; // (x, y) of disk d at 2 d, 2 d + 1
+  double limit2 = 0;
+  // Whether disk d at x (the same layout) is beyond; reference must not be null.
+  bool beyond(const double* __restrict x, int d) const {
+    const double dx = x[2 * d] - reference[2 * d], dy = x[2 * d + 1] - reference[2 * d + 1];
+    return dx * dx + dy * dy > limit2;
+  }
+};
+
 class NeighbourList {
 public:
   // `radius`: the radii the list will be built with (only their largest is kept: the radii
@@ -27,13 +41,11 @@ public:
   // thread reads the positions its own core wrote (empty: a static split).
   bool refresh(State& state, const Eigen::ArrayXd& radius, bool keep_history,
                const OwnedRanges& owners = {});
-  // The check of refresh, counted by the caller: the reference positions of the last build
-  // (nullptr when it was not for n disks: refresh rebuilds) and the squared displacement beyond
-  // which a disk makes refresh rebuild; refresh_counted then decides on the count of such disks.
-  const double* reference(int n) const {
-    return reference_.cols() == n ? reference_.data() : nullptr;
+  // The check of refresh for n disks, for a caller that counts it; refresh_counted then decides
+  // on the count of disks beyond it (a null reference: it builds the list).
+  SkinCheck check(int n) const {
+    return {reference_.cols() == n ? reference_.data() : nullptr, 0.25 * skin_ * skin_};
   }
-  double limit2() const { return 0.25 * skin_ * skin_; }
   bool refresh_counted(State& state, const Eigen::ArrayXd& radius, bool keep_history, long beyond);
   void rebuild(State& state, const Eigen::ArrayXd& radius, bool keep_history);
   long builds() const { return builds_; }
