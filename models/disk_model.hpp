@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 
 namespace granudiff {
 
@@ -212,13 +213,18 @@ private:
   // returns the number of touching ones, c.touch[0 .. n). Own: the call of the thread that owns
   // the pairs' i, the only one that writes their histories and slip rates (zeros here, the
   // touching ones' in step 3).
-  template <Image How, bool Own, bool Rates, bool History, class PairOf>
+  // Increment: the stored histories' increment added in the contact test (Forces::history_step): 0
+  // none, 1 scale * rate_a, 2 scale * (rate_a + rate_b).
+  template <Image How, bool Own, bool Rates, bool History, int Increment, class PairOf>
   [[gnu::noinline]] int chunk_terms(const State& state, const PairIndex& index, double h,
                                     PairOf pair_of, int count, Forces& out, Chunk& c) const {
     const double* __restrict x = state.position.data();
     const double* __restrict radius = particles_.radius.data();
     const Pair* __restrict pairs = state.pairs.data();
     const double* __restrict s_in = Law::has_history ? state.history.data() : nullptr;
+    const double* __restrict rate_a = out.history_step.rate_a;
+    const double* __restrict rate_b = out.history_step.rate_b;
+    const double step = out.history_step.scale;
     double* __restrict s_out = History ? out.history.data() : nullptr;
     double* __restrict vt_out = Rates ? out.slip_rate.data() : nullptr;
     const double lx = box_.lx, ly = box_.ly, inv_lx = inv_lx_, inv_ly = inv_ly_;
@@ -240,7 +246,9 @@ private:
       c.i[m] = i, c.j[m] = j;
       c.near[m] = r2 < reach * reach;
       if constexpr (Law::has_history) {
-        c.s_old[m] = s_in[k];
+        if constexpr (Increment == 0) c.s_old[m] = s_in[k];
+        if constexpr (Increment == 1) c.s_old[m] = s_in[k] + step * rate_a[k];
+        if constexpr (Increment == 2) c.s_old[m] = s_in[k] + step * (rate_a[k] + rate_b[k]);
         if constexpr (Own && History) s_out[k] = 0;
         if constexpr (Own && Rates) vt_out[k] = 0;
       }
@@ -308,19 +316,34 @@ private:
     return n;
   }
 
-  // The loop compiled for the outputs asked for: slip rates (h = 0), projected histories.
+  // The loop compiled for the outputs asked for: slip rates (h = 0), projected histories, and
+  // for the inputs: the histories' increment (at h = 0 only).
   template <Image How>
   void evaluate_outputs(const State& state, const PairIndex& index, double h, bool rates,
                         bool history, Forces& out) const {
     if constexpr (Law::has_history) {
-      if (rates && history)
-        evaluate_owned<How, true, true>(state, index, h, out);
-      else if (rates)
-        evaluate_owned<How, true, false>(state, index, h, out);
-      else
-        evaluate_owned<How, false, true>(state, index, h, out);
+      const HistoryStep& step = out.history_step;
+      const int increment = step.rate_a ? (step.rate_b ? 2 : 1) : 0;
+      if (increment > 0 && !rates) throw std::logic_error("history_step given at h > 0");
+      if (rates && history) {
+        if (increment == 2)
+          evaluate_owned<How, true, true, 2>(state, index, h, out);
+        else if (increment == 1)
+          evaluate_owned<How, true, true, 1>(state, index, h, out);
+        else
+          evaluate_owned<How, true, true, 0>(state, index, h, out);
+      } else if (rates) {
+        if (increment == 2)
+          evaluate_owned<How, true, false, 2>(state, index, h, out);
+        else if (increment == 1)
+          evaluate_owned<How, true, false, 1>(state, index, h, out);
+        else
+          evaluate_owned<How, true, false, 0>(state, index, h, out);
+      } else {
+        evaluate_owned<How, false, true, 0>(state, index, h, out);
+      }
     } else {
-      evaluate_owned<How, false, false>(state, index, h, out);
+      evaluate_owned<How, false, false, 0>(state, index, h, out);
     }
   }
 
@@ -332,7 +355,7 @@ private:
   // Disk d thus receives its terms in increasing pair order, as on one thread (every pair with
   // j == d precedes those with i == d, src/core/pair_index.hpp), so the bits do not depend on
   // the thread count. The virial and overlap sums run over each disk block's own pairs.
-  template <Image How, bool Rates, bool History>
+  template <Image How, bool Rates, bool History, int Increment>
   void evaluate_owned(const State& state, const PairIndex& index, double h, Forces& out) const {
     const OwnedRanges& r = out.ranges;
     const int threads = r.threads, blocks = static_cast<int>(r.block_start.size()) - 1;
@@ -381,7 +404,7 @@ private:
         const std::int32_t* ks = in.ids[t].data();
         for (int k0 = in.starts[t][s]; k0 < in.starts[t][s + 1]; k0 += kPairChunk) {
           const int count = std::min(kPairChunk, in.starts[t][s + 1] - k0);
-          const int n = chunk_terms<How, false, Rates, History>(
+          const int n = chunk_terms<How, false, Rates, History, Increment>(
               state, index, h, [ks, k0](int m) { return std::size_t(ks[k0 + m]); }, count, out, c);
           for (int q = 0; q < n; ++q) {
             const int d = c.touch_j[q];
@@ -418,7 +441,7 @@ private:
                 __builtin_prefetch(pt + j, 1);
               }
             }
-            const int n = chunk_terms<How, true, Rates, History>(
+            const int n = chunk_terms<How, true, Rates, History, Increment>(
                 state, index, h, [k0](int m) { return k0 + m; }, count, out, c);
             for (int q = 0; q < n; ++q) {
               const int i = c.touch_i[q], j = c.touch_j[q];

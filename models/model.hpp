@@ -8,7 +8,9 @@
 //    last build, carrying every history over. It changes nothing else.
 //    A stepper that moves every disk in a pass of its own may count there the disks beyond the
 //    list's skin check (skin_check before the move, then refresh_pairs_counted after it): the
-//    same decision and the same list, one pass over the disks fewer.
+//    same decision and the same list, one pass over the disks fewer. refresh_pairs_counted with
+//    a count of 0 and a non-null skin_check().reference leaves the pairs and histories as they
+//    are (a stepper may then keep per-pair arrays of the step across the refresh).
 //  - evaluate(state, h, out) is pure (const, touches only `out`): forces and torques at the
 //    state's positions and velocities, with each pair's history advanced to
 //    s_trial = s + h v_t and projected on the Coulomb cap. out.history holds the projected
@@ -19,7 +21,10 @@
 //    evaluation advances s itself and out.slip_rate is left empty (the verlet family needs no
 //    rates, and at N = 1e6 they would be 22 bytes per disk written every step). An evaluation
 //    at h = 0 into an `out` with want_history = false leaves out.history empty (a stage whose
-//    projected histories are never read).
+//    projected histories are never read). An evaluation at h = 0 may also be given
+//    out.history_step: it then starts from the stored histories advanced by that step,
+//    s + scale (rate_a + rate_b) per listed pair, in place of s (heun's stages, without a pass
+//    that writes them).
 #include "models/agitation.hpp"
 #include "models/neighbour_list.hpp"
 #include "src/core/archive.hpp"
@@ -55,6 +60,13 @@ struct PeakOverlap {
   int i = -1, j = -1;
 };
 
+// An increment of the stored histories, for Forces::history_step (none: rate_a null).
+struct HistoryStep {
+  const double* rate_a = nullptr;
+  const double* rate_b = nullptr;
+  double scale = 0;
+};
+
 struct Forces {
   Eigen::Array2Xd force;         // on each disk
   Eigen::ArrayXd torque;         // about +z
@@ -63,6 +75,10 @@ struct Forces {
   // Set by the caller: false when an evaluation at h = 0 is a stage whose projected histories
   // are never read (the caller integrates s from the slip rates); `history` is then left empty.
   bool want_history = true;
+  // Set by the caller, at h = 0 only (models/model.hpp, contract): the stored histories the
+  // evaluation starts from are s + scale * rate_a (rate_b null) or s + scale * (rate_a + rate_b),
+  // per listed pair of the state (arrays of its pairs' size, not this Forces' own outputs).
+  HistoryStep history_step;
   double virial = 0;      // sum over contacts of r_ij . F_ij (for the pressure)
   int contacts = 0;       // touching pairs
   double max_overlap = 0; // largest delta / (R_i + R_j)

@@ -19,13 +19,9 @@ bool NeighbourList::refresh(State& state, const Eigen::ArrayXd& radius, bool kee
   const SkinCheck skin = check(n);
   long beyond = 0;
   if (skin.reference) {
-    // A count of the disks beyond (an integer sum, which the compiler vectorises, unlike a
-    // maximum of doubles): the same on any split.
     const double* x = state.position.data();
     for_owned_disks(owners, n, [&beyond, x, skin](int first, int last) {
-      long count = 0;
-      for (int i = first; i < last; ++i)
-        count += skin.beyond(x, i);
+      const long count = skin.count_beyond(x, first, last);
 #pragma omp atomic
       beyond += count;
     });

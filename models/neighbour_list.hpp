@@ -26,6 +26,14 @@ struct SkinCheck {
     const double dx = x[2 * d] - reference[2 * d], dy = x[2 * d + 1] - reference[2 * d + 1];
     return dx * dx + dy * dy > limit2;
   }
+  // The disks in [first, last) beyond: an integer sum, which the compiler vectorises (a maximum
+  // of doubles it does not), the same on any split.
+  long count_beyond(const double* __restrict x, int first, int last) const {
+    long count = 0;
+    for (int d = first; d < last; ++d)
+      count += beyond(x, d);
+    return count;
+  }
 };
 
 class NeighbourList {

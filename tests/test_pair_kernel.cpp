@@ -217,3 +217,51 @@ TEST_CASE("pair kernel: at N >= kPrefetchMinDisks (the path with software prefet
     check_against_reference(sim, law, h, Candidates::listed);
   }
 }
+
+TEST_CASE(
+    "pair kernel: an evaluation given a history step (Forces::history_step: s + scale rate_a, "
+    "or s + scale (rate_a + rate_b)) gives the bits of the evaluation of the state whose "
+    "histories hold those values, with and without projected histories, on 1, 2 and 3 "
+    "threads",
+    "[pairs][threads]") {
+  // Reference: the same evaluation of a copy of the state with the increment written into its
+  // histories first (the pass heun made before), so the two must agree bit for bit.
+  const Scene scene = jammed_scene(64, 0.84, 3);
+  const Simulation sim = tiled_simulation(scene, 3, true);
+  const std::size_t np = sim.state.pairs.size();
+  std::vector<double> rate_a(np), rate_b(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    rate_a[k] = 0.3 * std::cos(1.7 * k);
+    rate_b[k] = -0.2 * std::sin(0.4 * k);
+  }
+  const double h = 5e-4;
+  const int terms = GENERATE(1, 2);
+  const bool want_history = GENERATE(true, false);
+  const int threads = GENERATE(1, 2, 3);
+  CAPTURE(terms, want_history, threads);
+  const double scale = terms == 1 ? h : 0.5 * h;
+  State written = sim.state;
+  for (std::size_t k = 0; k < np; ++k)
+    written.history[k] = terms == 1 ? sim.state.history[k] + scale * rate_a[k]
+                                    : sim.state.history[k] + scale * (rate_a[k] + rate_b[k]);
+  Forces stepped, reference;
+  stepped.want_history = reference.want_history = want_history;
+  stepped.history_step = {rate_a.data(), terms == 2 ? rate_b.data() : nullptr, scale};
+  omp_set_num_threads(threads);
+  sim.model->evaluate(sim.state, 0.0, stepped);
+  sim.model->evaluate(written, 0.0, reference);
+  omp_set_num_threads(1);
+  REQUIRE(reference.contacts >= 500);
+  CHECK((stepped.force == reference.force).all());
+  CHECK((stepped.torque == reference.torque).all());
+  CHECK(stepped.history == reference.history);
+  CHECK(stepped.slip_rate == reference.slip_rate);
+  CHECK(stepped.virial == reference.virial);
+  CHECK(stepped.contacts == reference.contacts);
+  CHECK(stepped.max_overlap == reference.max_overlap);
+  // The increment changes the result (the test would pass on an evaluation that ignored it only
+  // if the rates did nothing).
+  Forces unstepped;
+  sim.model->evaluate(sim.state, 0.0, unstepped);
+  CHECK((unstepped.force != reference.force).any());
+}
