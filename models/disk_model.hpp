@@ -21,6 +21,7 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace granudiff {
 
@@ -36,7 +37,13 @@ template <class Law, bool Periodic> class DiskModel final : public Model {
 public:
   DiskModel(Particles p, Box b, std::optional<Agitation> a, Law law,
             std::optional<NeighbourList> list)
-      : Model(std::move(p), b, a), law_(law), list_(std::move(list)) {}
+      : Model(std::move(p), b, a), law_(law), list_(std::move(list)) {
+    // The pair loop takes each disk's radius from its species block (chunk_terms).
+    if (static_cast<int>(radius_runs(particles_.radius).size()) - 1 > kMaxSpeciesBlocks)
+      throw std::invalid_argument("the disk model needs its radii in at most " +
+                                  std::to_string(kMaxSpeciesBlocks) +
+                                  " runs of equal radius (species blocks)");
+  }
 
   void refresh_pairs(State& state) override {
     if (list_) {
@@ -215,11 +222,14 @@ private:
   // touching ones' in step 3).
   // Increment: the stored histories' increment added in the contact test (Forces::history_step): 0
   // none, 1 scale * rate_a, 2 scale * (rate_a + rate_b).
+  // The disks' radii come from their species blocks (OwnedRanges::block_radii; the constructor
+  // checks that the radii form such blocks), computed from the disk's index, not gathered.
   template <Image How, bool Own, bool Rates, bool History, int Increment, class PairOf>
   [[gnu::noinline]] int chunk_terms(const State& state, const PairIndex& index, double h,
                                     PairOf pair_of, int count, Forces& out, Chunk& c) const {
     const double* __restrict x = state.position.data();
-    const double* __restrict radius = particles_.radius.data();
+    const BlockRadii blocks = out.ranges.block_radii; // a local: its values stay in registers
+    const auto radius_of = [&blocks](int d) { return blocks.of(d); };
     const Pair* __restrict pairs = state.pairs.data();
     const double* __restrict s_in = Law::has_history ? state.history.data() : nullptr;
     const double* __restrict rate_a = out.history_step.rate_a;
@@ -240,7 +250,7 @@ private:
         dx -= lx * round_to_integer(dx * inv_lx);
         dy -= ly * round_to_integer(dy * inv_ly);
       }
-      const double reach = radius[i] + radius[j];
+      const double reach = radius_of(i) + radius_of(j);
       const double r2 = dx * dx + dy * dy;
       c.dx[m] = dx, c.dy[m] = dy, c.r2[m] = r2, c.reach[m] = reach;
       c.i[m] = i, c.j[m] = j;
@@ -287,7 +297,7 @@ private:
       set_normal_rate(g, dvx, dvy);
       double s_trial = 0;
       if constexpr (Law::has_history) {
-        set_slip(g, radius[i], radius[j], dvx, dvy, w[i], w[j]);
+        set_slip(g, radius_of(i), radius_of(j), dvx, dvy, w[i], w[j]);
         s_trial = cs[m] + h * g.vt;
       }
       const PairForce f = law_.evaluate(g, s_trial);
@@ -369,7 +379,7 @@ private:
     const std::size_t k_end = state.pairs.size();
     const int n_disks = state.size();
     const double *x = state.position.data(), *v = state.velocity.data();
-    const double *w = state.omega.data(), *radius = particles_.radius.data();
+    const double* w = state.omega.data();
     if (build_lists) {
       in.ids.resize(threads);
       in.starts.resize(threads);
@@ -428,7 +438,7 @@ private:
             if (prefetch) {
               // Local copies: through the lambda's references GCC reloads them per pair.
               const Pair* __restrict pp = pairs;
-              const double *px = x, *pv = v, *pw = w, *pr = radius;
+              const double *px = x, *pv = v, *pw = w;
               double *pf = force, *pt = torque;
               const std::size_t k1 = std::min(k_end, k0 + kPrefetchAhead + count);
               for (std::size_t k = k0 + kPrefetchAhead; k < k1; ++k) {
@@ -436,7 +446,6 @@ private:
                 __builtin_prefetch(px + 2 * j);
                 __builtin_prefetch(pv + 2 * j);
                 __builtin_prefetch(pw + j);
-                __builtin_prefetch(pr + j);
                 __builtin_prefetch(pf + 2 * j, 1);
                 __builtin_prefetch(pt + j, 1);
               }

@@ -243,6 +243,34 @@ TEST_CASE("owned ranges: per species block, block boundaries, balanced by pair e
   }
 }
 
+// Reference: the radii themselves. With at most kMaxSpeciesBlocks runs of equal radius, each
+// disk's radius from its index (BlockRadii::of) is its radius, exactly, at every disk including
+// each block's first and last; with more runs the ranges say so (the pair loop then gathers).
+TEST_CASE("owned ranges: the radius of every disk from its species block, when the radii form "
+          "at most kMaxSpeciesBlocks runs",
+          "[pairs]") {
+  const int n = 700;
+  const std::vector<Pair> list{{0, 1}, {1, 2}};
+  const PairList pairs(list);
+  PairIndex index;
+  build_pair_index(pairs, Eigen::Array2Xd::Zero(2, n), Box{1e3, 1e3, false}, false, index);
+  for (const int runs : {1, 2, 4, 5}) {
+    CAPTURE(runs);
+    Eigen::ArrayXd radius(n);
+    for (int d = 0; d < n; ++d)
+      radius[d] = 0.5 + 0.1 * (d * runs / n);
+    OwnedRanges r;
+    owned_ranges(index, radius, 1, r);
+    REQUIRE(r.radius_by_block == (runs <= kMaxSpeciesBlocks));
+    if (!r.radius_by_block) continue;
+    CHECK(r.block_start.size() == std::size_t(runs + 1));
+    int wrong = 0;
+    for (int d = 0; d < n; ++d)
+      wrong += r.block_radii.of(d) != radius[d];
+    CHECK(wrong == 0);
+  }
+}
+
 // Reference: the one-thread evaluation (every pair in list order on one thread, no ranges), exact:
 // on 2 and 3 threads each disk receives the same terms in the same order (README "Threads").
 TEST_CASE("pair loop: forces, torques, histories and sums bit for bit on 1, 2 and 3 threads",

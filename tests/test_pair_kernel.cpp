@@ -203,6 +203,27 @@ TEST_CASE("pair kernel: forces, torques, histories (or slip rates alone) and sum
   }
 }
 
+// The pair loop takes each disk's radius from its species block: a model whose radii form more
+// than kMaxSpeciesBlocks runs is refused at construction (one that took them so would compute
+// wrong contacts), and one with kMaxSpeciesBlocks runs is built.
+TEST_CASE("pair kernel: a disk model whose radii form more than kMaxSpeciesBlocks runs is refused",
+          "[pairs]") {
+  for (const int runs : {kMaxSpeciesBlocks, kMaxSpeciesBlocks + 1}) {
+    CAPTURE(runs);
+    Particles p = Particles::binary(100, 0.5, 0.7, 1.0);
+    for (int d = 0; d < 100; ++d)
+      p.radius[d] = 0.5 + 0.05 * (d * runs / 100);
+    const auto build = [&] {
+      DiskModel<Law, true> model(p, Box{50, 50, true}, std::nullopt, Law{{2e5}, {5.0}, {2e5, 0.1}},
+                                 NeighbourList(Box{50, 50, true}, p.radius, 0.3));
+    };
+    if (runs > kMaxSpeciesBlocks)
+      CHECK_THROWS_AS(build(), std::invalid_argument);
+    else
+      CHECK_NOTHROW(build());
+  }
+}
+
 TEST_CASE("pair kernel: at N >= kPrefetchMinDisks (the path with software prefetch) the forces, "
           "torques, histories (or slip rates alone) and sums equal the scalar evaluation of the "
           "listed pairs within a few ulps per pair, on 1, 2 and 3 threads",

@@ -2,6 +2,7 @@
 #include "src/core/prefault.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <limits>
 
@@ -56,6 +57,15 @@ void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, co
   index.pairs_id = pairs.id();
 }
 
+std::vector<int> radius_runs(const Eigen::ArrayXd& radius) {
+  const int n = static_cast<int>(radius.size());
+  std::vector<int> starts{0};
+  for (int d = 1; d < n; ++d)
+    if (radius[d] != radius[d - 1]) starts.push_back(d);
+  starts.push_back(n);
+  return starts;
+}
+
 void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int threads,
                   OwnedRanges& out) {
   const int n = static_cast<int>(radius.size());
@@ -65,12 +75,15 @@ void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int thre
   out.pairs_id = index.pairs_id, out.radius = radius.data(), out.disks = n;
   out.incoming.built = false;
   out.threads = threads;
-  out.block_start.assign(1, 0);
-  for (int d = 1; d < n; ++d)
-    if (radius[d] != radius[d - 1]) out.block_start.push_back(d);
-  if (static_cast<int>(out.block_start.size()) > kMaxSpeciesBlocks) out.block_start.assign(1, 0);
-  out.block_start.push_back(n);
+  out.block_start = radius_runs(radius);
+  out.radius_by_block = static_cast<int>(out.block_start.size()) - 1 <= kMaxSpeciesBlocks;
+  if (!out.radius_by_block) out.block_start = {0, n};
   const int blocks = static_cast<int>(out.block_start.size()) - 1;
+  out.block_radii = {};
+  for (int b = 0; b < kMaxSpeciesBlocks; ++b) {
+    out.block_radii.start[b] = b < blocks ? out.block_start[b] : INT_MAX;
+    out.block_radii.radius[b] = b < blocks && out.radius_by_block ? radius[out.block_start[b]] : 0;
+  }
   const auto entries = [&](int d) {
     return std::int64_t(index.row_start[d]) + index.column_start[d];
   };

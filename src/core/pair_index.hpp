@@ -76,10 +76,28 @@ struct IncomingPairs {
   bool built = false;                            // for the ranges that hold them
 };
 
+// The radius of each disk from its index, for disks that form at most kMaxSpeciesBlocks runs of
+// equal radius (the species blocks): the pair loop computes a disk's radius with compares
+// instead of a gather from the disks' radii (studies/bench/PROFILE.md, "Round twelve"). The
+// value is the run's radius itself, so the same bits.
+struct BlockRadii {
+  int start[kMaxSpeciesBlocks] = {}; // block b's first disk (INT_MAX: no block b)
+  double radius[kMaxSpeciesBlocks] = {};
+  double of(int d) const {
+    double r = radius[0];
+    for (int b = 1; b < kMaxSpeciesBlocks; ++b)
+      r = d >= start[b] ? radius[b] : r;
+    return r;
+  }
+};
+
 struct OwnedRanges {
   int threads = 1;
   std::vector<int> block_start; // species blocks: [block_start[b], block_start[b + 1])
-  std::vector<int> bounds;      // (threads + 1) per block
+  // Set when the blocks are runs of equal radius (not the one block of more runs).
+  bool radius_by_block = false;
+  BlockRadii block_radii;
+  std::vector<int> bounds; // (threads + 1) per block
   // What they were computed for (owned_ranges recomputes them only when one differs).
   std::uint64_t pairs_id = 0;
   const double* radius = nullptr;
@@ -127,6 +145,8 @@ template <class Body> inline void for_owned_disks(const OwnedRanges& r, int n, B
 void build_incoming(const OwnedRanges& r, const PairIndex& index, const Pair* pairs, int t,
                     IncomingPairs& out);
 
+// The starts of the runs of equal radius in index order, then radius.size().
+std::vector<int> radius_runs(const Eigen::ArrayXd& radius);
 // The ranges of `threads` threads for the disks of radii `radius` and their pair index.
 // O(n) for the species runs, then O(n / kDiskBlock); O(1) when `out` already holds them (the
 // same index id, radii, disk count and threads: once per list build, not once per evaluation).
