@@ -186,13 +186,14 @@ private:
   // The staged pair loop (README "Performance"): the listed pairs go through it in chunks of at
   // most kPairChunk, each in three loops.
   //  1. contact test, vectorised over all pairs of the chunk (`omp simd`: the disks' coordinates
-  //     and radii are gathered): the separation with its minimum image, the contact sum of radii
-  //     and the stored history into the chunk's arrays, the mask `near` = touching; the owner's
+  //     are gathered, their radii computed from the species blocks): the separation with its
+  //     minimum image and the stored history (advanced by Forces::history_step when given) into
+  //     the chunk's arrays, the mask `near` = touching; the owner's
   //     history and slip rate of every pair written 0 (the erased history of a separated pair;
   //     step 3 overwrites the touching ones). Then the touching pairs' chunk positions compacted
   //     into `touch` (branch-free).
   //  2. the terms of the touching pairs only, vectorised over `touch` (gathers from the chunk and
-  //     from the disks' velocities, spins and radii): geometry, law, forces, torques, history.
+  //     from the disks' velocities and spins): geometry, law, forces, torques, history.
   //  3. serial, in pair order: the histories stored, the terms summed into the disks' forces and
   //     the block sums, so every sum keeps the order (and the bits) of a pair-by-pair loop.
   // Each pair's terms are the expressions of one scalar pair evaluation (pair_geometry, the
@@ -206,7 +207,7 @@ private:
   static_assert(kPairChunk % kLanes == 0);
   static int padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
   struct alignas(64) Chunk {
-    alignas(64) double dx[kPairChunk], dy[kPairChunk], r2[kPairChunk], reach[kPairChunk];
+    alignas(64) double dx[kPairChunk], dy[kPairChunk], r2[kPairChunk];
     alignas(64) double s_old[kPairChunk];
     alignas(64) std::int32_t i[kPairChunk], j[kPairChunk], near[kPairChunk], touch[kPairChunk];
     // Per touching pair (index into `touch`): its disks, then its terms.
@@ -252,7 +253,7 @@ private:
       }
       const double reach = radius_of(i) + radius_of(j);
       const double r2 = dx * dx + dy * dy;
-      c.dx[m] = dx, c.dy[m] = dy, c.r2[m] = r2, c.reach[m] = reach;
+      c.dx[m] = dx, c.dy[m] = dy, c.r2[m] = r2;
       c.i[m] = i, c.j[m] = j;
       c.near[m] = r2 < reach * reach;
       if constexpr (Law::has_history) {
@@ -274,11 +275,11 @@ private:
     const double* __restrict v = state.velocity.data();
     const double* __restrict w = state.omega.data();
     // The chunk's arrays through restrict pointers. GCC 12 gathers from a pointer but not from
-    // an array of a local object ("no vectype" for c.reach[m]), hence also the noinline: inlined
+    // an array of a local object ("no vectype" for c.dx[m]), hence also the noinline: inlined
     // into the caller, whose local `c` is, these pointers would fold back to that object.
     const std::int32_t* __restrict touch = c.touch, * __restrict ci = c.i, * __restrict cj = c.j;
     const double* __restrict cdx = c.dx, * __restrict cdy = c.dy, * __restrict cr2 = c.r2;
-    const double* __restrict creach = c.reach, * __restrict cs = c.s_old;
+    const double* __restrict cs = c.s_old;
     double* __restrict fx = c.fx, * __restrict fy = c.fy, * __restrict ti = c.torque_i;
     double* __restrict tj = c.torque_j, * __restrict hist = c.history, * __restrict vt = c.slip_rate;
     double* __restrict vir = c.virial, * __restrict ov = c.overlap;
@@ -291,7 +292,8 @@ private:
       const int m = touch[q];
       const int i = ci[m], j = cj[m];
       touch_i[q] = i, touch_j[q] = j;
-      ContactGeometry g = pair_geometry(cdx[m], cdy[m], cr2[m], creach[m]);
+      const double reach = radius_of(i) + radius_of(j);
+      ContactGeometry g = pair_geometry(cdx[m], cdy[m], cr2[m], reach);
       g.sqrt_delta = std::sqrt(g.delta);
       const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
       set_normal_rate(g, dvx, dvy);
@@ -314,7 +316,7 @@ private:
       }
       if constexpr (Own) {
         vir[q] = g.r * f.fn;
-        ov[q] = g.delta / creach[m];
+        ov[q] = g.delta / reach;
       }
     }
     if constexpr ((History || Rates) && Own)
