@@ -337,26 +337,26 @@ private:
       const HistoryStep& step = out.history_step;
       const int increment = step.rate_a ? (step.rate_b ? 2 : 1) : 0;
       if (increment > 0 && !rates) throw std::logic_error("history_step given at h > 0");
-      if (rates && history) {
-        if (increment == 2)
-          evaluate_owned<How, true, true, 2>(state, index, h, out);
-        else if (increment == 1)
-          evaluate_owned<How, true, true, 1>(state, index, h, out);
-        else
-          evaluate_owned<How, true, true, 0>(state, index, h, out);
-      } else if (rates) {
-        if (increment == 2)
-          evaluate_owned<How, true, false, 2>(state, index, h, out);
-        else if (increment == 1)
-          evaluate_owned<How, true, false, 1>(state, index, h, out);
-        else
-          evaluate_owned<How, true, false, 0>(state, index, h, out);
-      } else {
+      if (rates && history)
+        evaluate_with_increment<How, true>(state, index, increment, out);
+      else if (rates)
+        evaluate_with_increment<How, false>(state, index, increment, out);
+      else
         evaluate_owned<How, false, true, 0>(state, index, h, out);
-      }
     } else {
       evaluate_owned<How, false, false, 0>(state, index, h, out);
     }
+  }
+  // An evaluation at h = 0 with slip rates, compiled for each increment of the histories.
+  template <Image How, bool History>
+  void evaluate_with_increment(const State& state, const PairIndex& index, int increment,
+                               Forces& out) const {
+    if (increment == 2)
+      evaluate_owned<How, true, History, 2>(state, index, 0.0, out);
+    else if (increment == 1)
+      evaluate_owned<How, true, History, 1>(state, index, 0.0, out);
+    else
+      evaluate_owned<How, true, History, 0>(state, index, 0.0, out);
   }
 
   // Each thread t owns the segments [r.start(b, t), r.start(b, t + 1)) of the species blocks b

@@ -4,7 +4,7 @@
 // s^n + (h/2) (v_t(y^n) + v_t(y~)) written into the states before they are evaluated, the list
 // refreshed, the end evaluation committed. The stepper forms those histories inside its
 // evaluations (Forces::history_step) and writes them only before a list rebuild; this test runs a
-// hot liquid with a small skin, so that both kinds of step occur, on 1, 2 and 3 threads.
+// hard-kicked packing with a small skin, so that both kinds of step occur, on 1, 2 and 3 threads.
 // Tolerance: none, the same bits for positions, velocities, spins and histories (the same
 // expressions, in the same order).
 #include "integrators/stepper.hpp"
@@ -12,6 +12,7 @@
 #include "src/core/threads.hpp"
 #include "src/run/run_scene.hpp"
 #include "src/scene/scene.hpp"
+#include "tests/problems/kicked_packing.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -21,31 +22,6 @@
 using namespace granudiff;
 
 namespace {
-
-// 1000 kicked frictional disks at phi = 0.5, skin 0.02: a list build every few steps.
-const std::string kLiquid = R"(
-[system]
-n = 1000
-box = [36.04, 64.50]
-[contact]
-kn = 2e5
-kt = 2e5
-mu = 0.1
-gamma_n = 5.0
-[agitation]
-gamma = 1.0
-Gamma = 6.0
-[initial]
-placement = "random"
-[neighbours]
-skin = 0.02
-[integrator]
-stepper = "heun"
-dt = 5e-4
-[run]
-steps = 1
-seed = 7
-)";
 
 // One step of the scheme of integrators/stochastic_heun.hpp, from `start`, the evaluation at
 // y^n (carried, its history committed), which it leaves as the evaluation at y^{n+1}.
@@ -94,13 +70,18 @@ void heun_step(State& y, Model& model, double h, Forces& start) {
 
 } // namespace
 
-TEST_CASE("heun: 60 steps of a hot liquid with list rebuilds give the bits of the scheme written "
-          "out with materialised stage histories (1, 2 and 3 threads)",
-          "[steppers][threads]") {
+TEST_CASE(
+    "heun: 60 steps of a kicked packing with list rebuilds give the bits of the scheme written "
+    "out with materialised stage histories (1, 2 and 3 threads)",
+    "[steppers][threads]") {
   const int threads = GENERATE(1, 2, 3);
   CAPTURE(threads);
   use_threads(ThreadChoice{threads, "test"});
-  const Scene scene = parse_scene(kLiquid, {});
+  // The kicked packing (tests/problems/kicked_packing.hpp) with 400 disks at phi = 0.5 (enough
+  // for the threaded per-disk passes) and a small skin: a list build every few steps.
+  const Scene scene =
+      parse_scene(test::kKickedPacking, {"system.n=400", "system.box=[30.5, 30.5]",
+                                         "integrator.stepper=\"heun\"", "neighbours.skin=0.02"});
   Simulation stepped = build_simulation(scene), written = build_simulation(scene);
   // Moving from the start (random placement starts at rest): speeds up to 4.
   for (Simulation* sim : {&stepped, &written})
@@ -123,9 +104,10 @@ TEST_CASE("heun: 60 steps of a hot liquid with list rebuilds give the bits of th
   use_threads(ThreadChoice{1, "test"});
   const long builds = stepped.model->neighbour_builds() - builds_before;
   CAPTURE(builds, touching_steps);
-  REQUIRE(builds >= 5);          // steps with a rebuild
-  REQUIRE(builds <= 50);         // and steps without
-  REQUIRE(touching_steps == 60); // with contacts (histories) throughout
+  REQUIRE(builds >= 5);                          // steps with a rebuild
+  REQUIRE(builds <= 50);                         // and steps without
+  REQUIRE(stepped.state.size() >= kParallelMin); // the threaded passes run
+  REQUIRE(touching_steps == 60);                 // with contacts (histories) throughout
   REQUIRE(written.model->neighbour_builds() == stepped.model->neighbour_builds());
   CHECK((stepped.state.position == written.state.position).all());
   CHECK((stepped.state.velocity == written.state.velocity).all());
