@@ -230,7 +230,6 @@ private:
                                     PairOf pair_of, int count, Forces& out, Chunk& c) const {
     const double* __restrict x = state.position.data();
     const BlockRadii blocks = out.ranges.block_radii; // a local: its values stay in registers
-    const auto radius_of = [&blocks](int d) { return blocks.of(d); };
     const Pair* __restrict pairs = state.pairs.data();
     const double* __restrict s_in = Law::has_history ? state.history.data() : nullptr;
     const double* __restrict rate_a = out.history_step.rate_a;
@@ -251,7 +250,7 @@ private:
         dx -= lx * round_to_integer(dx * inv_lx);
         dy -= ly * round_to_integer(dy * inv_ly);
       }
-      const double reach = radius_of(i) + radius_of(j);
+      const double reach = blocks.of(i) + blocks.of(j);
       const double r2 = dx * dx + dy * dy;
       c.dx[m] = dx, c.dy[m] = dy, c.r2[m] = r2;
       c.i[m] = i, c.j[m] = j;
@@ -292,14 +291,14 @@ private:
       const int m = touch[q];
       const int i = ci[m], j = cj[m];
       touch_i[q] = i, touch_j[q] = j;
-      const double reach = radius_of(i) + radius_of(j);
+      const double ri = blocks.of(i), rj = blocks.of(j), reach = ri + rj;
       ContactGeometry g = pair_geometry(cdx[m], cdy[m], cr2[m], reach);
       g.sqrt_delta = std::sqrt(g.delta);
       const double dvx = v[2 * i] - v[2 * j], dvy = v[2 * i + 1] - v[2 * j + 1];
       set_normal_rate(g, dvx, dvy);
       double s_trial = 0;
       if constexpr (Law::has_history) {
-        set_slip(g, radius_of(i), radius_of(j), dvx, dvy, w[i], w[j]);
+        set_slip(g, ri, rj, dvx, dvy, w[i], w[j]);
         s_trial = cs[m] + h * g.vt;
       }
       const PairForce f = law_.evaluate(g, s_trial);
