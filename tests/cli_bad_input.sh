@@ -8,18 +8,9 @@
 # A good run: status 0, a readable HDF5 file, no partial file.
 set -uo pipefail
 
-bin=${1:?usage: cli_bad_input.sh GRANUDIFF SOURCE_DIR}
-src=${2:?usage: cli_bad_input.sh GRANUDIFF SOURCE_DIR}
+source "$(dirname "$0")/harness.sh" cli_bad_input.sh "$@"
 two="$src/studies/scenes/two-disk.toml"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
 cases=0
-
-fail() {
-  echo "FAIL: $1: $2"
-  failures=$((failures + 1))
-}
 
 # run_case NAME EXPECTED_STATUS "needle1|needle2|..." -- ARGS...
 # Runs `granudiff run ARGS... --out DIR/x.h5` in a fresh DIR and checks status, stderr (one
@@ -31,27 +22,12 @@ run_case() {
   local dir="$tmp/case$cases"
   mkdir -p "$dir"
   "$bin" run "$@" --out "$dir/x.h5" >"$dir/stdout" 2>"$dir/stderr"
-  local status=$?
-  local lines
-  lines=$(wc -l <"$dir/stderr")
-  [[ $status -eq $want ]] || fail "$name" "exit status $status, expected $want"
-  if [[ $lines -ne 1 || $(tail -c 1 "$dir/stderr" | od -An -c | tr -d ' ') != '\n' ]]; then
-    fail "$name" "stderr has $lines lines, expected exactly one"
-  fi
-  local needle
-  IFS='|' read -ra list <<<"$needles"
-  for needle in "${list[@]}"; do
-    grep -qF -- "$needle" "$dir/stderr" || fail "$name" "stderr does not mention '$needle'"
-  done
-  [[ -s "$dir/stdout" ]] && fail "$name" "stdout not empty: $(head -c 200 "$dir/stdout")"
-  [[ -e "$dir/x.h5" ]] && fail "$name" "x.h5 left behind"
-  [[ -e "$dir/x.h5.partial" ]] && fail "$name" "x.h5.partial left behind"
-  echo "ran: $name -> status $status: $(head -n 1 "$dir/stderr")"
+  check_refusal "$name" "$want" $? "$needles" "$dir"
 }
 
 # Scene files for the cases that --set cannot express.
 grep -v '^steps' "$two" >"$tmp/no-steps.toml"
-grep -q '^steps' "$tmp/no-steps.toml" && fail setup "could not remove run.steps"
+grep -q '^steps' "$tmp/no-steps.toml" && fail "setup: could not remove run.steps"
 printf '[system\nn = 2\n' >"$tmp/syntax.toml"
 
 # Bad input: status 2.
@@ -84,9 +60,9 @@ run_case "TOML syntax error" 2 "$tmp/syntax.toml|syntax error|line 1" -- "$tmp/s
 cases=$((cases + 1))
 "$bin" run "$two" --out "$tmp/no/such/dir/x.h5" >"$tmp/o.out" 2>"$tmp/o.err"
 status=$?
-[[ $status -eq 2 ]] || fail "--out in a missing directory" "exit status $status, expected 2"
-grep -qF -- "--out" "$tmp/o.err" || fail "--out in a missing directory" "stderr does not name --out"
-[[ -s "$tmp/o.out" ]] && fail "--out in a missing directory" "stdout not empty"
+[[ $status -eq 2 ]] || fail "--out in a missing directory: exit status $status, expected 2"
+grep -qF -- "--out" "$tmp/o.err" || fail "--out in a missing directory: stderr does not name --out"
+[[ -s "$tmp/o.out" ]] && fail "--out in a missing directory: stdout not empty"
 
 # Scene edits and value rules.
 run_case "non-integral float for an integer key" 2 "run.steps = 1.5|must be an integer" -- \
@@ -120,29 +96,29 @@ for command in run prepare jam; do
     "$bin" "$command" "$scene" --set system.n=64 --out "$out" >"$dir/stdout" 2>"$dir/stderr"
     status=$?
     name="$command --out ($kind)"
-    [[ $status -eq 2 ]] || fail "$name" "exit status $status, expected 2"
-    [[ $(wc -l <"$dir/stderr") -eq 1 ]] || fail "$name" "stderr is not one line: $(cat "$dir/stderr")"
-    grep -qF -- "--out = $out" "$dir/stderr" || fail "$name" "stderr does not name --out"
-    [[ -s "$dir/stdout" ]] && fail "$name" "stdout not empty"
+    [[ $status -eq 2 ]] || fail "$name: exit status $status, expected 2"
+    [[ $(wc -l <"$dir/stderr") -eq 1 ]] || fail "$name: stderr is not one line: $(cat "$dir/stderr")"
+    grep -qF -- "--out = $out" "$dir/stderr" || fail "$name: stderr does not name --out"
+    [[ -s "$dir/stdout" ]] && fail "$name: stdout not empty"
     left=$(find "$dir" -mindepth 1 -not -name stdout -not -name stderr -not -path "$dir/d")
-    [[ -n $left ]] && fail "$name" "left behind: $left"
+    [[ -n $left ]] && fail "$name: left behind: $left"
     echo "ran: $name -> status $status: $(head -n 1 "$dir/stderr")"
   done
 done
 
 # granudiff keys and --version: status 0, generated from the declarations.
 cases=$((cases + 1))
-"$bin" keys >"$tmp/keys.out" 2>"$tmp/keys.err" || fail "keys" "exit status $?"
+"$bin" keys >"$tmp/keys.out" 2>"$tmp/keys.err" || fail "keys: exit status $?"
 for needle in "[system]" "[agitation]" "calibration_block" "Gamma_from" "[integrator]" "rtol" \
   "checkpoint_every" "equilibrate" "[jam]" "phi_max"; do
-  grep -qF -- "$needle" "$tmp/keys.out" || fail "keys" "does not list '$needle'"
+  grep -qF -- "$needle" "$tmp/keys.out" || fail "keys: does not list '$needle'"
 done
 cases=$((cases + 1))
 version=$("$bin" --version 2>&1)
 status=$?
-[[ $status -eq 0 ]] || fail "--version" "exit status $status"
+[[ $status -eq 0 ]] || fail "--version: exit status $status"
 [[ $version =~ ^granudiff\ [0-9]+\.[0-9]+\.[0-9]+\ \(git\ [0-9a-z]+\)$ ]] ||
-  fail "--version" "unexpected: $version"
+  fail "--version: unexpected: $version"
 echo "ran: keys, --version -> $version"
 
 # Unstable runs: status 3. Two disks approaching at 20 overlap by 0.75 (R_i + R_j) after one
@@ -162,20 +138,20 @@ good="$tmp/good"
 mkdir -p "$good"
 "$bin" run "$two" --out "$good/x.h5" >"$good/stdout" 2>"$good/stderr"
 status=$?
-[[ $status -eq 0 ]] || fail "two-disk run" "exit status $status, expected 0: $(cat "$good/stderr")"
-[[ -s "$good/stderr" ]] && fail "two-disk run" "stderr not empty: $(head -c 200 "$good/stderr")"
-grep -q "temperature" "$good/stdout" || fail "two-disk run" "no summary on stdout"
-[[ -s "$good/x.h5" ]] || fail "two-disk run" "x.h5 missing or empty"
-[[ -e "$good/x.h5.partial" ]] && fail "two-disk run" "x.h5.partial left behind"
+[[ $status -eq 0 ]] || fail "two-disk run: exit status $status, expected 0: $(cat "$good/stderr")"
+[[ -s "$good/stderr" ]] && fail "two-disk run: stderr not empty: $(head -c 200 "$good/stderr")"
+grep -q "temperature" "$good/stdout" || fail "two-disk run: no summary on stdout"
+[[ -s "$good/x.h5" ]] || fail "two-disk run: x.h5 missing or empty"
+[[ -e "$good/x.h5.partial" ]] && fail "two-disk run: x.h5.partial left behind"
 if command -v h5dump >/dev/null 2>&1; then
-  h5dump -H "$good/x.h5" >"$good/dump" 2>&1 || fail "two-disk run" "h5dump -H cannot read x.h5"
+  h5dump -H "$good/x.h5" >"$good/dump" 2>&1 || fail "two-disk run: h5dump -H cannot read x.h5"
   for name in parameters trajectory summary; do
-    grep -q "GROUP \"/\?$name\"" "$good/dump" || fail "two-disk run" "no group $name in x.h5"
+    grep -q "GROUP \"/\?$name\"" "$good/dump" || fail "two-disk run: no group $name in x.h5"
   done
   echo "checked x.h5 with h5dump -H"
 elif /usr/bin/python3 -c "import h5py" >/dev/null 2>&1; then
   # 20000 steps with a frame every 100, plus the initial frame: 201 frames of 2 disks.
-  /usr/bin/python3 - "$good/x.h5" <<'EOF' || fail "two-disk run" "x.h5 content is not as expected"
+  /usr/bin/python3 - "$good/x.h5" <<'EOF' || fail "two-disk run: x.h5 content is not as expected"
 import sys, h5py
 with h5py.File(sys.argv[1], "r") as f:
     assert f["trajectory/position"].shape == (201, 2, 2), f["trajectory/position"].shape

@@ -8,18 +8,9 @@
 # the whole script to seconds.
 set -uo pipefail
 
-bin=${1:?usage: cli_prepare.sh GRANUDIFF SOURCE_DIR}
-src=${2:?usage: cli_prepare.sh GRANUDIFF SOURCE_DIR}
+source "$(dirname "$0")/harness.sh" cli_prepare.sh "$@"
 demo="$src/studies/scenes/agitated.toml"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
 cases=0
-
-fail() {
-  echo "FAIL: $1: $2"
-  failures=$((failures + 1))
-}
 
 # bad_case NAME COMMAND "needle1|needle2|..." -- ARGS...
 # Runs `granudiff COMMAND ARGS... --out DIR/x.h5` in a fresh DIR and checks status 2, stderr
@@ -31,23 +22,10 @@ bad_case() {
   local dir="$tmp/case$cases"
   mkdir -p "$dir"
   "$bin" "$command" "$@" --out "$dir/x.h5" >"$dir/stdout" 2>"$dir/stderr"
-  local status=$?
-  local lines
-  lines=$(wc -l <"$dir/stderr")
-  [[ $status -eq 2 ]] || fail "$name" "exit status $status, expected 2"
-  [[ $lines -eq 1 ]] || fail "$name" "stderr has $lines lines, expected exactly one"
-  local needle
-  IFS='|' read -ra list <<<"$needles"
-  for needle in "${list[@]}"; do
-    grep -qF -- "$needle" "$dir/stderr" || fail "$name" "stderr does not mention '$needle'"
-  done
+  local status=$? progress=
   # Failures found while running come after progress lines; the others print nothing.
-  if [[ $name != *"(after progress)" ]]; then
-    [[ -s "$dir/stdout" ]] && fail "$name" "stdout not empty: $(head -c 200 "$dir/stdout")"
-  fi
-  [[ -e "$dir/x.h5" ]] && fail "$name" "x.h5 left behind"
-  [[ -e "$dir/x.h5.partial" ]] && fail "$name" "x.h5.partial left behind"
-  echo "ran: $name -> status $status: $(head -n 1 "$dir/stderr")"
+  [[ $name == *"(after progress)" ]] && progress=after-progress
+  check_refusal "$name" 2 $status "$needles" "$dir" $progress
 }
 
 small=(--set system.n=64)
@@ -57,12 +35,12 @@ cases=$((cases + 1))
 packing="$tmp/packing.h5"
 "$bin" prepare "$demo" "${small[@]}" --out "$packing" >"$tmp/prep.out" 2>"$tmp/prep.err"
 status=$?
-[[ $status -eq 0 ]] || fail "prepare" "exit status $status: $(cat "$tmp/prep.err")"
-[[ -s "$tmp/prep.err" ]] && fail "prepare" "stderr not empty: $(head -c 200 "$tmp/prep.err")"
-[[ -s "$packing" ]] || fail "prepare" "no packing file"
-[[ -e "$packing.partial" ]] && fail "prepare" "partial file left behind"
+[[ $status -eq 0 ]] || fail "prepare: exit status $status: $(cat "$tmp/prep.err")"
+[[ -s "$tmp/prep.err" ]] && fail "prepare: stderr not empty: $(head -c 200 "$tmp/prep.err")"
+[[ -s "$packing" ]] || fail "prepare: no packing file"
+[[ -e "$packing.partial" ]] && fail "prepare: partial file left behind"
 for word in "phi 0.8300" "pressure" "contact number" "force residual" "FIRE steps"; do
-  grep -qF "$word" "$tmp/prep.out" || fail "prepare" "stdout does not mention '$word'"
+  grep -qF "$word" "$tmp/prep.out" || fail "prepare: stdout does not mention '$word'"
 done
 echo "ran: prepare -> status $status: $(tail -n 1 "$tmp/prep.out")"
 
@@ -70,15 +48,15 @@ echo "ran: prepare -> status $status: $(tail -n 1 "$tmp/prep.out")"
 # overwrite); with --force it prepares again.
 cases=$((cases + 1))
 "$bin" prepare "$demo" "${small[@]}" --reuse --out "$packing" >"$tmp/reuse.out" 2>&1
-grep -q "up to date" "$tmp/reuse.out" || fail "prepare --reuse" "did not reuse: $(cat "$tmp/reuse.out")"
+grep -q "up to date" "$tmp/reuse.out" || fail "prepare --reuse: did not reuse: $(cat "$tmp/reuse.out")"
 "$bin" prepare "$demo" "${small[@]}" --set run.seed=5 --reuse --out "$tmp/other.h5" \
   >"$tmp/reuse2.out" 2>&1
 cp "$tmp/other.h5" "$tmp/stale.h5"
 "$bin" prepare "$demo" "${small[@]}" --reuse --out "$tmp/stale.h5" >"$tmp/reuse3.out" 2>&1
-grep -q "up to date" "$tmp/reuse3.out" && fail "prepare --reuse" "reused a packing of another seed"
-grep -q -- "--force" "$tmp/reuse3.out" || fail "prepare --reuse" "did not refuse a packing of another seed naming --force"
+grep -q "up to date" "$tmp/reuse3.out" && fail "prepare --reuse: reused a packing of another seed"
+grep -q -- "--force" "$tmp/reuse3.out" || fail "prepare --reuse: did not refuse a packing of another seed naming --force"
 "$bin" prepare "$demo" "${small[@]}" --reuse --force --out "$tmp/stale.h5" >"$tmp/reuse4.out" 2>&1
-grep -q "wrote" "$tmp/reuse4.out" || fail "prepare --reuse --force" "did not prepare the packing of another seed again"
+grep -q "wrote" "$tmp/reuse4.out" || fail "prepare --reuse --force: did not prepare the packing of another seed again"
 echo "ran: prepare --reuse"
 
 # A calibrated run from the packing: status 0, calibration lines and the frozen Gamma.
@@ -87,12 +65,12 @@ cases=$((cases + 1))
   --set agitation.calibration_tolerance=0.05 --set agitation.calibration_warmup=2000 \
   --out "$tmp/run.h5" >"$tmp/run.out" 2>"$tmp/run.err"
 status=$?
-[[ $status -eq 0 ]] || fail "calibrated run" "exit status $status: $(cat "$tmp/run.err")"
+[[ $status -eq 0 ]] || fail "calibrated run: exit status $status: $(cat "$tmp/run.err")"
 for word in "calibration round" "calibrated Gamma (frozen)" "equilibration" "temperature T"; do
-  grep -qF "$word" "$tmp/run.out" || fail "calibrated run" "stdout does not mention '$word'"
+  grep -qF "$word" "$tmp/run.out" || fail "calibrated run: stdout does not mention '$word'"
 done
-[[ -s "$tmp/run.h5" ]] || fail "calibrated run" "no run file"
-grep -qa "calibration" "$tmp/run.h5" || fail "calibrated run" "no /calibration group in the file"
+[[ -s "$tmp/run.h5" ]] || fail "calibrated run: no run file"
+grep -qa "calibration" "$tmp/run.h5" || fail "calibrated run: no /calibration group in the file"
 echo "ran: calibrated run -> status $status: $(grep "calibrated Gamma" "$tmp/run.out")"
 
 # The calibrated demo at a fixed Gamma: --unset agitation.temperature (its calibration keys go
@@ -101,9 +79,9 @@ cases=$((cases + 1))
 "$bin" run "$demo" "${small[@]}" --set initial.from="$packing" --set run.steps=200 \
   --unset agitation.temperature --set agitation.Gamma=23.33 >"$tmp/fixed.out" 2>"$tmp/fixed.err"
 status=$?
-[[ $status -eq 0 ]] || fail "fixed-Gamma run" "exit status $status: $(cat "$tmp/fixed.err")"
-grep -qE "calibrating|calibrated Gamma" "$tmp/fixed.out" && fail "fixed-Gamma run" "calibrated: $(cat "$tmp/fixed.out")"
-grep -qF "temperature T" "$tmp/fixed.out" || fail "fixed-Gamma run" "no summary on stdout"
+[[ $status -eq 0 ]] || fail "fixed-Gamma run: exit status $status: $(cat "$tmp/fixed.err")"
+grep -qE "calibrating|calibrated Gamma" "$tmp/fixed.out" && fail "fixed-Gamma run: calibrated: $(cat "$tmp/fixed.out")"
+grep -qF "temperature T" "$tmp/fixed.out" || fail "fixed-Gamma run: no summary on stdout"
 echo "ran: fixed-Gamma run -> status $status"
 
 # jam on two small packings: status 0, phi_J reported and written.
@@ -111,9 +89,9 @@ cases=$((cases + 1))
 "$bin" jam "$demo" "${small[@]}" --set jam.seeds=2 --out "$tmp/jam.h5" >"$tmp/jam.out" \
   2>"$tmp/jam.err"
 status=$?
-[[ $status -eq 0 ]] || fail "jam" "exit status $status: $(cat "$tmp/jam.err")"
-grep -q "phi_J = 0\.8" "$tmp/jam.out" || fail "jam" "no phi_J = 0.8... in: $(cat "$tmp/jam.out")"
-[[ -s "$tmp/jam.h5" ]] || fail "jam" "no jam file"
+[[ $status -eq 0 ]] || fail "jam: exit status $status: $(cat "$tmp/jam.err")"
+grep -q "phi_J = 0\.8" "$tmp/jam.out" || fail "jam: no phi_J = 0.8... in: $(cat "$tmp/jam.out")"
+[[ -s "$tmp/jam.h5" ]] || fail "jam: no jam file"
 echo "ran: jam -> status $status: $(grep "phi_J =" "$tmp/jam.out")"
 
 # Bad input: status 2.

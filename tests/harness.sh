@@ -16,6 +16,30 @@ fail() {
 same_h5() {
   h5diff -c --exclude-path /timing "$1" "$2" >"$3" 2>&1 && ! grep -qi "not comparable" "$3"
 }
+# check_refusal NAME WANT STATUS NEEDLES DIR [after-progress]: a command that ran in DIR (its
+# DIR/stdout, DIR/stderr, --out DIR/x.h5) and should have been refused with status WANT: STATUS
+# is WANT, DIR/stderr is exactly one newline-terminated line holding every |-separated needle
+# (fixed strings), DIR/stdout is empty (unless after-progress: failures found while running
+# follow the progress lines), and neither DIR/x.h5 nor DIR/x.h5.partial was left.
+check_refusal() {
+  local name=$1 want=$2 status=$3 needles=$4 dir=$5 stdout=${6:-}
+  local lines needle list
+  lines=$(wc -l <"$dir/stderr")
+  [[ $status -eq $want ]] || fail "$name: exit status $status, expected $want"
+  if [[ $lines -ne 1 || $(tail -c 1 "$dir/stderr" | od -An -c | tr -d ' ') != '\n' ]]; then
+    fail "$name: stderr has $lines lines, expected exactly one"
+  fi
+  IFS='|' read -ra list <<<"$needles"
+  for needle in "${list[@]}"; do
+    grep -qF -- "$needle" "$dir/stderr" || fail "$name: stderr does not mention '$needle'"
+  done
+  if [[ $stdout != after-progress ]]; then
+    [[ -s "$dir/stdout" ]] && fail "$name: stdout not empty: $(head -c 200 "$dir/stdout")"
+  fi
+  [[ -e "$dir/x.h5" ]] && fail "$name: x.h5 left behind"
+  [[ -e "$dir/x.h5.partial" ]] && fail "$name: x.h5.partial left behind"
+  echo "ran: $name -> status $status: $(head -n 1 "$dir/stderr")"
+}
 # liquid_scene FILE: a small agitated liquid (100 disks at phi 0.52, fixed Gamma, random start)
 # without its [run] section, which the test appends.
 liquid_scene() {
