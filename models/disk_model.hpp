@@ -39,7 +39,7 @@ public:
             std::optional<NeighbourList> list)
       : Model(std::move(p), b, a), law_(law), list_(std::move(list)) {
     // The pair loop takes each disk's radius from its species block (chunk_terms).
-    if (static_cast<int>(radius_runs(particles_.radius).size()) - 1 > kMaxSpeciesBlocks)
+    if (!runs_are_species_blocks(radius_runs(particles_.radius)))
       throw std::invalid_argument("the disk model needs its radii in at most " +
                                   std::to_string(kMaxSpeciesBlocks) +
                                   " runs of equal radius (species blocks)");

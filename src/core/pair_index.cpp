@@ -76,7 +76,7 @@ void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int thre
   out.incoming.built = false;
   out.threads = threads;
   out.block_start = radius_runs(radius);
-  out.radius_by_block = static_cast<int>(out.block_start.size()) - 1 <= kMaxSpeciesBlocks;
+  out.radius_by_block = runs_are_species_blocks(out.block_start);
   if (!out.radius_by_block) out.block_start = {0, n};
   const int blocks = static_cast<int>(out.block_start.size()) - 1;
   out.block_radii = {};

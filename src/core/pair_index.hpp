@@ -147,6 +147,11 @@ void build_incoming(const OwnedRanges& r, const PairIndex& index, const Pair* pa
 
 // The starts of the runs of equal radius in index order, then radius.size().
 std::vector<int> radius_runs(const Eigen::ArrayXd& radius);
+// Whether the runs (radius_runs) are few enough to be the species blocks, whose radii the pair
+// loop takes from the blocks (BlockRadii).
+inline bool runs_are_species_blocks(const std::vector<int>& runs) {
+  return static_cast<int>(runs.size()) - 1 <= kMaxSpeciesBlocks;
+}
 // The ranges of `threads` threads for the disks of radii `radius` and their pair index.
 // O(n) for the species runs, then O(n / kDiskBlock); O(1) when `out` already holds them (the
 // same index id, radii, disk count and threads: once per list build, not once per evaluation).
