@@ -80,6 +80,9 @@ public:
   void load(const Archive& in) override {
     if (list_) list_->load(in);
   }
+  void release_buffers() override {
+    if (list_) list_->release_buffers();
+  }
 
   bool has_history() const override { return Law::has_history; }
   long neighbour_builds() const override { return list_ ? list_->builds() : 0; }
@@ -93,8 +96,9 @@ public:
     const bool rates = Law::has_history && h == 0;
     // Projected histories unless a stage evaluation asked for rates alone (models/model.hpp).
     const bool history = Law::has_history && (out.want_history || !rates);
-    resize_mapped(out.history, history ? np : 0); // grows after a list build: src/core/prefault.hpp
-    resize_mapped(out.slip_rate, rates ? np : 0);
+    // Every pair's history and slip rate is written (chunk_terms), so nothing is kept on growth.
+    resize_for_overwrite(out.history, history ? np : 0);
+    resize_for_overwrite(out.slip_rate, rates ? np : 0);
     // The state's index when built for its pairs (O(1) to check), else one of our own.
     const PairIndex* index = &state.pair_index;
     if (!index->matches(n, state.pairs)) {

@@ -142,6 +142,10 @@ public:
   // restores it.
   virtual void save(Archive& out) const = 0;
   virtual void load(const Archive& in) = 0;
+  // Frees the buffers the model keeps between neighbour-list builds (the next build maps them
+  // anew), before a checkpoint or the run file's end, whose copies would add to them (README
+  // "Memory"). Changes no result.
+  virtual void release_buffers() {}
 
   const Particles& particles() const { return particles_; }
   const Box& box() const { return box_; }

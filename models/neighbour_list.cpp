@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace granudiff {
 
@@ -37,23 +38,30 @@ bool NeighbourList::refresh_counted(State& state, const Eigen::ArrayXd& radius, 
 }
 
 void NeighbourList::rebuild(State& state, const Eigen::ArrayXd& radius, bool keep_history) {
-  std::vector<Pair> fresh = find_pairs(state.position, radius);
+  std::vector<Pair>& fresh = spare_pairs_;
+  const bool indexed = state.pair_index.matches(state.size(), state.pairs);
+  find_pairs(state.position, radius, indexed ? state.pair_index.row_start : no_rows_, fresh);
   if (keep_history) {
     // Both lists are sorted by (i, j): each new pair takes the old pair's history (0 for a pair
     // not listed before), by a merge over contiguous ranges of the new list, one per thread, each
     // from the first old pair not before its first (a binary search): the same on any split.
-    std::vector<double> history = mapped_vector(fresh.size(), 0.0);
+    std::vector<double>& history = spare_history_;
+    resize_for_overwrite(history, fresh.size());
     const std::vector<Pair>& old_pairs = state.pairs.list();
     const bool had = state.history.size() == old_pairs.size();
     const auto before = [](const Pair& a, const Pair& b) {
       return a.i < b.i || (a.i == b.i && a.j < b.j);
     };
     const long np = static_cast<long>(fresh.size());
-    const int parts = had && runs_threaded(np) ? thread_count() : 1;
+    const int parts = runs_threaded(np) ? thread_count() : 1;
     for_each_part(parts, [&](int part) {
       const std::size_t k0 = static_cast<std::size_t>(np * part / parts);
       const std::size_t k1 = static_cast<std::size_t>(np * (part + 1) / parts);
-      if (!had || k0 == k1) return;
+      if (!had) {
+        std::fill(history.begin() + k0, history.begin() + k1, 0.0);
+        return;
+      }
+      if (k0 == k1) return;
       std::size_t old = static_cast<std::size_t>(
           std::lower_bound(old_pairs.begin(), old_pairs.end(), fresh[k0], before) -
           old_pairs.begin());
@@ -61,20 +69,22 @@ void NeighbourList::rebuild(State& state, const Eigen::ArrayXd& radius, bool kee
         const Pair& p = fresh[k];
         while (old < old_pairs.size() && before(old_pairs[old], p))
           ++old;
-        if (old < old_pairs.size() && old_pairs[old].i == p.i && old_pairs[old].j == p.j)
-          history[k] = state.history[old];
+        const bool listed =
+            old < old_pairs.size() && old_pairs[old].i == p.i && old_pairs[old].j == p.j;
+        history[k] = listed ? state.history[old] : 0.0;
       }
     });
-    state.history = std::move(history);
+    state.history.swap(history); // the old history: the next build's buffer
   }
-  state.pairs = std::move(fresh);
+  spare_pairs_ = state.pairs.exchange(std::move(fresh)); // the old list: the next build's buffer
   build_pair_index(state.pairs, state.position, box_, images_hold(), state.pair_index);
   reference_ = state.position;
   ++builds_;
 }
 
-std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
-                                            const Eigen::ArrayXd& radius) const {
+void NeighbourList::find_pairs(const Eigen::Array2Xd& position, const Eigen::ArrayXd& radius,
+                               const std::vector<std::int32_t>& previous_rows,
+                               std::vector<Pair>& out) {
   // A blow-up between two stability checks reaches the list first: non-finite positions have no
   // cell (indexing one would be undefined behaviour), so stop here as the check would.
   if (!position.allFinite())
@@ -95,30 +105,34 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
   // Open scenes can spread far: keep the grid O(N) by coarsening (cells only grow).
   while (static_cast<long>(ncx) * ncy > 4L * n + 16)
     ncx = std::max(1, ncx / 2), ncy = std::max(1, ncy / 2);
-  auto cell_of = [&](int i, int& cx, int& cy) {
-    const double x = box_.periodic ? wrap(position(0, i), wx) : position(0, i) - x0;
-    const double y = box_.periodic ? wrap(position(1, i), wy) : position(1, i) - y0;
+  const bool periodic = box_.periodic;
+  auto cell_of = [&, periodic](int i, int& cx, int& cy) {
+    const double x = periodic ? wrap(position(0, i), wx) : position(0, i) - x0;
+    const double y = periodic ? wrap(position(1, i), wy) : position(1, i) - y0;
     cx = std::min(ncx - 1, static_cast<int>(x / wx * ncx));
     cy = std::min(ncy - 1, static_cast<int>(y / wy * ncy));
   };
-
-  // Counting sort of disks into cells (this and every array below allocated anew at each build,
-  // its pages mapped at once: src/core/prefault.hpp).
-  std::vector<int> cell = mapped_vector(n, 0), start = mapped_vector(ncx * ncy + 1, 0);
-  std::vector<int> members = mapped_vector(n, 0);
-  for (int i = 0; i < n; ++i) {
+  const auto cell_index = [&](int i) {
     int cx, cy;
     cell_of(i, cx, cy);
-    cell[i] = cx + ncx * cy;
-    ++start[cell[i] + 1];
-  }
-  for (int c = 0; c < ncx * ncy; ++c)
+    return cx + ncx * cy;
+  };
+
+  // Counting sort of disks into cells: cell c's disks are members[start[c] .. start[c + 1]).
+  const int cells = ncx * ncy;
+  std::vector<int>& start = cell_start_;
+  std::vector<int>& members = members_;
+  start.assign(cells + 1, 0);
+  resize_for_overwrite(members, n);
+  for (int i = 0; i < n; ++i)
+    ++start[cell_index(i) + 1];
+  for (int c = 0; c < cells; ++c)
     start[c + 1] += start[c];
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int i = 0; i < n; ++i)
-      members[fill[cell[i]]++] = i;
-  }
+  for (int i = 0; i < n; ++i) // start[c] moves on to start[c + 1] ...
+    members[start[cell_index(i)]++] = i;
+  for (int c = cells - 1; c > 0; --c) // ... and back
+    start[c] = start[c - 1];
+  start[0] = 0;
 
   // Neighbouring cell indices along one axis, without repeats (a periodic axis with fewer
   // than three cells would otherwise visit a cell twice).
@@ -136,24 +150,48 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
   };
 
   // The disks in contiguous ranges of i, one per thread, whose lists are joined in order: the
-  // list is the same, sorted by (i, j), on any thread count.
+  // list is the same, sorted by (i, j), on any thread count. Part p is written into `out` from
+  // base[p], with room for the previous list's pairs of its disks and 1/16 more (3 a disk
+  // without a previous list); a part that outgrows its room goes on in a vector of its own.
+  // The parts are then moved down to follow each other, in `out` alone (README "Memory").
   const int ranges = runs_threaded(n) ? thread_count() : 1;
-  std::vector<std::vector<Pair>> parts(ranges);
+  const auto first_of = [n, ranges](int part) {
+    return static_cast<int>(static_cast<long>(n) * part / ranges);
+  };
+  const bool had = static_cast<int>(previous_rows.size()) == n + 1;
+  std::vector<std::size_t> base(ranges + 1, 0), found(ranges, 0);
+  for (int part = 0; part < ranges; ++part) {
+    const int d0 = first_of(part), d1 = first_of(part + 1);
+    const std::size_t expect =
+        had ? std::size_t(previous_rows[d1] - previous_rows[d0]) : std::size_t(3) * (d1 - d0);
+    base[part + 1] = base[part] + expect + expect / 16 + 64;
+  }
+  if (out.capacity() < base[ranges]) { // the old buffer freed first: never both held
+    std::vector<Pair>().swap(out);
+    reserve_mapped(out, base[ranges]);
+  }
+  out.resize(base[ranges]); // writes only what lies past the buffer's last list
+  std::vector<std::vector<Pair>> beyond(ranges);
   // Disk i's candidates are the disks of its cell and the neighbouring ones; each is written
   // into `partners` and counted when listed (no branch on the test, which is a coin toss).
   const double* x = position.data();
   const double* rad = radius.data();
   const double skin = skin_, lx = box_.lx, ly = box_.ly;
-  const bool periodic = box_.periodic;
-  const auto find_range = [&, x, rad, skin, lx, ly, periodic](int part) {
-    // Part 0 becomes the list: it is reserved for the whole of it (the other parts are appended).
-    std::vector<Pair>& pairs = parts[part];
-    reserve_mapped(pairs, static_cast<std::size_t>(3) * n / (part == 0 ? 1 : ranges) + 16);
+  Pair* list = out.data();
+  const auto find_range = [&, x, rad, skin, lx, ly, periodic, list](int part) {
+    Pair* const slot = list + base[part];
+    const std::size_t room = base[part + 1] - base[part];
+    std::size_t written = 0;
+    const auto add = [&](Pair p) {
+      if (written < room)
+        slot[written++] = p;
+      else
+        beyond[part].push_back(p);
+    };
     std::vector<int> partners(64);
-    const int first = static_cast<int>(static_cast<long>(n) * part / ranges);
-    const int last = static_cast<int>(static_cast<long>(n) * (part + 1) / ranges);
-    for (int i = first; i < last; ++i) {
-      const int cx = cell[i] % ncx, cy = cell[i] / ncx;
+    for (int i = first_of(part); i < first_of(part + 1); ++i) {
+      int cx, cy;
+      cell_of(i, cx, cy);
       int xs[3], ys[3];
       const int nxs = axis_neighbours(cx, ncx, periodic, xs);
       const int nys = axis_neighbours(cy, ncy, periodic, ys);
@@ -187,14 +225,28 @@ std::vector<Pair> NeighbourList::find_pairs(const Eigen::Array2Xd& position,
       }
       std::sort(partners.begin(), partners.begin() + count);
       for (int q = 0; q < count; ++q)
-        pairs.push_back({i, partners[q]});
+        add({i, partners[q]});
     }
+    found[part] = written;
   };
   for_each_part(ranges, find_range);
-  std::vector<Pair> pairs = std::move(parts[0]); // one thread: the list itself, no copy
-  for (std::size_t part = 1; part < parts.size(); ++part)
-    pairs.insert(pairs.end(), parts[part].begin(), parts[part].end());
-  return pairs;
+  const bool outgrown =
+      std::any_of(beyond.begin(), beyond.end(), [](const auto& b) { return !b.empty(); });
+  if (outgrown) { // rare: joined in a new buffer
+    std::vector<Pair> joined;
+    for (int part = 0; part < ranges; ++part) {
+      joined.insert(joined.end(), list + base[part], list + base[part] + found[part]);
+      joined.insert(joined.end(), beyond[part].begin(), beyond[part].end());
+    }
+    out.swap(joined);
+    return;
+  }
+  std::size_t end = found[0];
+  for (int part = 1; part < ranges; ++part) {
+    std::memmove(list + end, list + base[part], found[part] * sizeof(Pair));
+    end += found[part];
+  }
+  out.resize(end);
 }
 
 } // namespace granudiff

@@ -79,14 +79,31 @@ public:
     builds_ = in.get_int("list_builds");
   }
 
+  // Frees the buffers kept from build to build (Model::release_buffers).
+  void release_buffers() {
+    std::vector<int>().swap(cell_start_), std::vector<int>().swap(members_);
+    std::vector<Pair>().swap(spare_pairs_), std::vector<double>().swap(spare_history_);
+  }
+
 private:
-  std::vector<Pair> find_pairs(const Eigen::Array2Xd& position, const Eigen::ArrayXd& radius) const;
+  // The list for these positions into `out` (its buffer reused); `previous_rows`: the row starts
+  // of the list it replaces (empty: none), which size its parts.
+  void find_pairs(const Eigen::Array2Xd& position, const Eigen::ArrayXd& radius,
+                  const std::vector<std::int32_t>& previous_rows, std::vector<Pair>& out);
 
   Box box_;
   double skin_;
   double max_radius_;
   Eigen::Array2Xd reference_; // positions at the last build
   long builds_ = 0;
+  // Buffers kept from one build to the next, so that a build maps no new memory (a fresh
+  // buffer costs a page fault or a mapping call per page and an unmapping, serial): the cell
+  // sort's, and the list and history the last build replaced (the next build's output).
+  // README "Memory".
+  std::vector<int> cell_start_, members_;
+  std::vector<Pair> spare_pairs_;
+  std::vector<double> spare_history_;
+  static inline const std::vector<std::int32_t> no_rows_{};
 };
 
 } // namespace granudiff

@@ -93,6 +93,57 @@ struct Config {
 
 } // namespace
 
+// A rebuild writes its list into the buffer of the list it replaced, each thread's part sized
+// by the previous list's pairs of its disks (models/neighbour_list.cpp): a denser state (the
+// same disks squeezed to 60% of the box, over twice the pairs) outgrows every part's room, a
+// sparser one leaves room over, and a rebuild at the same positions fits exactly. Reference:
+// brute force, exact equality, on 1, 2 and 3 threads, with the histories carried over (each
+// pair kept keeps its value, a new pair has 0).
+TEST_CASE("neighbour list: rebuilds into the replaced list's buffers equal the brute-force search "
+          "when the list grows, shrinks or stays",
+          "[neighbours][threads]") {
+  const double skin = 0.3;
+  const int threads = GENERATE(1, 2, 3);
+  CAPTURE(threads);
+  omp_set_num_threads(threads);
+  std::mt19937_64 rng(777);
+  const int n = 2000;
+  const Box box{60, 60, false};
+  const Eigen::ArrayXd r = binary_radii(n);
+  State s;
+  s.position = random_positions(n, 0, box.lx, 0, box.ly, rng);
+  const Eigen::Array2Xd loose = s.position;
+  NeighbourList list(box, r, skin);
+  list.rebuild(s, r, true);
+  for (std::size_t k = 0; k < s.history.size(); ++k)
+    s.history[k] = 1.0 + static_cast<double>(s.pairs[k].i) + 1e-4 * s.pairs[k].j;
+  std::vector<std::size_t> sizes{s.pairs.size()};
+  for (const double squeeze : {0.6, 0.6, 1.0}) {
+    CAPTURE(squeeze);
+    const std::vector<Pair> old = s.pairs;
+    const std::vector<double> old_history = s.history;
+    s.position = loose * squeeze;
+    list.rebuild(s, r, true);
+    CHECK(plain(s.pairs) == brute_pairs(box, r, s.position, skin));
+    REQUIRE(s.history.size() == s.pairs.size());
+    std::size_t o = 0, wrong = 0;
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+      const Pair p = s.pairs[k];
+      while (o < old.size() && (old[o].i < p.i || (old[o].i == p.i && old[o].j < p.j)))
+        ++o;
+      const bool kept = o < old.size() && old[o].i == p.i && old[o].j == p.j;
+      wrong += s.history[k] != (kept ? old_history[o] : 0.0);
+    }
+    CHECK(wrong == 0);
+    sizes.push_back(s.pairs.size());
+  }
+  CAPTURE(sizes);
+  CHECK(sizes[1] > 2 * sizes[0]); // outgrew its room
+  CHECK(sizes[2] == sizes[1]);
+  CHECK(sizes[3] == sizes[0]);
+  omp_set_num_threads(1);
+}
+
 // Periodic boxes from 2 cells wide (side 3.5 < 3 * (2 R_large + skin) = 5.1, still above the
 // scene's minimum-image limit 3.4) to many cells, and open scenes, including a sparse one whose
 // cell grid is coarsened. Reference: brute force, exact equality.

@@ -1,8 +1,8 @@
 // The pair list's identity (src/core/pair_list.hpp) and the index built for it
 // (src/core/pair_index.hpp): a replaced pair list is never summed with a stale index.
 //
-// References: the index is checked against the definition (the pairs of each disk, in increasing
-// pair order, found by scanning the list); the forces of a state whose pairs were replaced are
+// References: the index is checked against the definition (the pairs of each disk as i, and the
+// count as j, found by scanning the list); the forces of a state whose pairs were replaced are
 // checked against the one-thread evaluation, which sums pair by pair in list order and reads no
 // per-disk index, exactly (the same additions in the same order); the image shifts against the
 // minimum image of the positions (exact: the same expression), also at the largest image count
@@ -69,15 +69,15 @@ TEST_CASE("pair index: definition, image shifts and ties to the list and box", "
   REQUIRE(index.matches(n, pairs));
   for (int d = 0; d < n; ++d) {
     std::vector<int> expected, got;
-    for (std::size_t k = 0; k < pairs.size(); ++k)
-      if (pairs[k].j == d) expected.push_back(static_cast<int>(k));
-    for (std::size_t k = 0; k < pairs.size(); ++k)
+    int as_j = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
       if (pairs[k].i == d) expected.push_back(static_cast<int>(k));
-    for (int c = index.column_start[d]; c < index.column_start[d + 1]; ++c)
-      got.push_back(index.column_pair[c]);
+      as_j += pairs[k].j == d;
+    }
     for (int k = index.row_start[d]; k < index.row_start[d + 1]; ++k)
       got.push_back(k);
     CHECK(got == expected);
+    CHECK(index.column_start[d + 1] - index.column_start[d] == as_j);
   }
   check_stored_images(pairs, x, box, index);
   for (const Pair& p : pairs) {
@@ -238,6 +238,58 @@ TEST_CASE("owned ranges: per species block, block boundaries, balanced by pair e
         CHECK((r.start(b, t) - m0) % kDiskBlock == 0);
         const double share = double(entries(m0, m1)) / threads;
         CHECK(std::abs(entries(r.start(b, t), r.start(b, t + 1)) - share) <= block_max);
+      }
+    }
+  }
+}
+
+// Reference: the definition of the incoming lists (src/core/pair_index.hpp, IncomingPairs), by a
+// scan of the whole list: for thread t and block s, the pairs (i, d) with d one of t's disks and
+// i among the disks between t's segment in block s - 1 (or 0) and its segment in block s, in
+// increasing pair order. The list joins disks across blocks and segments (j up to 300 past i).
+TEST_CASE("incoming pairs: each thread's pairs from the other threads' disks, by gap, in order",
+          "[pairs][threads]") {
+  const int n = 1024, m = 500;
+  std::vector<Pair> list;
+  std::mt19937 rng(7);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < std::min(n, i + 300); ++j)
+      if (rng() % 40 == 0) list.push_back({i, j});
+  const PairList pairs(list);
+  PairIndex index;
+  build_pair_index(pairs, Eigen::Array2Xd::Zero(2, n), Box{1e3, 1e3, false}, false, index);
+  Eigen::ArrayXd radius = Eigen::ArrayXd::Constant(n, 0.7);
+  radius.head(m) = 0.5;
+  for (int threads = 2; threads <= 4; ++threads) {
+    CAPTURE(threads);
+    OwnedRanges r;
+    owned_ranges(index, radius, threads, r);
+    const int blocks = static_cast<int>(r.block_start.size()) - 1;
+    REQUIRE(blocks == 2);
+    r.incoming.ids.resize(threads);
+    r.incoming.starts.resize(threads);
+    for (int t = 0; t < threads; ++t) {
+      CAPTURE(t);
+      build_incoming(r, index, pairs.data(), t, r.incoming);
+      const auto mine = [&](int d) {
+        for (int b = 0; b < blocks; ++b)
+          if (r.start(b, t) <= d && d < r.start(b, t + 1)) return true;
+        return false;
+      };
+      int from = 0;
+      REQUIRE(r.incoming.starts[t].size() == std::size_t(blocks + 1));
+      for (int s = 0; s < blocks; ++s) {
+        CAPTURE(s);
+        std::vector<std::int32_t> expected;
+        for (std::size_t k = 0; k < pairs.size(); ++k)
+          if (pairs[k].i >= from && pairs[k].i < r.start(s, t) && mine(pairs[k].j))
+            expected.push_back(static_cast<std::int32_t>(k));
+        const std::vector<std::int32_t> got(r.incoming.ids[t].begin() + r.incoming.starts[t][s],
+                                            r.incoming.ids[t].begin() +
+                                                r.incoming.starts[t][s + 1]);
+        CHECK(got == expected);
+        if (s > 0 || t > 0) CHECK_FALSE(expected.empty()); // not a vacuous case
+        from = r.start(s, t + 1);
       }
     }
   }

@@ -119,20 +119,21 @@ TEST_CASE("prefault backs the whole 2 MiB pages of its range with huge pages (sm
   munmap(map, 5 * huge);
 }
 
-TEST_CASE("resize_mapped keeps the contents when it grows a vector (exact), and its buffer when "
-          "the size fits",
+// Reference: the contract of resize_for_overwrite, checked on the vector itself: growing past
+// the capacity gives room for n + n / 16; a size within the capacity keeps the buffer (no new
+// mapping at the next list build).
+TEST_CASE("resize_for_overwrite: room for 1/16 more when it grows, and the same buffer when the "
+          "size fits",
           "[prefault]") {
-  std::vector<double> v(1000);
-  for (std::size_t k = 0; k < v.size(); ++k)
-    v[k] = 0.5 * static_cast<double>(k);
-  resize_mapped(v, 200000);
-  REQUIRE(v.size() == 200000);
-  std::size_t wrong = 0;
-  for (std::size_t k = 0; k < v.size(); ++k)
-    wrong += v[k] != (k < 1000 ? 0.5 * static_cast<double>(k) : 0.0);
-  CHECK(wrong == 0);
+  std::vector<double> v(1000, 1.0);
+  const std::size_t n = 300000;
+  resize_for_overwrite(v, n);
+  REQUIRE(v.size() == n);
+  CHECK(v.capacity() == n + n / 16);
   const double* buffer = v.data();
-  resize_mapped(v, 150000);
-  CHECK(v.size() == 150000);
+  resize_for_overwrite(v, n + n / 16);
+  CHECK(v.data() == buffer);
+  resize_for_overwrite(v, 1000);
+  CHECK(v.size() == 1000);
   CHECK(v.data() == buffer);
 }

@@ -19,16 +19,10 @@ void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, co
     index.row_start[d + 1] += index.row_start[d];
     index.column_start[d + 1] += index.column_start[d];
   }
-  resize_mapped(index.column_pair, pairs.size()); // grows after a list build
-  std::vector<std::int32_t> fill; // anew at each list build: its pages mapped at once
-  reserve_mapped(fill, n);
-  fill.assign(index.column_start.begin(), index.column_start.end() - 1);
-  for (std::size_t k = 0; k < pairs.size(); ++k) // increasing k: each column stays sorted
-    index.column_pair[fill[pairs[k].j]++] = static_cast<std::int32_t>(k);
 
   index.image.clear();
   if (images_valid && box.periodic) {
-    resize_mapped(index.image, 2 * pairs.size());
+    resize_for_overwrite(index.image, 2 * pairs.size()); // every pair's, or cleared below
     const double inv_lx = 1 / box.lx, inv_ly = 1 / box.ly;
     constexpr double limit = std::numeric_limits<std::int16_t>::max();
     // Each pair on its own, over contiguous ranges of the list, one per thread.
@@ -110,17 +104,11 @@ void build_incoming(const OwnedRanges& r, const PairIndex& index, const Pair* pa
   starts.assign(1, 0);
   int foreign = 0; // start of the disks since t's last segment
   for (int s = 0; s < blocks; ++s) {
-    const int a = foreign, b = r.start(s, t);
-    if (a < b)
-      for (int s2 = 0; s2 < blocks; ++s2)
-        for (int d = std::max(a, r.start(s2, t)); d < r.start(s2, t + 1); ++d)
-          for (int e = index.column_start[d]; e < index.column_start[d + 1]; ++e) {
-            const std::int32_t k = index.column_pair[e];
-            const int i = pairs[k].i;
-            if (i < a) continue;
-            if (i >= b) break; // column entries increase in pair order, hence in i
-            ids.push_back(k);
-          }
+    // The rows of the other threads' disks [foreign, t's segment in block s): contiguous pairs,
+    // in increasing pair order.
+    for (int k = index.row_start[foreign]; k < index.row_start[std::max(foreign, r.start(s, t))];
+         ++k)
+      if (r.owns(t, pairs[k].j)) ids.push_back(k);
     starts.push_back(static_cast<std::int32_t>(ids.size()));
     foreign = r.start(s, t + 1);
   }

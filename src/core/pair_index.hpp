@@ -1,12 +1,10 @@
 #pragma once
 // What the pair loop reads besides the pairs, built with a pair list sorted by (i, j):
-//  - the per-disk index: the pairs that involve disk d, in increasing pair order. Forces are
-//    summed per disk by walking it (on several threads), so the sum order is that of the list
-//    and never depends on how many threads computed the pair terms.
-//      as i: pairs[row_start[d] .. row_start[d + 1])          (contiguous, the list is sorted by i)
-//      as j: pairs[column_pair[c]], c in [column_start[d], column_start[d + 1])   (increasing)
-//    Every pair with j == d comes before every pair with i == d (i < j), so "the j entries, then
-//    the i entries" is increasing pair order.
+//  - the per-disk counts: disk d's pairs as i are pairs[row_start[d] .. row_start[d + 1])
+//    (contiguous, the list is sorted by i); column_start[d + 1] - column_start[d] pairs have
+//    j == d. Forces are summed per disk in increasing pair order, so the sum never depends on
+//    how many threads computed the pair terms; every pair with j == d comes before every pair
+//    with i == d (i < j), so "the j pairs, then the i pairs" is increasing pair order.
 //  - in a periodic box, each pair's image shift: x_i - x_j - image[k] is the minimum-image
 //    separation. Positions are unwrapped and no disk moves more than skin / 2 between two builds
 //    of the list, so a listed pair's separation stays below 2 R_max + 2 skin; while that is
@@ -28,9 +26,8 @@
 namespace granudiff {
 
 struct PairIndex {
-  std::vector<std::int32_t> row_start;    // n + 1
-  std::vector<std::int32_t> column_start; // n + 1
-  std::vector<std::int32_t> column_pair;  // one per pair
+  std::vector<std::int32_t> row_start;    // n + 1: pairs with i < d
+  std::vector<std::int32_t> column_start; // n + 1: pairs with j < d
   std::vector<std::int16_t> image;        // 2 per pair (x, y image counts); empty: none stored
   double image_lx = 0, image_ly = 0;      // the box the shifts are for
   std::uint64_t pairs_id = 0;             // PairList::id() of the pairs it was built for
@@ -38,7 +35,7 @@ struct PairIndex {
   // True when built for these pairs over n disks (O(1)).
   bool matches(int n, const PairList& pairs) const {
     return pairs_id == pairs.id() && static_cast<int>(row_start.size()) == n + 1 &&
-           column_pair.size() == pairs.size();
+           static_cast<std::size_t>(row_start.back()) == pairs.size();
   }
   // The shifts of pair k (meaningful when has_images): box length times image count.
   double shift_x(std::size_t k) const { return image_lx * image[2 * k]; }
@@ -66,10 +63,10 @@ inline constexpr int kMaxSpeciesBlocks = 4;
 // The pairs each thread computes again for its own disks (models/disk_model.hpp,
 // evaluate_owned): for thread t and species block s, the pairs (i, d) with d one of t's disks and
 // i in the other threads' disks between t's segment in block s - 1 (or 0) and its segment in
-// block s, in the order the pair loop applies them (d's blocks and disks increasing, each d's
-// pairs in increasing order). Found by a walk of the index's columns once per list build instead
-// of once per evaluation. Held by the ranges they belong to, which owned_ranges marks unbuilt
-// whenever it recomputes them; each thread builds and reads its own lists.
+// block s, in increasing pair order (so each d receives its terms in increasing pair order).
+// Found by a walk of those disks' rows once per list build instead of once per evaluation. Held by
+// the ranges they belong to, which owned_ranges marks unbuilt whenever it recomputes them; each
+// thread builds and reads its own lists.
 struct IncomingPairs {
   std::vector<std::vector<std::int32_t>> ids;    // per thread: pair ids, gap after gap
   std::vector<std::vector<std::int32_t>> starts; // per thread: blocks + 1 offsets into ids
@@ -104,6 +101,12 @@ struct OwnedRanges {
   int disks = -1;
   IncomingPairs incoming; // built by the pair loop on its first evaluation with these ranges
   int start(int b, int t) const { return bounds[b * (threads + 1) + t]; }
+  // Whether thread t owns disk d.
+  bool owns(int t, int d) const {
+    for (int b = 0; b + 1 < static_cast<int>(block_start.size()); ++b)
+      if (start(b, t) <= d && d < start(b, t + 1)) return true;
+    return false;
+  }
   // The virial slot of the kDiskBlock disks from q0 in block b, and the number of slots.
   int sum_slot(int b, int q0) const {
     int slot = 0;
@@ -140,8 +143,8 @@ template <class Body> inline void for_owned_disks(const OwnedRanges& r, int n, B
   });
 }
 
-// Thread t's lists of `out` for the ranges `r` of `index` over `pairs` (O(t's column entries x
-// blocks)); the caller has sized out.ids and out.starts to r.threads.
+// Thread t's lists of `out` for the ranges `r` of `index` over `pairs` (O(the other threads'
+// pairs as i x blocks)); the caller has sized out.ids and out.starts to r.threads.
 void build_incoming(const OwnedRanges& r, const PairIndex& index, const Pair* pairs, int t,
                     IncomingPairs& out);
 
@@ -161,7 +164,7 @@ void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int thre
 // Builds `index` for `pairs` (sorted by (i, j), i < j) over the disks at `position`.
 // `images_valid`: the box is periodic and large enough that the shifts hold until the next list
 // build (the caller knows the skin); then the shifts are stored, else `image` is left empty.
-// O(n + pairs), serial: it runs once per list rebuild.
+// O(n + pairs), the counts serial: it runs once per list rebuild, in the buffers it had.
 void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, const Box& box,
                       bool images_valid, PairIndex& index);
 

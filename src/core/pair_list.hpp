@@ -44,6 +44,13 @@ public:
   }
 
   // Changes (each gives a new id).
+  // Takes `pairs` as the list and returns the vector of the list it replaces (its buffer, for
+  // a caller that reuses it).
+  std::vector<Pair> exchange(std::vector<Pair> pairs) {
+    pairs_.swap(pairs);
+    id_ = next_id();
+    return pairs;
+  }
   void push_back(const Pair& p) {
     pairs_.push_back(p);
     id_ = next_id();

@@ -3,9 +3,9 @@
 // mmap (M_MMAP_THRESHOLD, src/cli/main.cpp), and its first write costs a page fault per 4 KiB
 // page: 8 us each in the virtual machine of the bench, where one madvise(MADV_POPULATE_WRITE)
 // maps the same pages at 0.4 to 0.7 us each (studies/bench/PROFILE.md, "Round ten"). For the
-// arrays of a neighbour-list rebuild, allocated anew each time. Contents are unchanged; smaller
-// buffers (from the heap, mostly mapped already), and kernels without the call (before Linux
-// 5.14), fault page by page as before.
+// arrays of a neighbour-list rebuild, when they outgrow the buffers they keep. Contents are
+// unchanged; smaller buffers (from the heap, mostly mapped already), and kernels without the
+// call (before Linux 5.14), fault page by page as before.
 #include <cstddef>
 #include <vector>
 
@@ -24,14 +24,15 @@ template <class T> void reserve_mapped(std::vector<T>& v, std::size_t n) {
   prefault(v.data(), v.capacity() * sizeof(T));
 }
 
-// v.resize(n); when that outgrows its capacity, the new buffer's pages are mapped before the
-// contents are copied in.
-template <class T> void resize_mapped(std::vector<T>& v, std::size_t n) {
+// v.resize(n) for a caller that overwrites every element. When that outgrows its capacity, the
+// old buffer is freed first (the two are never held together: the peak memory) and the new one
+// has room for n + n / 16 (a list a few pairs longer at the next build fits), its first n
+// elements' pages mapped; nothing is copied. Else the buffer it has.
+template <class T> void resize_for_overwrite(std::vector<T>& v, std::size_t n) {
   if (n > v.capacity()) {
-    std::vector<T> grown;
-    reserve_mapped(grown, n);
-    grown.assign(v.begin(), v.end());
-    v.swap(grown);
+    std::vector<T>().swap(v);
+    v.reserve(n + n / 16);
+    prefault(v.data(), n * sizeof(T));
   }
   v.resize(n);
 }

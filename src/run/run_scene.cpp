@@ -367,6 +367,7 @@ std::string Runner::continue_advice(double dt) const {
 
 void Runner::save_checkpoint() {
   close_stage_clock();
+  sim_.model->release_buffers(); // the peak memory: README "Memory"
   checkpoint_stage_ = stage_;
   checkpoint_step_ = sim_.state.step;
   // Part by part, each freed once written (CheckpointWriter: the peak memory).
