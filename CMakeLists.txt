@@ -103,6 +103,9 @@ target_link_libraries(bandwidth PRIVATE OpenMP::OpenMP_CXX)
 add_executable(core_latency studies/bench/core_latency.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(core_latency PRIVATE OpenMP::OpenMP_CXX Threads::Threads)
+# What the pair loop's gathers cost by themselves, in two layouts (the same PROFILE.md).
+add_executable(gather_layout studies/bench/gather_layout.cpp)
+target_link_libraries(gather_layout PRIVATE hdf5::hdf5)
 
 # cmake --install build --prefix P: the binary into P/bin and, once there are any, the plotting
 # scripts of studies/plots/ into P/share/granudiff/plots.

@@ -112,24 +112,26 @@ void NeighbourList::find_pairs(const Eigen::Array2Xd& position, const Eigen::Arr
     cx = std::min(ncx - 1, static_cast<int>(x / wx * ncx));
     cy = std::min(ncy - 1, static_cast<int>(y / wy * ncy));
   };
-  const auto cell_index = [&](int i) {
-    int cx, cy;
-    cell_of(i, cx, cy);
-    return cx + ncx * cy;
-  };
 
-  // Counting sort of disks into cells: cell c's disks are members[start[c] .. start[c + 1]).
+  // Counting sort of disks into cells: cell[i] is disk i's, and cell c's disks are
+  // members[start[c] .. start[c + 1]).
   const int cells = ncx * ncy;
+  std::vector<int>& cell = cell_;
   std::vector<int>& start = cell_start_;
   std::vector<int>& members = members_;
-  start.assign(cells + 1, 0);
+  resize_for_overwrite(cell, n);
   resize_for_overwrite(members, n);
-  for (int i = 0; i < n; ++i)
-    ++start[cell_index(i) + 1];
+  start.assign(cells + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    int cx, cy;
+    cell_of(i, cx, cy);
+    cell[i] = cx + ncx * cy;
+    ++start[cell[i] + 1];
+  }
   for (int c = 0; c < cells; ++c)
     start[c + 1] += start[c];
   for (int i = 0; i < n; ++i) // start[c] moves on to start[c + 1] ...
-    members[start[cell_index(i)]++] = i;
+    members[start[cell[i]]++] = i;
   for (int c = cells - 1; c > 0; --c) // ... and back
     start[c] = start[c - 1];
   start[0] = 0;
@@ -190,8 +192,7 @@ void NeighbourList::find_pairs(const Eigen::Array2Xd& position, const Eigen::Arr
     };
     std::vector<int> partners(64);
     for (int i = first_of(part); i < first_of(part + 1); ++i) {
-      int cx, cy;
-      cell_of(i, cx, cy);
+      const int cx = cell[i] % ncx, cy = cell[i] / ncx;
       int xs[3], ys[3];
       const int nxs = axis_neighbours(cx, ncx, periodic, xs);
       const int nys = axis_neighbours(cy, ncy, periodic, ys);

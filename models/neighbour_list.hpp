@@ -81,7 +81,8 @@ public:
 
   // Frees the buffers kept from build to build (Model::release_buffers).
   void release_buffers() {
-    std::vector<int>().swap(cell_start_), std::vector<int>().swap(members_);
+    std::vector<int>().swap(cell_), std::vector<int>().swap(cell_start_);
+    std::vector<int>().swap(members_);
     std::vector<Pair>().swap(spare_pairs_), std::vector<double>().swap(spare_history_);
   }
 
@@ -100,7 +101,7 @@ private:
   // buffer costs a page fault or a mapping call per page and an unmapping, serial): the cell
   // sort's, and the list and history the last build replaced (the next build's output).
   // README "Memory".
-  std::vector<int> cell_start_, members_;
+  std::vector<int> cell_, cell_start_, members_;
   std::vector<Pair> spare_pairs_;
   std::vector<double> spare_history_;
   static inline const std::vector<std::int32_t> no_rows_{};
