@@ -409,9 +409,8 @@ private:
           own |= unsigned(j) - first[b] < length[b];
         return own;
       };
-      if (threads > 1) {
-#pragma omp barrier
-      }
+      // No barrier: a thread writes only its own disks' forces and sums and reads no other
+      // thread's writes (the pairs, the index and the disks' state are read-only here).
       // The pairs (i, d) of own disks d with i in the other threads' disks before block s's
       // segment (in.ids[t], built once per list build by build_incoming, in increasing pair
       // order per disk d), in chunks.
