@@ -40,7 +40,7 @@ bool NeighbourList::refresh_counted(State& state, const Eigen::ArrayXd& radius, 
 void NeighbourList::rebuild(State& state, const Eigen::ArrayXd& radius, bool keep_history) {
   std::vector<Pair>& fresh = spare_pairs_;
   const bool indexed = state.pair_index.matches(state.size(), state.pairs);
-  find_pairs(state.position, radius, indexed ? state.pair_index.row_start : no_rows_, fresh);
+  find_pairs(state.position, radius, indexed ? state.pair_index.row_start.data() : nullptr, fresh);
   if (keep_history) {
     // Both lists are sorted by (i, j): each new pair takes the old pair's history (0 for a pair
     // not listed before), by a merge over contiguous ranges of the new list, one per thread, each
@@ -83,8 +83,7 @@ void NeighbourList::rebuild(State& state, const Eigen::ArrayXd& radius, bool kee
 }
 
 void NeighbourList::find_pairs(const Eigen::Array2Xd& position, const Eigen::ArrayXd& radius,
-                               const std::vector<std::int32_t>& previous_rows,
-                               std::vector<Pair>& out) {
+                               const std::int32_t* previous_rows, std::vector<Pair>& out) {
   // A blow-up between two stability checks reaches the list first: non-finite positions have no
   // cell (indexing one would be undefined behaviour), so stop here as the check would.
   if (!position.allFinite())
@@ -160,12 +159,11 @@ void NeighbourList::find_pairs(const Eigen::Array2Xd& position, const Eigen::Arr
   const auto first_of = [n, ranges](int part) {
     return static_cast<int>(static_cast<long>(n) * part / ranges);
   };
-  const bool had = static_cast<int>(previous_rows.size()) == n + 1;
   std::vector<std::size_t> base(ranges + 1, 0), found(ranges, 0);
   for (int part = 0; part < ranges; ++part) {
     const int d0 = first_of(part), d1 = first_of(part + 1);
-    const std::size_t expect =
-        had ? std::size_t(previous_rows[d1] - previous_rows[d0]) : std::size_t(3) * (d1 - d0);
+    const std::size_t expect = previous_rows ? std::size_t(previous_rows[d1] - previous_rows[d0])
+                                             : std::size_t(3) * (d1 - d0);
     base[part + 1] = base[part] + expect + expect / 16 + 64;
   }
   if (out.capacity() < base[ranges]) { // the old buffer freed first: never both held

@@ -87,10 +87,10 @@ public:
   }
 
 private:
-  // The list for these positions into `out` (its buffer reused); `previous_rows`: the row starts
-  // of the list it replaces (empty: none), which size its parts.
+  // The list for these positions into `out` (its buffer reused); `previous_rows`: the n + 1 row
+  // starts of the list it replaces (null: none), which size its parts.
   void find_pairs(const Eigen::Array2Xd& position, const Eigen::ArrayXd& radius,
-                  const std::vector<std::int32_t>& previous_rows, std::vector<Pair>& out);
+                  const std::int32_t* previous_rows, std::vector<Pair>& out);
 
   Box box_;
   double skin_;
@@ -104,7 +104,6 @@ private:
   std::vector<int> cell_, cell_start_, members_;
   std::vector<Pair> spare_pairs_;
   std::vector<double> spare_history_;
-  static inline const std::vector<std::int32_t> no_rows_{};
 };
 
 } // namespace granudiff

@@ -80,8 +80,7 @@ TEST_CASE("prefault maps every whole page of a fresh 4 MiB mapping inside the ra
   munmap(map, bytes);
 }
 
-TEST_CASE("prefault and mapped_vector keep a buffer's contents (the values written before, exact)",
-          "[prefault]") {
+TEST_CASE("prefault keeps a buffer's contents (the values written before, exact)", "[prefault]") {
   std::vector<std::int64_t> v(std::size_t(1) << 18); // 2 MiB
   for (std::size_t k = 0; k < v.size(); ++k)
     v[k] = static_cast<std::int64_t>(k * 2654435761u);
@@ -90,12 +89,6 @@ TEST_CASE("prefault and mapped_vector keep a buffer's contents (the values writt
   for (std::size_t k = 0; k < v.size(); ++k)
     changed += v[k] != static_cast<std::int64_t>(k * 2654435761u);
   CHECK(changed == 0);
-  const std::vector<double> w = mapped_vector(std::size_t(300000), 1.5);
-  REQUIRE(w.size() == 300000);
-  std::size_t wrong = 0;
-  for (double x : w)
-    wrong += x != 1.5;
-  CHECK(wrong == 0);
 }
 
 TEST_CASE("prefault backs the whole 2 MiB pages of its range with huge pages (smaps), where the "

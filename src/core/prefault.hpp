@@ -37,12 +37,4 @@ template <class T> void resize_for_overwrite(std::vector<T>& v, std::size_t n) {
   v.resize(n);
 }
 
-// n copies of value, in pages mapped before they are written.
-template <class T> std::vector<T> mapped_vector(std::size_t n, const T& value) {
-  std::vector<T> v;
-  reserve_mapped(v, n);
-  v.assign(n, value);
-  return v;
-}
-
 } // namespace granudiff
