@@ -58,8 +58,10 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Catch2 2 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
-# Threads: the pair loop, the neighbour list and the per-disk updates (README "Threads").
+# Threads: the team of src/core/thread_team.hpp runs the threaded loops (README "Threads");
+# OpenMP gives the `omp simd` loops and OMP_NUM_THREADS.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 # Provenance written into every output file.
@@ -88,7 +90,7 @@ target_include_directories(granudiff_core PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
   "GRANUDIFF_VERSION=\"${PROJECT_VERSION}\";GRANUDIFF_GIT_REVISION=\"${GRANUDIFF_GIT_REVISION}\";SUNDIALS_VERSION_STRING=\"${SUNDIALS_VERSION}\";GRANUDIFF_BUILD_TARGET=\"${GRANUDIFF_TARGET}\"")
 target_link_libraries(granudiff_core PUBLIC
-  Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5 GSL::gsl OpenMP::OpenMP_CXX)
+  Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5 GSL::gsl OpenMP::OpenMP_CXX Threads::Threads)
 # Only integrators/arkode/ includes SUNDIALS headers.
 target_link_libraries(granudiff_core PRIVATE
   SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::nvecmanyvector)
@@ -101,7 +103,6 @@ add_executable(bandwidth studies/bench/bandwidth.cpp)
 target_link_libraries(bandwidth PRIVATE OpenMP::OpenMP_CXX)
 # What data crossing between two cores costs, for the two-thread limit (the same PROFILE.md).
 add_executable(core_latency studies/bench/core_latency.cpp)
-find_package(Threads REQUIRED)
 target_link_libraries(core_latency PRIVATE OpenMP::OpenMP_CXX Threads::Threads)
 # What the pair loop's gathers cost by themselves, in two layouts (the same PROFILE.md).
 add_executable(gather_layout studies/bench/gather_layout.cpp)

@@ -15,8 +15,6 @@
 #include "src/core/prefault.hpp"
 #include "src/core/threads.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -479,12 +477,7 @@ private:
         }
       }
     };
-    if (threads > 1) {
-#pragma omp parallel num_threads(threads)
-      owned_part(omp_get_thread_num());
-    } else {
-      owned_part(0);
-    }
+    for_each_part(threads, owned_part);
   }
 
   // Pairs set from outside (a file, a copy) get their index here; the list builds its own.

@@ -22,6 +22,10 @@ foreach(source ${test_sources})
   catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS --warn NoAssertions
                        PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=passive)
 endforeach()
+# The team's spinning waits too (the suite above runs it passive: every wait asleep).
+add_test(NAME "test_thread_team: spinning waits" COMMAND test_thread_team --warn NoAssertions)
+set_tests_properties("test_thread_team: spinning waits" PROPERTIES TIMEOUT 600
+                     ENVIRONMENT OMP_WAIT_POLICY=active)
 if(GRANUDIFF_SANITIZE)
   # The sanitizer build runs at -O1, where GCC contracts no product into its sum: the test's copy
   # of the first correlator loop is then not the arithmetic the Release builds had.

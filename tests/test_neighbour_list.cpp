@@ -12,7 +12,6 @@
 #include "tests/problems/steppers.hpp"
 
 #include <catch2/catch.hpp>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -105,7 +104,7 @@ TEST_CASE("neighbour list: rebuilds into the replaced list's buffers equal the b
   const double skin = 0.3;
   const int threads = GENERATE(1, 2, 3);
   CAPTURE(threads);
-  omp_set_num_threads(threads);
+  use_threads({threads, "test"});
   std::mt19937_64 rng(777);
   const int n = 2000;
   const Box box{60, 60, false};
@@ -141,7 +140,7 @@ TEST_CASE("neighbour list: rebuilds into the replaced list's buffers equal the b
   CHECK(sizes[1] > 2 * sizes[0]); // outgrew its room
   CHECK(sizes[2] == sizes[1]);
   CHECK(sizes[3] == sizes[0]);
-  omp_set_num_threads(1);
+  use_threads({1, "test"});
 }
 
 // Periodic boxes from 2 cells wide (side 3.5 < 3 * (2 R_large + skin) = 5.1, still above the
@@ -154,7 +153,7 @@ TEST_CASE("neighbour list: pairs equal the brute-force O(N^2) search (periodic a
           "[neighbours][threads]") {
   const double skin = 0.3;
   const int threads = GENERATE(1, 2, 3);
-  omp_set_num_threads(threads);
+  use_threads({threads, "test"});
   const std::vector<Config> configs = {
       {"periodic 3.5 x 3.5 (2 x 2 cells)", {3.5, 3.5, true}, 8},
       {"periodic 3.5 x 30 (2 x 17 cells)", {3.5, 30, true}, 60},
@@ -216,7 +215,7 @@ TEST_CASE("neighbour list: pairs equal the brute-force O(N^2) search (periodic a
     CHECK(plain(s.pairs) == expected);
     CHECK(expected.size() == 2); // (0, 1) through the corner, (2, 3) through the unwrap
   }
-  omp_set_num_threads(1);
+  use_threads({1, "test"});
 }
 
 // Reference: each surviving pair keeps its history value, a new pair gets 0, a vanished pair is
@@ -231,7 +230,7 @@ TEST_CASE("neighbour list: histories survive rebuilds (on 1, 2 and 3 threads) an
   for (const bool periodic : {true, false})
     for (const int threads : {1, 2, 3}) {
       DYNAMIC_SECTION((periodic ? "periodic" : "open") << ", " << threads << " threads") {
-        omp_set_num_threads(threads);
+        use_threads({threads, "test"});
         const Box box{18, 18, periodic}; // 200 disks: over kParallelMin pairs, open too
         const int n = 200;
         const Eigen::ArrayXd r = binary_radii(n);
@@ -292,7 +291,7 @@ TEST_CASE("neighbour list: histories survive rebuilds (on 1, 2 and 3 threads) an
         CHECK(list.refresh(s, r, true));
         CHECK(list.builds() == builds + 1);
         CHECK(plain(s.pairs) == brute_pairs(box, r, s.position, skin));
-        omp_set_num_threads(1);
+        use_threads({1, "test"});
       }
     }
 }
@@ -313,7 +312,7 @@ TEST_CASE("neighbour list: the displacement check sees every disk on 1, 2 and 3 
   NeighbourList list(box, r, skin);
   for (const int threads : {1, 2, 3}) {
     CAPTURE(threads);
-    omp_set_num_threads(threads);
+    use_threads({threads, "test"});
     int missed = 0, early = 0;
     for (int d = 0; d < n; ++d) {
       list.rebuild(s, r, false);
@@ -325,7 +324,7 @@ TEST_CASE("neighbour list: the displacement check sees every disk on 1, 2 and 3 
       s.position(1, d) += 0.002;
       missed += !list.refresh(s, r, false, owners);
     }
-    omp_set_num_threads(1);
+    use_threads({1, "test"});
     CHECK(early == 0);
     CHECK(missed == 0);
   }

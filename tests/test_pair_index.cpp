@@ -15,7 +15,6 @@
 #include "tests/problems/kicked_packing.hpp"
 
 #include <catch2/catch.hpp>
-#include <omp.h>
 
 #include <cmath>
 #include <random>
@@ -131,7 +130,7 @@ TEST_CASE("pair index: image counts on 1, 2 and 3 threads, none stored when one 
   const PairList pairs = list;
   for (const int threads : {1, 2, 3}) {
     DYNAMIC_SECTION(threads << " threads") {
-      omp_set_num_threads(threads);
+      use_threads({threads, "test"});
       REQUIRE(runs_threaded(static_cast<long>(pairs.size())) == (threads > 1));
       PairIndex index;
       build_pair_index(pairs, x, box, true, index);
@@ -141,7 +140,7 @@ TEST_CASE("pair index: image counts on 1, 2 and 3 threads, none stored when one 
       far(0, n - 1) += 40000 * box.lx; // in the last pair, (n - 2, n - 1)
       build_pair_index(pairs, far, box, true, index);
       CHECK_FALSE(index.has_images(box));
-      omp_set_num_threads(1);
+      use_threads({1, "test"});
     }
   }
 }
@@ -159,7 +158,7 @@ TEST_CASE("pair index: replaced pairs are never summed with a stale index", "[pa
   // Drop the first touching pair and list another, not touching, in its sorted place: the same
   // count, so only the list's identity tells the old index from a valid one.
   Forces before;
-  omp_set_num_threads(1);
+  use_threads({1, "test"});
   model.evaluate(sim.state, 0.0, before);
   std::vector<Pair> list = sim.state.pairs.list();
   std::vector<double> history = sim.state.history;
@@ -186,9 +185,9 @@ TEST_CASE("pair index: replaced pairs are never summed with a stale index", "[pa
 
   Forces one, two;
   model.evaluate(replaced, 0.0, one);
-  omp_set_num_threads(2);
+  use_threads({2, "test"});
   model.evaluate(replaced, 0.0, two);
-  omp_set_num_threads(1);
+  use_threads({1, "test"});
   CHECK((one.force == two.force).all());
   CHECK((one.torque == two.torque).all());
   CHECK(one.contacts == before.contacts - 1);
@@ -332,14 +331,14 @@ TEST_CASE("pair loop: forces, torques, histories and sums bit for bit on 1, 2 an
     sim.stepper->step(sim.state, *sim.model);
   REQUIRE(sim.state.pairs.size() >= std::size_t(kParallelMin)); // the threaded path runs
   Forces one;
-  omp_set_num_threads(1);
+  use_threads({1, "test"});
   sim.model->evaluate(sim.state, 1e-3, one);
   for (int threads : {2, 3}) {
     CAPTURE(threads);
     Forces many;
-    omp_set_num_threads(threads);
+    use_threads({threads, "test"});
     sim.model->evaluate(sim.state, 1e-3, many);
-    omp_set_num_threads(1);
+    use_threads({1, "test"});
     CHECK((one.force == many.force).all());
     CHECK((one.torque == many.torque).all());
     CHECK(one.history == many.history);

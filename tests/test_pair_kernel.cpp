@@ -24,7 +24,6 @@
 #include "tests/packing_forces.hpp"
 
 #include <catch2/catch.hpp>
-#include <omp.h>
 
 #include <cmath>
 #include <limits>
@@ -116,9 +115,9 @@ void check_against_reference(const Simulation& sim, const Law& law, double h,
       CAPTURE(want_history, threads);
       Forces out;
       out.want_history = want_history;
-      omp_set_num_threads(threads);
+      use_threads({threads, "test"});
       sim.model->evaluate(sim.state, h, out);
-      omp_set_num_threads(1);
+      use_threads({1, "test"});
       // Slip rates are written for h = 0 only (models/model.hpp).
       const bool rates = h == 0;
       REQUIRE(out.slip_rate.size() == (rates ? sim.state.pairs.size() : 0));
@@ -268,10 +267,10 @@ TEST_CASE(
   Forces stepped, reference;
   stepped.want_history = reference.want_history = want_history;
   stepped.history_step = {rate_a.data(), terms == 2 ? rate_b.data() : nullptr, scale};
-  omp_set_num_threads(threads);
+  use_threads({threads, "test"});
   sim.model->evaluate(sim.state, 0.0, stepped);
   sim.model->evaluate(written, 0.0, reference);
-  omp_set_num_threads(1);
+  use_threads({1, "test"});
   REQUIRE(reference.contacts >= 500);
   CHECK((stepped.force == reference.force).all());
   CHECK((stepped.torque == reference.torque).all());

@@ -13,6 +13,7 @@ namespace granudiff {
 namespace {
 
 std::string chosen_reason = "OpenMP default";
+int chosen_threads = 0; // 0: none chosen yet (thread_count: the OpenMP default)
 
 int affinity_cores() {
   cpu_set_t set;
@@ -55,7 +56,7 @@ ThreadChoice choose_threads(int requested, long disks) {
 
 void use_threads(const ThreadChoice& choice) {
 #ifdef _OPENMP
-  omp_set_num_threads(choice.threads);
+  chosen_threads = std::max(1, choice.threads);
 #endif
   chosen_reason = choice.reason;
 }
@@ -66,7 +67,7 @@ bool runs_threaded(long n) {
 
 int thread_count() {
 #ifdef _OPENMP
-  return omp_get_max_threads();
+  return chosen_threads > 0 ? chosen_threads : omp_get_max_threads();
 #else
   return 1;
 #endif

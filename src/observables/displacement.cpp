@@ -242,8 +242,7 @@ void DisplacementCorrelator::add(const Eigen::Array2Xd& r) {
   const int half = n_ / 2;
   const double size[groups] = {double(n_), double(half), double(n_ - half)};
   const long tasks = long(due_.size());
-#pragma omp parallel for schedule(dynamic, 1) if (tasks > 1 && n_ >= kParallelMin)
-  for (long t = 0; t < tasks; ++t) {
+  for_each_task(tasks, n_ >= kParallelMin, [&](long t, int) {
     const auto [k, l] = due_[std::size_t(t)];
     const std::int64_t stride = power10(int(k));
     const std::int64_t lag = lags_[l];
@@ -259,7 +258,7 @@ void DisplacementCorrelator::add(const Eigen::Array2Xd& r) {
       sums_[at(l, b, large, q)] += m[1][q] / size[large];
     }
     ++counts_[l * kBlocks + b];
-  }
+  });
 }
 
 std::int64_t DisplacementCorrelator::origins(std::size_t l) const {

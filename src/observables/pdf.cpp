@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <omp.h>
 
 namespace granudiff {
 
@@ -204,16 +203,15 @@ void PdfObserver::observe(const Sample& s) {
       closing_.push_back(k);
   const long count = long(closing_.size());
   const bool threaded = count > 1 && r.cols() >= kParallelMin;
-  scratch_.resize(threaded ? std::max(1, omp_get_max_threads()) : 1);
-#pragma omp parallel for schedule(dynamic, 1) if (threaded)
-  for (long c = 0; c < count; ++c) {
+  scratch_.resize(threaded ? std::size_t(thread_count()) : 1);
+  for_each_task(count, threaded, [&](long c, int part) {
     Lag& lag = lags_[closing_[std::size_t(c)]];
-    Eigen::Array2Xd& d = scratch_[std::size_t(threaded ? omp_get_thread_num() : 0)];
+    Eigen::Array2Xd& d = scratch_[std::size_t(part)];
     d = r - lag.ring.front().second;
     const Eigen::Array2d com = d.rowwise().mean();
     d.colwise() -= com;
     accumulate(lag, d);
-  }
+  });
   // Then the rings: a closed origin's snapshot is reused for the next one opened.
   for (std::size_t k : closing_) {
     spare_.push_back(std::move(lags_[k].ring.front().second));
