@@ -103,7 +103,7 @@ add_executable(bandwidth studies/bench/bandwidth.cpp)
 target_link_libraries(bandwidth PRIVATE OpenMP::OpenMP_CXX)
 # What data crossing between two cores costs, for the two-thread limit (the same PROFILE.md).
 add_executable(core_latency studies/bench/core_latency.cpp)
-target_link_libraries(core_latency PRIVATE OpenMP::OpenMP_CXX Threads::Threads)
+target_link_libraries(core_latency PRIVATE granudiff_core OpenMP::OpenMP_CXX Threads::Threads)
 # What the pair loop's gathers cost by themselves, in two layouts (the same PROFILE.md).
 add_executable(gather_layout studies/bench/gather_layout.cpp)
 target_link_libraries(gather_layout PRIVATE hdf5::hdf5)

@@ -55,23 +55,31 @@ bool wait_policy_is_passive() {
 
 thread_local bool inside_part = false; // on a team thread, or in part 0 on the caller
 
-// One job at a time, handed to every worker by a new generation. The caller writes call, body
-// and remaining, then increments generation (release); each worker runs its part and decrements
-// remaining (release); the caller returns when remaining is 0 (acquire), so a job's fields are
-// never written while a worker still reads them.
+// One job at a time. The caller writes the job's line (call, body, stop, then generation,
+// seq_cst); each worker reads it with one transfer, runs its part and writes the generation it
+// ran into its own line (`done`, release), which the caller reads: two one-way transfers of a
+// line per hand-off, none of a line that both write. The caller returns when every worker's done
+// holds the job's generation (acquire), so a job's fields are never written while a worker
+// still reads them.
 struct Team {
-  alignas(64) std::atomic<int> generation{0}; // wraps around: only compared for equality
-  alignas(64) std::atomic<int> remaining{0};
+  struct alignas(64) Job {
+    std::atomic<int> generation{0}; // wraps around: only compared for equality
+    detail::PartCall call = nullptr;
+    void* body = nullptr;
+    bool stop = false;
+  };
+  struct alignas(64) Done {
+    std::atomic<int> generation{0}; // the last job this worker finished
+  };
+  Job job;
   alignas(64) std::atomic<int> sleepers{0};        // workers asleep in wait for a job
   alignas(64) std::atomic<int> caller_sleeping{0}; // the caller asleep in wait_for_workers
-  detail::PartCall call = nullptr;
-  void* body = nullptr;
-  bool stop = false;
   // More team threads than CPUs the process may run on: then a waiting thread gives its CPU
   // away at once (a spinning one would hold the CPU the thread it waits for needs).
   bool oversubscribed = false;
   // OMP_WAIT_POLICY=passive (a shared machine, README "Threads"): every waiting thread sleeps.
   const bool passive = wait_policy_is_passive();
+  std::unique_ptr<Done[]> done; // one per worker
   std::vector<std::thread> workers;
 
   ~Team() { resize(0); }
@@ -101,51 +109,69 @@ struct Team {
     }
     sleepers.fetch_sub(1, std::memory_order_relaxed);
   }
+  // After a release store to `word`: wakes its sleepers. The fence orders the store before the
+  // load of sleepers (against wait's increment then load of word, both seq_cst): either the
+  // sleeper sees the store, or this sees the sleeper.
   static void wake(std::atomic<int>& word, const std::atomic<int>& sleepers) {
-    if (sleepers.load(std::memory_order_seq_cst) > 0) futex_wake(word);
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    if (sleepers.load(std::memory_order_relaxed) > 0) futex_wake(word);
   }
 
   void work(int part, int seen) {
     inside_part = true;
+    std::atomic<int>& finished = done[std::size_t(part - 1)].generation;
     for (;;) {
-      wait(generation, sleepers,
-           [&] { return generation.load(std::memory_order_acquire) != seen; });
-      seen = generation.load(std::memory_order_acquire);
-      if (stop) return;
-      call(body, part);
-      remaining.fetch_sub(1, std::memory_order_seq_cst);
-      wake(remaining, caller_sleeping);
+      wait(job.generation, sleepers,
+           [&] { return job.generation.load(std::memory_order_acquire) != seen; });
+      seen = job.generation.load(std::memory_order_acquire);
+      if (job.stop) return;
+      job.call(job.body, part);
+      finished.store(seen, std::memory_order_release);
+      wake(finished, caller_sleeping); // its fence delays this thread, not the caller's read
     }
   }
 
-  // Hands the job to the workers (all of them take part).
+  // Hands the job to the workers (all of them take part), then wakes the workers that sleep.
+  // The store is a release, not seq_cst: a seq_cst store (xchg) would hold the caller until
+  // the line came back from the worker that read it last, a round trip between the cores
+  // before part 0 starts. Without the fence the load of sleepers may miss a worker just going
+  // to sleep, so the caller calls wake_late after its own part, when the fence costs nothing.
   void start(detail::PartCall c, void* b) {
-    call = c, body = b;
-    remaining.store(static_cast<int>(workers.size()), std::memory_order_relaxed);
-    generation.fetch_add(1, std::memory_order_seq_cst);
-    wake(generation, sleepers);
+    job.call = c, job.body = b;
+    job.generation.store(job.generation.load(std::memory_order_relaxed) + 1,
+                         std::memory_order_release); // only the caller writes it
+    if (sleepers.load(std::memory_order_relaxed) > 0) futex_wake(job.generation);
   }
+  void wake_late() { wake(job.generation, sleepers); }
 
   void wait_for_workers() {
-    wait(remaining, caller_sleeping,
-         [&] { return remaining.load(std::memory_order_acquire) == 0; });
+    const int g = job.generation.load(std::memory_order_relaxed);
+    for (std::size_t k = 0; k < workers.size(); ++k) {
+      const std::atomic<int>& finished = done[k].generation;
+      wait(finished, caller_sleeping,
+           [&] { return finished.load(std::memory_order_acquire) == g; });
+    }
   }
 
   // Exactly `count` workers: the old ones stopped and joined first when the count changes.
   void resize(std::size_t count) {
     if (workers.size() == count) return;
     if (!workers.empty()) {
-      stop = true;
+      job.stop = true;
       start(nullptr, nullptr);
+      wake_late();
       for (std::thread& w : workers)
         w.join();
       workers.clear();
-      stop = false;
+      job.stop = false;
     }
     oversubscribed = count + 1 > usable_cpus();
-    const int seen = generation.load(std::memory_order_relaxed);
-    for (std::size_t k = 0; k < count; ++k)
+    const int seen = job.generation.load(std::memory_order_relaxed);
+    done = std::make_unique<Done[]>(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      done[k].generation.store(seen, std::memory_order_relaxed);
       workers.emplace_back([this, part = static_cast<int>(k) + 1, seen] { work(part, seen); });
+    }
   }
 };
 
@@ -175,6 +201,7 @@ void run_team_parts(int parts, PartCall call, void* body) {
     error = std::current_exception();
   }
   inside_part = false;
+  t.wake_late();
   t.wait_for_workers();
   if (error) std::rethrow_exception(error);
 }

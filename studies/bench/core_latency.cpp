@@ -4,6 +4,11 @@
 //    two CPUs of the process's affinity mask, median over 200000 passes (a barrier between
 //    two threads costs at least one);
 //  - omp_region: an empty `#pragma omp parallel` region on two threads, the median of 20000;
+//  - team_parts: the same for the code's own team (src/core/thread_team.hpp: run_parts with two
+//    empty parts), which replaced those regions in the threaded loops;
+//  - omp_region_work, team_parts_work: the same with parts that each spin for 5 us, less those
+//    5 us: what a hand-off adds to a loop's parts (with empty parts the caller's last fence
+//    waits for its line's round trip, which a part of real work hides);
 //  - stream_*: one thread reads an array of doubles that the other core has just written (the
 //    forces or positions a per-disk pass leaves), in order ("stream") and in a random order of
 //    its cache lines ("gather", what the pair loop does to a neighbour's coordinates), against
@@ -11,6 +16,8 @@
 // Sizes: 16 KiB to 2 MiB, the per-thread data of N = 2e3 to 2e5.
 //
 //   build/core_latency
+#include "src/core/thread_team.hpp"
+
 #include <omp.h>
 #include <pthread.h>
 #include <sched.h>
@@ -85,6 +92,38 @@ double omp_region() {
   return team == 2 ? median(samples) : -1;
 }
 
+// Spins for `ns` nanoseconds (0: returns at once).
+void busy(double ns) {
+  if (ns <= 0) return;
+  const auto t0 = Clock::now();
+  while (std::chrono::duration<double, std::nano>(Clock::now() - t0).count() < ns) {
+  }
+}
+
+// Median ns of run_parts(2, parts of `work` ns each) on the code's team, less `work`.
+double team_parts(double work) {
+  std::vector<double> samples;
+  auto part = [work](int) { busy(work); };
+  for (int r = 0; r < 20000; ++r) {
+    const auto t0 = Clock::now();
+    granudiff::run_parts(2, part);
+    samples.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count());
+  }
+  return median(samples) - work;
+}
+
+// The same for a two-thread OpenMP region.
+double omp_region_work(double work) {
+  std::vector<double> samples;
+  for (int r = 0; r < 20000; ++r) {
+    const auto t0 = Clock::now();
+#pragma omp parallel num_threads(2)
+    busy(work);
+    samples.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count());
+  }
+  return median(samples) - work;
+}
+
 // ns per cache line for cpu `reader` to read `lines` lines in `order`, after cpu `writer` wrote
 // them (writer == reader: the reader's own data), median of 21 rounds.
 double read_after_write(int writer, int reader, const std::vector<int>& order) {
@@ -147,6 +186,9 @@ int main() {
   const int a = cpus[0], b = cpus[1];
   std::printf("measure,bytes,ns\n");
   std::printf("omp_region,0,%.1f\n", omp_region()); // first: its team is not pinned
+  std::printf("team_parts,0,%.1f\n", team_parts(0));
+  std::printf("omp_region_work,0,%.1f\n", omp_region_work(5000));
+  std::printf("team_parts_work,0,%.1f\n", team_parts(5000));
   std::printf("round_trip,64,%.1f\n", round_trip(a, b));
   std::mt19937 rng(1);
   for (long bytes : {16L << 10, 128L << 10, 512L << 10, 2L << 20}) {
