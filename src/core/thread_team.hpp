@@ -22,7 +22,8 @@ using PartCall = void (*)(void* body, int part);
 // part k on worker k; returns when every part has returned (an exception of part 0 is rethrown
 // then; one of a worker's part ends the process, as in an OpenMP region). The team holds
 // exactly parts - 1 workers, created or replaced on the first call with another count. A call
-// from inside a part runs its parts one after the other on that thread.
+// from inside a part runs its parts one after the other on that thread. The team is the
+// process's: calls from two threads outside it must not overlap (the run's thread makes them).
 void run_team_parts(int parts, PartCall call, void* body);
 } // namespace detail
 
