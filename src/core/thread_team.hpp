@@ -1,14 +1,15 @@
 #pragma once
 // The process's team of worker threads, which runs the parts of every threaded loop
 // (src/core/threads.hpp: parallel_for, for_each_part, for_each_task). It replaces OpenMP's
-// parallel regions there: libgomp starts and ends every region with a futex system call, 2.3 us
-// an empty two-thread region in this virtual machine against 0.14 us for a hand-off through one
-// shared line (studies/bench/PROFILE.md, "Round sixteen"), and a verlet step has three regions.
+// parallel regions there: libgomp starts and ends every region with a futex system call, 2.4 to
+// 4.0 us a two-thread region in this virtual machine against 0.3 to 1.2 us for the team's
+// hand-off through one cache line each way (build/core_latency; studies/bench/PROFILE.md,
+// "Round sixteen"), and a verlet step has three.
 //
 // The workers wait for the next part spinning (with `pause`) for kSpinMicroseconds, then asleep
-// on a futex (std::atomic::wait): a run that hands off parts every few microseconds never
-// enters the kernel, and a team left idle (a serial phase, an output) stops using its cores
-// within that time. A wake-up system call is made only when a worker sleeps.
+// on a futex (raw system calls, thread_team.cpp): a run that hands off parts every few
+// microseconds never enters the kernel, and a team left idle (a serial phase, an output) stops
+// using its cores within that time. A wake-up system call is made only when a thread sleeps.
 #include <memory>
 
 namespace granudiff {
