@@ -27,14 +27,6 @@ inline void cpu_pause() {
 #endif
 }
 
-// The CPUs of this process's affinity mask (at least 1).
-std::size_t usable_cpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
-  return static_cast<std::size_t>(std::max(1, CPU_COUNT(&set)));
-}
-
 // Linux futexes on an atomic int: sleep while it holds `expected`; wake every sleeper. Raw
 // system calls, not std::atomic::wait, whose libstdc++ form calls sched_yield before it sleeps,
 // which on a loaded machine hands the CPU to another process for a whole time slice.
@@ -55,8 +47,8 @@ bool wait_policy_is_passive() {
 
 thread_local bool inside_part = false; // on a team thread, or in part 0 on the caller
 
-// One job at a time. The caller writes the job's line (call, body, stop, then generation,
-// seq_cst); each worker reads it with one transfer, runs its part and writes the generation it
+// One job at a time. The caller writes the job's line (call, body, stop, then generation, a
+// release); each worker reads it with one transfer, runs its part and writes the generation it
 // ran into its own line (`done`, release), which the caller reads: two one-way transfers of a
 // line per hand-off, none of a line that both write. The caller returns when every worker's done
 // holds the job's generation (acquire), so a job's fields are never written while a worker
@@ -89,10 +81,11 @@ struct Team {
     return std::chrono::microseconds(oversubscribed || passive ? 0 : kSpinMicroseconds);
   }
 
-  // Returns when done() holds: spinning for spin_time(), then asleep on `word` (a change of
-  // word wakes it: the thread that changes it calls wake with the same `sleepers`).
-  template <class Done>
-  void wait(const std::atomic<int>& word, std::atomic<int>& sleepers, Done done) const {
+  // Returns when done() holds: spinning for spin_time(), then asleep on `word`, counted in
+  // `asleep` (a change of word wakes it: the thread that changes it calls wake with the same
+  // count).
+  template <class Ready>
+  void wait(const std::atomic<int>& word, std::atomic<int>& asleep, Ready done) const {
     const auto start = Clock::now();
     const auto spin_for = spin_time();
     for (unsigned spin = 1; !done(); ++spin) {
@@ -101,20 +94,20 @@ struct Team {
     }
     // seq_cst against wake's change then load of sleepers: either it sees this sleeper and
     // wakes it, or done() here sees the change.
-    sleepers.fetch_add(1, std::memory_order_seq_cst);
+    asleep.fetch_add(1, std::memory_order_seq_cst);
     for (;;) {
       const int now = word.load(std::memory_order_seq_cst);
       if (done()) break;
       futex_wait(word, now);
     }
-    sleepers.fetch_sub(1, std::memory_order_relaxed);
+    asleep.fetch_sub(1, std::memory_order_relaxed);
   }
   // After a release store to `word`: wakes its sleepers. The fence orders the store before the
   // load of sleepers (against wait's increment then load of word, both seq_cst): either the
   // sleeper sees the store, or this sees the sleeper.
-  static void wake(std::atomic<int>& word, const std::atomic<int>& sleepers) {
+  static void wake(std::atomic<int>& word, const std::atomic<int>& asleep) {
     std::atomic_thread_fence(std::memory_order_seq_cst);
-    if (sleepers.load(std::memory_order_relaxed) > 0) futex_wake(word);
+    if (asleep.load(std::memory_order_relaxed) > 0) futex_wake(word);
   }
 
   void work(int part, int seen) {
@@ -165,7 +158,7 @@ struct Team {
       workers.clear();
       job.stop = false;
     }
-    oversubscribed = count + 1 > usable_cpus();
+    oversubscribed = static_cast<int>(count) + 1 > affinity_cpus();
     const int seen = job.generation.load(std::memory_order_relaxed);
     done = std::make_unique<Done[]>(count);
     for (std::size_t k = 0; k < count; ++k) {
@@ -181,6 +174,13 @@ Team& team() {
 }
 
 } // namespace
+
+int affinity_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
+  return std::max(1, CPU_COUNT(&set));
+}
 
 namespace detail {
 

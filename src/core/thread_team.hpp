@@ -17,6 +17,9 @@ namespace granudiff {
 // How long an idle worker spins before it sleeps.
 constexpr int kSpinMicroseconds = 200;
 
+// The CPUs of this process's affinity mask, at least 1.
+int affinity_cpus();
+
 namespace detail {
 using PartCall = void (*)(void* body, int part);
 // call(body, part) for part = 0, ..., parts - 1, all at once: part 0 on the calling thread,

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
-#include <sched.h>
 #include <string>
 #ifdef _OPENMP
 #include <omp.h>
@@ -14,13 +13,6 @@ namespace {
 
 std::string chosen_reason = "OpenMP default";
 int chosen_threads = 0; // 0: none chosen yet (thread_count: the OpenMP default)
-
-int affinity_cores() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
-  return std::max(1, CPU_COUNT(&set));
-}
 
 // Tasks in the running state now, this process's own included (0 when unknown).
 int running_tasks() {
@@ -43,7 +35,7 @@ ThreadChoice choose_threads(int requested, long disks) {
     return {omp_get_max_threads(), std::string("OMP_NUM_THREADS=") + env};
   if (disks < kThreadedMinDisks)
     return {1, "auto: " + std::to_string(disks) + " disks < " + std::to_string(kThreadedMinDisks)};
-  const int cores = affinity_cores();
+  const int cores = affinity_cpus();
   const int others = std::max(0, running_tasks() - 1);
   const int free = std::clamp(cores - others, 1, cores);
   return {free, "auto: " + std::to_string(free) + " of " + std::to_string(cores) + " cores free (" +
