@@ -30,6 +30,10 @@ namespace granudiff {
 // (Written out in the loop: as a function, GCC finds it pure and drops the call.)
 constexpr std::size_t kPrefetchAhead = 512;
 constexpr int kPrefetchMinDisks = 100000;
+// And, kStreamAhead pairs on, the lines of the arrays indexed by pair (the pairs, their images,
+// the histories and rates read and written): the hardware prefetcher does not keep up with them
+// at large N (PROFILE.md, round seventeen).
+constexpr std::size_t kStreamAhead = 1024;
 
 template <class Law, bool Periodic> class DiskModel final : public Model {
 public:
@@ -383,6 +387,7 @@ private:
     const int n_disks = state.size();
     const double *x = state.position.data(), *v = state.velocity.data();
     const double* w = state.omega.data();
+    const PairStreams streams = pair_streams<How, Rates, History, Increment>(state, index, out);
     if (build_lists) {
       in.ids.resize(threads);
       in.starts.resize(threads);
@@ -442,6 +447,17 @@ private:
               const Pair* __restrict pp = pairs;
               const double *px = x, *pv = v, *pw = w;
               double *pf = force, *pt = torque;
+              const std::size_t s0 = k0 + kStreamAhead, s1 = std::min(k_end, s0 + count);
+              for (int a = 0; a < streams.count; ++a) { // the chunks' ranges tile the streams
+                const char* base = streams.base[a];
+                const std::size_t size = streams.bytes[a];
+                if (a < streams.reads)
+                  for (std::size_t b = s0 * size; b < s1 * size; b += 64)
+                    __builtin_prefetch(base + b);
+                else
+                  for (std::size_t b = s0 * size; b < s1 * size; b += 64)
+                    __builtin_prefetch(base + b, 1);
+              }
               const std::size_t k1 = std::min(k_end, k0 + kPrefetchAhead + count);
               for (std::size_t k = k0 + kPrefetchAhead; k < k1; ++k) {
                 const std::size_t j = std::size_t(pp[k].j);
@@ -478,6 +494,32 @@ private:
       }
     };
     for_each_part(threads, owned_part);
+  }
+
+  // The arrays indexed by pair that an evaluation streams through: its base and bytes per pair,
+  // those read first, then those written.
+  struct PairStreams {
+    const char* base[7];
+    std::size_t bytes[7];
+    int reads = 0, count = 0;
+    void add(const void* p, std::size_t size) {
+      base[count] = static_cast<const char*>(p), bytes[count++] = size;
+    }
+  };
+  template <Image How, bool Rates, bool History, int Increment>
+  static PairStreams pair_streams(const State& state, const PairIndex& index, const Forces& out) {
+    PairStreams s;
+    s.add(state.pairs.data(), sizeof(Pair));
+    if (How == Image::stored) s.add(index.image.data(), 2 * sizeof(std::int16_t));
+    if constexpr (Law::has_history) {
+      s.add(state.history.data(), sizeof(double));
+      if constexpr (Increment >= 1) s.add(out.history_step.rate_a, sizeof(double));
+      if constexpr (Increment == 2) s.add(out.history_step.rate_b, sizeof(double));
+    }
+    s.reads = s.count;
+    if constexpr (History) s.add(out.history.data(), sizeof(double));
+    if constexpr (Rates) s.add(out.slip_rate.data(), sizeof(double));
+    return s;
   }
 
   // Pairs set from outside (a file, a copy) get their index here; the list builds its own.
