@@ -92,6 +92,15 @@ TEST_CASE("pair index: definition, image shifts and ties to the list and box", "
   build_pair_index(pairs, x, box, false, open);
   CHECK(open.image.empty());
   CHECK_FALSE(open.has_images(box));
+  // The same pairs in a state of kStoredImagesMaxDisks disks store none (the loop rounds), in
+  // one disk fewer they do.
+  for (const int disks : {kStoredImagesMaxDisks - 1, kStoredImagesMaxDisks}) {
+    Eigen::Array2Xd large = Eigen::Array2Xd::Zero(2, disks);
+    large.leftCols(n) = x;
+    PairIndex big;
+    build_pair_index(pairs, large, box, true, big);
+    CHECK(big.has_images(box) == (disks < kStoredImagesMaxDisks));
+  }
 }
 
 // Image shifts are stored as 16-bit image counts (src/core/pair_index.hpp): a count up to 32767

@@ -21,7 +21,7 @@ void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, co
   }
 
   index.image.clear();
-  if (images_valid && box.periodic) {
+  if (images_valid && box.periodic && n < kStoredImagesMaxDisks) {
     resize_for_overwrite(index.image, 2 * pairs.size()); // every pair's, or cleared below
     const double inv_lx = 1 / box.lx, inv_ly = 1 / box.ly;
     constexpr double limit = std::numeric_limits<std::int16_t>::max();

@@ -13,7 +13,10 @@
 //    Stored as the two image counts nearest_integer(dx / lx), nearest_integer(dy / ly) in 16 bits
 //    (4 bytes a pair instead of 16 for two doubles): lx * count is then that very double. A pair
 //    whose count does not fit (disks 32768 box lengths apart: unwrapped positions of a very long
-//    run) stores no shifts at all, and the loop rounds, which gives the same value.
+//    run) stores no shifts at all, and the loop rounds, which gives the same value. Nor does
+//    a state of kStoredImagesMaxDisks disks or more: there the pair loop waits on memory, and
+//    the 4 bytes a pair cost more than the rounding they save (studies/bench/PROFILE.md,
+//    round seventeen).
 // Tied to its list by the list's id (src/core/pair_list.hpp) and to the box by its lengths.
 #include "src/core/box.hpp"
 #include "src/core/pair_list.hpp"
@@ -161,9 +164,12 @@ inline bool runs_are_species_blocks(const std::vector<int>& runs) {
 void owned_ranges(const PairIndex& index, const Eigen::ArrayXd& radius, int threads,
                   OwnedRanges& out);
 
+constexpr int kStoredImagesMaxDisks = 100000;
+
 // Builds `index` for `pairs` (sorted by (i, j), i < j) over the disks at `position`.
 // `images_valid`: the box is periodic and large enough that the shifts hold until the next list
-// build (the caller knows the skin); then the shifts are stored, else `image` is left empty.
+// build (the caller knows the skin); then the shifts are stored (below kStoredImagesMaxDisks
+// disks), else `image` is left empty.
 // O(n + pairs), the counts serial: it runs once per list rebuild, in the buffers it had.
 void build_pair_index(const PairList& pairs, const Eigen::Array2Xd& position, const Box& box,
                       bool images_valid, PairIndex& index);
