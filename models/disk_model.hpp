@@ -13,6 +13,7 @@
 #include "models/model.hpp"
 #include "models/neighbour_list.hpp"
 #include "src/core/prefault.hpp"
+#include "src/core/stream_store.hpp"
 #include "src/core/threads.hpp"
 
 #include <algorithm>
@@ -403,8 +404,13 @@ private:
       for (int b = 0; b < blocks; ++b) {
         const int d0 = r.start(b, t), d1 = r.start(b, t + 1);
         first[b] = unsigned(d0), length[b] = unsigned(d1 - d0);
-        for (int d = d0; d < d1; ++d)
-          force[2 * d] = force[2 * d + 1] = torque[d] = 0;
+        if (prefetch) { // from memory again in the loop below: zeroed without reading them
+          zero_streaming(force + 2 * std::size_t(d0), 2 * std::size_t(d1 - d0));
+          zero_streaming(torque + d0, std::size_t(d1 - d0));
+        } else {
+          for (int d = d0; d < d1; ++d)
+            force[2 * d] = force[2 * d + 1] = torque[d] = 0;
+        }
       }
       const auto owns = [&first, &length](int j) {
         bool own = false;
