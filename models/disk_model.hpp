@@ -12,6 +12,7 @@
 #include "models/contact_law.hpp"
 #include "models/model.hpp"
 #include "models/neighbour_list.hpp"
+#include "src/core/pair_index.hpp"
 #include "src/core/prefault.hpp"
 #include "src/core/stream_store.hpp"
 #include "src/core/threads.hpp"
@@ -30,10 +31,11 @@ namespace granudiff {
 // it the loads hit and the prefetches cost 4 to 7%); studies/bench/PROFILE.md, round nine.
 // (Written out in the loop: as a function, GCC finds it pure and drops the call.)
 constexpr std::size_t kPrefetchAhead = 512;
-constexpr int kPrefetchMinDisks = 100000;
-// And, kStreamAhead pairs on, the lines of the arrays indexed by pair (the pairs, their images,
-// the histories and rates read and written): the hardware prefetcher does not keep up with them
-// at large N (PROFILE.md, round seventeen).
+// The pair index's threshold too: no image shifts are stored from there on.
+constexpr int kPrefetchMinDisks = kStoredImagesMaxDisks;
+// And, kStreamAhead pairs on, the lines of the arrays indexed by pair (the pairs, the histories
+// and rates read and written): the hardware prefetcher does not keep up with them at large N
+// (PROFILE.md, round seventeen).
 constexpr std::size_t kStreamAhead = 1024;
 
 template <class Law, bool Periodic> class DiskModel final : public Model {
@@ -388,7 +390,7 @@ private:
     const int n_disks = state.size();
     const double *x = state.position.data(), *v = state.velocity.data();
     const double* w = state.omega.data();
-    const PairStreams streams = pair_streams<How, Rates, History, Increment>(state, index, out);
+    const PairStreams streams = pair_streams<Rates, History, Increment>(state, out);
     if (build_lists) {
       in.ids.resize(threads);
       in.starts.resize(threads);
@@ -503,20 +505,20 @@ private:
   }
 
   // The arrays indexed by pair that an evaluation streams through: its base and bytes per pair,
-  // those read first, then those written.
+  // those read first, then those written. (No image shifts: none are stored in a state large
+  // enough for the prefetch, src/core/pair_index.hpp.)
   struct PairStreams {
-    const char* base[7];
-    std::size_t bytes[7];
+    const char* base[6];
+    std::size_t bytes[6];
     int reads = 0, count = 0;
     void add(const void* p, std::size_t size) {
       base[count] = static_cast<const char*>(p), bytes[count++] = size;
     }
   };
-  template <Image How, bool Rates, bool History, int Increment>
-  static PairStreams pair_streams(const State& state, const PairIndex& index, const Forces& out) {
+  template <bool Rates, bool History, int Increment>
+  static PairStreams pair_streams(const State& state, const Forces& out) {
     PairStreams s;
     s.add(state.pairs.data(), sizeof(Pair));
-    if (How == Image::stored) s.add(index.image.data(), 2 * sizeof(std::int16_t));
     if constexpr (Law::has_history) {
       s.add(state.history.data(), sizeof(double));
       if constexpr (Increment >= 1) s.add(out.history_step.rate_a, sizeof(double));
