@@ -11,8 +11,14 @@
 //  - statistical physics: the kicks are keyed by disk index, so a run from a renumbered packing
 //    is another realisation of the same process: T and z (second-half means) over 4 seeds agree
 //    within 3 combined standard errors of the seed means;
-//  - two disks (one of each species) are never permuted: the order is the identity.
+//  - two disks (one of each species) are never permuted: the order is the identity;
+//  - the halves and seams (brute force from the positions): in each species block the disks of
+//    the first half across the longer side come first, those within 3 R_max of a seam last in
+//    their half (first in the second half), nearer the seam nearer the block's middle (in steps
+//    of half a cell), and every pair a list of skin 0.3 would hold across the seams joins two
+//    disks of those layers.
 #include "src/protocols/reorder.hpp"
+#include "src/protocols/tile.hpp"
 #include "src/run/run_scene.hpp"
 #include "tests/packing_forces.hpp"
 
@@ -135,6 +141,66 @@ TEST_CASE("reorder: the curve order keeps species blocks and puts neighbours clo
   two.radius.resize(2);
   two.radius << 0.5, 0.7;
   CHECK(curve_order(two) == std::vector<int>{0, 1});
+}
+
+TEST_CASE("reorder: each block is the first half across the longer side then the second, the "
+          "disks by the seams beside the middle, so that pairs across the seams join only them",
+          "[reorder]") {
+  const Scene scene = jammed_scene(400, 0.8, 6);
+  const PackingRecord base = prepare_packing(packing_params(scene), *scene.phi, {}).record;
+  const auto copies = GENERATE(std::pair{2, 1}, std::pair{1, 3}, std::pair{1, 1});
+  DYNAMIC_SECTION(copies.first << " x " << copies.second << " copies") {
+    const PackingRecord p = tile_packing(base, copies.first, copies.second); // curve ordered
+    const int n = static_cast<int>(p.position.cols());
+    const int axis = p.lx >= p.ly ? 0 : 1;
+    const double length = axis == 0 ? p.lx : p.ly, width = 3 * p.radius.maxCoeff();
+    std::vector<int> half(n);
+    std::vector<bool> by_seam(n);
+    std::vector<double> to_seam(n);
+    for (int i = 0; i < n; ++i) {
+      const double u = wrap(p.position(axis, i), length);
+      half[i] = u < length / 2 ? 0 : 1;
+      to_seam[i] = std::min(std::abs(u - length / 2), std::min(u, length - u));
+      by_seam[i] = to_seam[i] < width;
+    }
+    // Per block: the halves in order, the seam disks last in the first, first in the second.
+    // rank: 0 first half away from the seams, 1 by them, 2 second half by them, 3 away; by the
+    // seams, the distance's half cell (cell 1) decreasing, then increasing.
+    for (const auto& [begin, end] : {std::pair{0, n / 2}, std::pair{n / 2, n}}) {
+      int last_rank = 0, first_half = 0, seam_disks = 0;
+      double last_step = 0;
+      for (int i = begin; i < end; ++i) {
+        const int rank = half[i] == 0 ? (by_seam[i] ? 1 : 0) : (by_seam[i] ? 2 : 3);
+        const double step = std::floor(to_seam[i] / 0.5);
+        INFO("disk " << i << " rank " << rank << " after " << last_rank << ", half cells " << step
+                     << " after " << last_step);
+        REQUIRE(rank >= last_rank);
+        if (rank == last_rank && rank == 1) REQUIRE(step <= last_step);
+        if (rank == last_rank && rank == 2) REQUIRE(step >= last_step);
+        last_rank = rank;
+        last_step = step;
+        first_half += half[i] == 0;
+        seam_disks += by_seam[i];
+      }
+      CHECK(first_half > (end - begin) / 3); // both halves hold disks
+      CHECK(first_half < 2 * (end - begin) / 3);
+      CHECK(seam_disks < (end - begin) / 2); // the layers are a minority of the block
+    }
+    // Every pair within R_i + R_j + 0.3 (minimum image) that joins the halves joins seam disks.
+    int across = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        double dx = p.position(0, i) - p.position(0, j), dy = p.position(1, i) - p.position(1, j);
+        dx -= p.lx * std::round(dx / p.lx);
+        dy -= p.ly * std::round(dy / p.ly);
+        const double reach = p.radius[i] + p.radius[j] + 0.3;
+        if (dx * dx + dy * dy >= reach * reach || half[i] == half[j]) continue;
+        ++across;
+        INFO("pair " << i << ", " << j);
+        CHECK((by_seam[i] && by_seam[j]));
+      }
+    CHECK(across > 0);
+  }
 }
 
 TEST_CASE("reorder: a run from a renumbered packing gives the T and z of the original within "

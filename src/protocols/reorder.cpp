@@ -37,18 +37,36 @@ std::vector<int> curve_order(const PackingRecord& p, double cell) {
   int order = 1;
   while ((1 << order) < std::max(cx, cy))
     ++order;
+  // The halves across the longer side and the seams' layers (the header).
+  const int axis = p.lx >= p.ly ? 0 : 1;
+  const double length = axis == 0 ? p.lx : p.ly;
+  const double layer = n > 0 ? seam_layer_width(p.radius) : 0.0;
   std::vector<std::uint64_t> key(n);
+  std::vector<int> part(n), step(n); // step: the seam disks' distance to the seam in half cells
   for (int i = 0; i < n; ++i) {
     const auto ix = std::min(cx - 1, int(wrap(p.position(0, i), p.lx) / p.lx * cx));
     const auto iy = std::min(cy - 1, int(wrap(p.position(1, i), p.ly) / p.ly * cy));
     key[i] = hilbert_index(std::uint32_t(ix), std::uint32_t(iy), order);
+    const double u = wrap(p.position(axis, i), length);
+    const bool second = u >= 0.5 * length;
+    const double to_seam =
+        second ? std::min(u - 0.5 * length, length - u) : std::min(u, 0.5 * length - u);
+    const bool seam = to_seam < layer;
+    part[i] = second ? (seam ? 2 : 3) : (seam ? 1 : 0);
+    // Nearest the seam nearest the block's middle: decreasing in the first half, increasing
+    // in the second.
+    const int steps = seam ? int(std::floor(to_seam / (0.5 * cell))) : 0;
+    step[i] = second ? steps : -steps;
   }
   std::vector<int> new_index(n);
   const int half = n / 2;
   for (const auto& [begin, end] : {std::pair{0, half}, std::pair{half, n}}) {
-    std::vector<int> old(end - begin); // old indices of this block, in curve order
+    std::vector<int> old(end - begin); // old indices of this block, in the new order
     std::iota(old.begin(), old.end(), begin);
-    std::stable_sort(old.begin(), old.end(), [&](int a, int b) { return key[a] < key[b]; });
+    std::stable_sort(old.begin(), old.end(), [&](int a, int b) {
+      if (part[a] != part[b]) return part[a] < part[b];
+      return step[a] != step[b] ? step[a] < step[b] : key[a] < key[b];
+    });
     for (int k = 0; k < end - begin; ++k)
       new_index[old[k]] = begin + k;
   }
