@@ -176,9 +176,9 @@ void NeighbourList::find_pairs(const Eigen::Array2Xd& position, const Eigen::Arr
   // into `partners` and counted when listed (no branch on the test, which is a coin toss).
   const double* x = position.data();
   const double* rad = radius.data();
-  const double skin = skin_, lx = box_.lx, ly = box_.ly;
+  const double skin = skin_, lx = box_.lx, ly = box_.ly, inv_lx = 1 / lx, inv_ly = 1 / ly;
   Pair* list = out.data();
-  const auto find_range = [&, x, rad, skin, lx, ly, periodic, list](int part) {
+  const auto find_range = [&, x, rad, skin, lx, ly, inv_lx, inv_ly, periodic, list](int part) {
     Pair* const slot = list + base[part];
     const std::size_t room = base[part + 1] - base[part];
     std::size_t written = 0;
@@ -210,11 +210,14 @@ void NeighbourList::find_pairs(const Eigen::Array2Xd& position, const Eigen::Arr
           int* out = partners.data();
           for (int k = k0; k < k1; ++k) {
             const int j = members[k];
-            // separation(): the same expressions, so the same list
+            // separation()'s, but for the quotient by the box (a product by its inverse, two
+            // divisions fewer a candidate): the rounded image count can differ from the
+            // quotient's only where dx is half a box, far beyond any listing range (the box
+            // is larger than twice it, src/scene/model_params.cpp), so the list is the same.
             double dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
             if (periodic) {
-              dx -= lx * round_to_integer(dx / lx);
-              dy -= ly * round_to_integer(dy / ly);
+              dx -= lx * round_to_integer(dx * inv_lx);
+              dy -= ly * round_to_integer(dy * inv_ly);
             }
             const double cut = ri + rad[j] + skin;
             out[count] = j;
