@@ -64,12 +64,15 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
-# Provenance written into every output file.
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GRANUDIFF_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GRANUDIFF_GIT_REVISION)
-  set(GRANUDIFF_GIT_REVISION "unknown")
-endif()
+# Provenance written into every output file: the git revision of the build (not of the
+# configure), from a header that scripts/git_revision.cmake rewrites at every build when the
+# revision changed.
+set(GRANUDIFF_REVISION_HEADER ${CMAKE_BINARY_DIR}/generated/git_revision.h)
+add_custom_target(granudiff_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${GRANUDIFF_REVISION_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/scripts/git_revision.cmake
+  BYPRODUCTS ${GRANUDIFF_REVISION_HEADER}
+  COMMENT "git revision" VERBATIM)
 
 # Every source of the library, by folder: a new file pair needs no edit here.
 file(GLOB_RECURSE granudiff_sources CONFIGURE_DEPENDS
@@ -87,8 +90,11 @@ if(GRANUDIFF_SANITIZE AND GRANUDIFF_WERROR)
 endif()
 target_include_directories(granudiff_core PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
 # Only version.cpp sees the provenance, so a new revision recompiles one file.
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
-  "GRANUDIFF_VERSION=\"${PROJECT_VERSION}\";GRANUDIFF_GIT_REVISION=\"${GRANUDIFF_GIT_REVISION}\";SUNDIALS_VERSION_STRING=\"${SUNDIALS_VERSION}\";GRANUDIFF_BUILD_TARGET=\"${GRANUDIFF_TARGET}\"")
+add_dependencies(granudiff_core granudiff_revision)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/version.cpp PROPERTIES
+  INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/generated
+  COMPILE_DEFINITIONS
+  "GRANUDIFF_VERSION=\"${PROJECT_VERSION}\";SUNDIALS_VERSION_STRING=\"${SUNDIALS_VERSION}\";GRANUDIFF_BUILD_TARGET=\"${GRANUDIFF_TARGET}\"")
 target_link_libraries(granudiff_core PUBLIC
   Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5 GSL::gsl OpenMP::OpenMP_CXX Threads::Threads)
 # Only integrators/arkode/ includes SUNDIALS headers.

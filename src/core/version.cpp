@@ -1,5 +1,7 @@
 #include "src/core/version.hpp"
 
+#include "git_revision.h" // GRANUDIFF_GIT_REVISION, written at build time (CMakeLists.txt)
+
 namespace granudiff {
 
 const char* version_number() {
