@@ -256,8 +256,8 @@ private:
         dx -= index.shift_x(k);
         dy -= index.shift_y(k);
       } else if constexpr (Periodic) {
-        dx -= lx * round_to_integer(dx * inv_lx);
-        dy -= ly * round_to_integer(dy * inv_ly);
+        dx = nearest_image(dx, lx, inv_lx);
+        dy = nearest_image(dy, ly, inv_ly);
       }
       const double reach = blocks.of(i) + blocks.of(j);
       const double r2 = dx * dx + dy * dy;

@@ -210,14 +210,11 @@ void NeighbourList::find_pairs(const Eigen::Array2Xd& position, const Eigen::Arr
           int* out = partners.data();
           for (int k = k0; k < k1; ++k) {
             const int j = members[k];
-            // separation()'s, but for the quotient by the box (a product by its inverse, two
-            // divisions fewer a candidate): the rounded image count can differ from the
-            // quotient's only where dx is half a box, far beyond any listing range (the box
-            // is larger than twice it, src/scene/model_params.cpp), so the list is the same.
+            // separation()'s, with the image from the box's inverse (the same list)
             double dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
             if (periodic) {
-              dx -= lx * round_to_integer(dx * inv_lx);
-              dy -= ly * round_to_integer(dy * inv_ly);
+              dx = nearest_image(dx, lx, inv_lx);
+              dy = nearest_image(dy, ly, inv_ly);
             }
             const double cut = ri + rad[j] + skin;
             out[count] = j;

@@ -26,6 +26,14 @@ template <bool Periodic> inline void minimum_image(const Box& box, double& dx, d
   }
 }
 
+// d less its nearest image l * round(d / l), the count from a product by inv_l = 1 / l rather
+// than a quotient (for the pair loop and the neighbour search, which make many): the same count
+// as minimum_image's wherever |d| is not within rounding of l / 2, in particular for every pair
+// within a listing range (the box is larger than twice it, src/scene/model_params.cpp).
+inline double nearest_image(double d, double l, double inv_l) {
+  return d - l * round_to_integer(d * inv_l);
+}
+
 // Coordinate folded into [0, l).
 inline double wrap(double x, double l) {
   double w = x - l * std::floor(x / l);
